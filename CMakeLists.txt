@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(tcpcal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TCPCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TCPCAL_BUILD_TESTS "Build the unit tests" ON)
+option(TCPCAL_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings are errors for our own code only (third-party headers come in as SYSTEM).
+# -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
+set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
+if(TCPCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
+find_package(Ceres 2.1 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+if(TCPCAL_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+endif()
+
+include(cmake/TcpcalHelpers.cmake)
+
+# Layers, bottom to top (docs/architecture.md). Each links only the ones below it.
+set(TCPCAL_LAYERS util geometry camera robot vision sim calib plan dataset report capture)
+foreach(layer IN LISTS TCPCAL_LAYERS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/tcpcal/${layer}/CMakeLists.txt)
+    add_subdirectory(src/tcpcal/${layer})
+  endif()
+endforeach()
+
+add_subdirectory(tools/tcpcal)
+if(TCPCAL_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
