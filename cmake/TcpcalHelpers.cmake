@@ -1,25 +1,34 @@
-# tcpcal_add_layer(NAME SOURCES a.cc b.cc DEPS tcpcal_x ... [PUBLIC_LIBS ...])
-#   One static library per layer, named tcpcal_<NAME>, with include root src/.
-function(tcpcal_add_layer name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LIBS" ${ARGN})
-  add_library(tcpcal_${name} STATIC ${ARG_SOURCES})
+# tcpcal_layer(NAME DEPS tcpcal_x ... [LIBS ...] [TEST_DEPS ...])
+#   Called from src/tcpcal/<NAME>/CMakeLists.txt. Builds the static library tcpcal_<NAME> from
+#   every *.cc in the folder except *_test.cc, and (with tests on) one GoogleTest executable
+#   <NAME>_test from every *_test.cc, whose cases ctest discovers when it runs. Globbing means
+#   adding a file needs no CMake edit (CONFIGURE_DEPENDS re-globs at build time).
+function(tcpcal_layer name)
+  cmake_parse_arguments(ARG "" "" "DEPS;LIBS;TEST_DEPS" ${ARGN})
+  file(GLOB all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  set(lib_sources "")
+  set(test_sources "")
+  foreach(src IN LISTS all_sources)
+    if(src MATCHES "_test\\.cc$")
+      list(APPEND test_sources ${src})
+    else()
+      list(APPEND lib_sources ${src})
+    endif()
+  endforeach()
+  add_library(tcpcal_${name} STATIC ${lib_sources})
   target_include_directories(tcpcal_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(tcpcal_${name} PRIVATE ${TCPCAL_WARNINGS})
   target_link_libraries(tcpcal_${name} PUBLIC ${ARG_DEPS} ${ARG_LIBS})
-endfunction()
+  set_property(GLOBAL APPEND PROPERTY TCPCAL_LAYER_TARGETS tcpcal_${name})
 
-# tcpcal_add_test(NAME SOURCES a_test.cc ... DEPS tcpcal_x ... [LABELS ...])
-#   A GoogleTest executable whose cases ctest discovers when it runs (not at build time).
-function(tcpcal_add_test name)
-  if(NOT TCPCAL_BUILD_TESTS)
-    return()
+  if(TCPCAL_BUILD_TESTS AND test_sources)
+    add_executable(${name}_test ${test_sources})
+    target_compile_options(${name}_test PRIVATE ${TCPCAL_WARNINGS})
+    target_compile_definitions(${name}_test PRIVATE
+      TCPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    target_link_libraries(${name}_test PRIVATE tcpcal_${name} ${ARG_TEST_DEPS}
+      GTest::gtest GTest::gmock GTest::gtest_main)
+    gtest_discover_tests(${name}_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+      PROPERTIES LABELS ${name})
   endif()
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_compile_options(${name} PRIVATE ${TCPCAL_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    TCPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()

@@ -6,7 +6,7 @@
 #include <exception>
 #include <iostream>
 
-#include "subcommands.h"
+#include "subcommand.h"
 #include "tcpcal/util/input_error.h"
 
 int main(int argc, char** argv) {
@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("tcpcal ") + TCPCAL_VERSION);
   app.require_subcommand(1);
   tcpcal::cli::RunFn run;
-  tcpcal::cli::RegisterSubcommands(app, run);
+  for (const auto& [name, register_fn] : tcpcal::cli::SubcommandRegistry()) register_fn(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,14 +9,16 @@
 
 namespace tcpcal {
 
-Rigid3::Rigid3(const Eigen::Quaterniond& q, const Eigen::Vector3d& t) : rotation(q), translation(t) {
+Rigid3::Rigid3(const Eigen::Quaterniond& q, const Eigen::Vector3d& t)
+    : rotation(q), translation(t) {
   TCPCAL_CHECK_MSG(std::abs(q.norm() - 1.0) < 1e-6, "quaternion norm " << q.norm());
   rotation.normalize();
 }
 
 StatusOr<Rigid3> Rigid3::FromRotationMatrix(const Eigen::Matrix3d& r, const Eigen::Vector3d& t,
-                                             double tolerance) {
-  if (!r.allFinite() || !t.allFinite()) return InvalidArgument("rotation or translation not finite");
+                                            double tolerance) {
+  if (!r.allFinite() || !t.allFinite())
+    return InvalidArgument("rotation or translation not finite");
   const double err = OrthonormalityError(r);
   if (err > tolerance) {
     std::ostringstream os;

@@ -23,8 +23,7 @@ TEST(Rigid3Test, ComposeInverseApply) {
     const Rigid3 c_from_a = c_from_b * b_from_a;
     EXPECT_LT((c_from_a * p_in_a - c_from_b * (b_from_a * p_in_a)).norm(), 1e-10);
     EXPECT_LT((b_from_a.Inverse() * (b_from_a * p_in_a) - p_in_a).norm(), 1e-10);
-    EXPECT_LT((c_from_a.ToMatrix4d() - c_from_b.ToMatrix4d() * b_from_a.ToMatrix4d()).norm(),
-              1e-9);
+    EXPECT_LT((c_from_a.ToMatrix4d() - c_from_b.ToMatrix4d() * b_from_a.ToMatrix4d()).norm(), 1e-9);
   }
 }
 

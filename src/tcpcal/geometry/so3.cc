@@ -51,12 +51,12 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& rvec) {
 }
 
 Eigen::Vector3d LogSO3(const Eigen::Matrix3d& rotation) {
-  TCPCAL_CHECK_MSG((rotation.transpose() * rotation - Eigen::Matrix3d::Identity())
-                           .cwiseAbs()
-                           .maxCoeff() < 1e-6 &&
-                       rotation.determinant() > 0.0,
-                   "LogSO3 of a matrix that is not a rotation:\n"
-                       << rotation);
+  TCPCAL_CHECK_MSG(
+      (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <
+              1e-6 &&
+          rotation.determinant() > 0.0,
+      "LogSO3 of a matrix that is not a rotation:\n"
+          << rotation);
   return RotationVectorFromQuaternion(Eigen::Quaterniond(rotation));
 }
 

@@ -76,11 +76,10 @@ TEST(So3Test, JacobianInversesAreInverses) {
   std::mt19937 rng(13);
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector3d w = RandomRotationVector(rng, i < 50 ? 1e-7 : M_PI);
-    EXPECT_LT((SO3RightJacobian(w) * SO3RightJacobianInverse(w) - Eigen::Matrix3d::Identity())
-                  .norm(),
-              1e-9);
-    EXPECT_LT((SO3LeftJacobian(w) * SO3LeftJacobianInverse(w) - Eigen::Matrix3d::Identity())
-                  .norm(),
+    EXPECT_LT(
+        (SO3RightJacobian(w) * SO3RightJacobianInverse(w) - Eigen::Matrix3d::Identity()).norm(),
+        1e-9);
+    EXPECT_LT((SO3LeftJacobian(w) * SO3LeftJacobianInverse(w) - Eigen::Matrix3d::Identity()).norm(),
               1e-9);
   }
 }
@@ -95,8 +94,7 @@ TEST(So3Test, LogJacobianMatchesNumericalDerivative) {
     for (int k = 0; k < 3; ++k) {
       const double h = 1e-6;
       const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
-      const Eigen::Vector3d d =
-          (LogSO3(r * ExpSO3(e)) - LogSO3(r * ExpSO3(-e))) / (2.0 * h);
+      const Eigen::Vector3d d = (LogSO3(r * ExpSO3(e)) - LogSO3(r * ExpSO3(-e))) / (2.0 * h);
       EXPECT_LT((d - expected.col(k)).norm(), kNumDiffTol);
     }
   }

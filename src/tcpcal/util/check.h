@@ -12,18 +12,17 @@ namespace tcpcal::internal {
 
 }  // namespace tcpcal::internal
 
-#define TCPCAL_CHECK(cond)                                                        \
-  do {                                                                            \
+#define TCPCAL_CHECK(cond)                                                       \
+  do {                                                                           \
     if (!(cond)) ::tcpcal::internal::CheckFailed(#cond, __FILE__, __LINE__, ""); \
   } while (false)
 
 // TCPCAL_CHECK_MSG(x > 0, "x=" << x): the message is streamed only on failure.
-#define TCPCAL_CHECK_MSG(cond, stream_expr)                                 \
-  do {                                                                      \
-    if (!(cond)) {                                                          \
-      std::ostringstream tcpcal_check_os_;                                  \
-      tcpcal_check_os_ << stream_expr;                                      \
-      ::tcpcal::internal::CheckFailed(#cond, __FILE__, __LINE__,            \
-                                      tcpcal_check_os_.str());              \
-    }                                                                       \
+#define TCPCAL_CHECK_MSG(cond, stream_expr)                                               \
+  do {                                                                                    \
+    if (!(cond)) {                                                                        \
+      std::ostringstream tcpcal_check_os_;                                                \
+      tcpcal_check_os_ << stream_expr;                                                    \
+      ::tcpcal::internal::CheckFailed(#cond, __FILE__, __LINE__, tcpcal_check_os_.str()); \
+    }                                                                                     \
   } while (false)

@@ -42,7 +42,9 @@ class Status {
   std::string message_;
 };
 
-inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+inline Status InvalidArgument(std::string m) {
+  return {StatusCode::kInvalidArgument, std::move(m)};
+}
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 inline Status Degenerate(std::string m) { return {StatusCode::kDegenerate, std::move(m)}; }
 inline Status NotConverged(std::string m) { return {StatusCode::kNotConverged, std::move(m)}; }
@@ -53,7 +55,7 @@ inline Status FailedCheck(std::string m) { return {StatusCode::kFailedCheck, std
 template <typename T>
 class StatusOr {
  public:
-  StatusOr(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  StatusOr(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
   StatusOr(Status status) : status_(std::move(status)) {  // NOLINT: implicit by design
     TCPCAL_CHECK_MSG(!status_.ok(), "StatusOr built from an OK status without a value");
   }
