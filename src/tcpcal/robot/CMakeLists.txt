@@ -1,0 +1,1 @@
+tcpcal_layer(robot DEPS tcpcal_geometry)
