@@ -133,9 +133,13 @@ bool WithinTolerance(const PoseError& err, const IkOptions& options) {
          err.rotation_rad <= options.rotation_tolerance_rad;
 }
 
-// One Levenberg-Marquardt run from q0.
+// One Levenberg-Marquardt run from q0. The unknowns are the CONTROLLER joints, in which the
+// limits are a box: joints resting on a limit whose descent direction points outward are held
+// fixed for that step (an active set), the others take the damped step and are clamped. Plain
+// clamping without the active set stalls in limit corners far more often.
 Attempt RunAttempt(const SerialChain& chain, const Rigid3& target, const Joints& q0,
                    const IkOptions& options, bool clamp) {
+  const Matrix6d serial_from_controller = chain.params().controller_from_serial.inverse();
   Attempt out;
   out.q_serial = clamp ? chain.ClampToLimits(q0) : q0;
   out.error = ComputePoseError(chain, target, out.q_serial, options.rotation_weight_mm);
@@ -146,12 +150,26 @@ Attempt RunAttempt(const SerialChain& chain, const Rigid3& target, const Joints&
       out.converged = true;
       return out;
     }
-    Matrix6d jac = chain.Jacobian(out.q_serial);
+    const Joints q_controller = chain.ControllerFromSerialJoints(out.q_serial);
+    Matrix6d jac = chain.Jacobian(out.q_serial) * serial_from_controller;
     jac.bottomRows<3>() *= options.rotation_weight_mm;
-    const Matrix6d jtj = jac.transpose() * jac;
-    const Vector6d g = jac.transpose() * out.error.e;
+    Matrix6d jtj = jac.transpose() * jac;
+    Vector6d g = jac.transpose() * out.error.e;
     const double scale = std::max(jtj.diagonal().maxCoeff(), 1e-300);
     if (mu < 0.0) mu = options.initial_damping * scale;
+    if (clamp) {
+      for (int k = 0; k < kNumJoints; ++k) {
+        const JointLimit& lim = chain.params().controller_limits[k];
+        const bool blocked = (q_controller[k] <= lim.min_rad + kJointLimitSlackRad && g[k] < 0.0) ||
+                             (q_controller[k] >= lim.max_rad - kJointLimitSlackRad && g[k] > 0.0);
+        if (!blocked) continue;
+        // Decouple joint k: its row and column become the identity, its gradient zero.
+        jtj.row(k).setZero();
+        jtj.col(k).setZero();
+        jtj(k, k) = scale;
+        g[k] = 0.0;
+      }
+    }
     // Retry with more damping until the cost falls; a rise of mu past any useful size means
     // no nearby joint angles do better: a stationary point (the workspace edge or a limit).
     bool accepted = false;
@@ -159,7 +177,7 @@ Attempt RunAttempt(const SerialChain& chain, const Rigid3& target, const Joints&
       Vector6d step = (jtj + mu * Matrix6d::Identity()).ldlt().solve(g);
       const double step_max = step.cwiseAbs().maxCoeff();
       if (step_max > options.max_step_rad) step *= options.max_step_rad / step_max;
-      Joints q_new = out.q_serial + step;
+      Joints q_new = chain.SerialFromControllerJoints(q_controller + step);
       if (clamp) q_new = chain.ClampToLimits(q_new);
       const PoseError err_new = ComputePoseError(chain, target, q_new, options.rotation_weight_mm);
       if (err_new.cost() < out.error.cost()) {

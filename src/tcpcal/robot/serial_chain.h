@@ -38,6 +38,10 @@ using Joints = Eigen::Matrix<double, kNumJoints, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+// Limit checks allow this much, rad: mapping clamped controller joints to serial ones and back
+// through the coupling matrix rounds by ~1e-16, which must not count as a violation.
+inline constexpr double kJointLimitSlackRad = 1e-12;
+
 enum class DhConvention { kStandard, kModified };
 
 // One row of a DH table. Which link a and alpha belong to depends on the convention (above).
@@ -92,10 +96,11 @@ class SerialChain {
   Joints SerialFromControllerJoints(const Joints& q_controller) const;
 
   // OK when every controller joint of q_serial lies within its limit widened by
-  // tolerance_rad; otherwise kOutOfRange naming the first joint outside, in degrees, e.g.
-  // "joint limits: controller joint 3 = 70.000 deg outside [-60.000, 65.000] deg".
-  Status CheckLimits(const Joints& q_serial, double tolerance_rad = 0.0) const;
-  bool WithinLimits(const Joints& q_serial, double tolerance_rad = 0.0) const {
+  // tolerance_rad (default kJointLimitSlackRad); otherwise kOutOfRange naming the first joint
+  // outside, in degrees, e.g. "joint limits: controller joint 3 = 70.000 deg outside
+  // [-60.000, 65.000] deg".
+  Status CheckLimits(const Joints& q_serial, double tolerance_rad = kJointLimitSlackRad) const;
+  bool WithinLimits(const Joints& q_serial, double tolerance_rad = kJointLimitSlackRad) const {
     return CheckLimits(q_serial, tolerance_rad).ok();
   }
 
@@ -121,8 +126,10 @@ struct IkOptions {
   // Damped-least-squares iterations per attempt.
   int max_iterations = 100;
   // Attempts: the first starts at the seed, the others at random joints within the limits
-  // (drawn from restart_seed, so IK is deterministic).
-  int max_attempts = 8;
+  // (drawn from restart_seed, so IK is deterministic). Restarts matter only for far seeds:
+  // from the zero seed, poses near the IRB 2400's limits needed up to ~40 (measured over 2000
+  // random poses); an attempt that fails costs well under a millisecond.
+  int max_attempts = 64;
   std::uint64_t restart_seed = 1;
   // Weight of rotation error against position error in the least-squares cost, mm per rad:
   // the cost is |dp|^2 + (weight * |dtheta|)^2. About the arm's reach balances the two.
@@ -168,7 +175,7 @@ struct IkSummary {
 // are honoured by clamping each iterate; when all constrained attempts fail, the same attempts
 // are repeated without limits to tell kJointLimits from kUnreachable. Each attempt's answer
 // is wrapped by multiples of 2 pi into the limits when that helps (joints 4 and 6 span more
-// than a turn). Cost: about 0.1 ms per attempt.
+// than a turn). Cost: ~2.5 us per iteration; a nearby seed converges in ~10 iterations.
 IkSummary SolveIkWithSummary(const SerialChain& chain, const Rigid3& target_base_from_flange,
                              const Joints& seed_q_serial, const IkOptions& options = {});
 
