@@ -1,0 +1,1 @@
+tcpcal_layer(sim DEPS tcpcal_robot tcpcal_camera LIBS opencv_core opencv_imgproc opencv_imgcodecs TEST_DEPS opencv_calib3d)
