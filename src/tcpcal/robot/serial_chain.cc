@@ -139,7 +139,7 @@ bool WithinTolerance(const PoseError& err, const IkOptions& options) {
 // clamping without the active set stalls in limit corners far more often.
 Attempt RunAttempt(const SerialChain& chain, const Rigid3& target, const Joints& q0,
                    const IkOptions& options, bool clamp) {
-  const Matrix6d serial_from_controller = chain.params().controller_from_serial.inverse();
+  const Matrix6d& serial_from_controller = chain.serial_from_controller();
   Attempt out;
   out.q_serial = clamp ? chain.ClampToLimits(q0) : q0;
   out.error = ComputePoseError(chain, target, out.q_serial, options.rotation_weight_mm);
@@ -364,6 +364,12 @@ IkSummary SolveIkWithSummary(const SerialChain& chain, const Rigid3& target_base
                            ? RunAttempts(chain, target_base_from_flange, seed_q_serial, options,
                                          false, &summary.iterations, &summary.attempts)
                            : first;
+  if (free.converged && chain.WithinLimits(free.q_serial)) {
+    // A turn of wrapping put the unconstrained answer inside the limits: a valid solution.
+    fill(free);
+    summary.termination = IkTermination::kConverged;
+    return summary;
+  }
   if (free.converged) {
     summary.termination = IkTermination::kJointLimits;
     summary.message = chain.CheckLimits(free.q_serial).message() +

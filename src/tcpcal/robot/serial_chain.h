@@ -92,6 +92,7 @@ class SerialChain {
   // Column k = [z_k x (p_flange - p_k); z_k] with z_k, p_k the axis and a point of joint k.
   Matrix6d Jacobian(const Joints& q_serial) const;
 
+  const Matrix6d& serial_from_controller() const { return serial_from_controller_; }
   Joints ControllerFromSerialJoints(const Joints& q_serial) const;
   Joints SerialFromControllerJoints(const Joints& q_controller) const;
 
