@@ -1,0 +1,88 @@
+#include "tcpcal/sim/simulation.h"
+
+#include <random>
+
+namespace tcpcal {
+
+RenderOptions DefaultSimulationRenderOptions() {
+  RenderOptions render;
+  render.blur_sigma_px = 0.7;
+  render.read_noise_dn = 2.0;
+  return render;
+}
+
+void SimulationOptions::Check() const {
+  cell.Check();
+  trajectory.Check();
+  kinematic_error_sizes.Check();
+  repeatability.Check();
+  render.Check();
+}
+
+StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
+  options.Check();
+  StatusOr<Cell> cell = MakeCell(options.cell);
+  if (!cell.ok()) return cell.status();
+  StatusOr<std::vector<TrajectoryPose>> trajectory = PlanTrajectory(*cell, options.trajectory);
+  if (!trajectory.ok()) return trajectory.status();
+
+  SimulatedControllerOptions controller_options;
+  controller_options.seed = options.seed;
+  controller_options.repeatability = options.repeatability;
+  if (options.kinematic_errors) {
+    controller_options.kinematic_errors = options.kinematic_error_sizes;
+  } else {
+    controller_options.kinematic_errors.length_sigma_mm = 0.0;
+    controller_options.kinematic_errors.twist_sigma_rad = 0.0;
+    controller_options.kinematic_errors.joint_zero_sigma_rad = 0.0;
+  }
+  SimulatedController controller(cell->nominal_robot, controller_options);
+
+  std::seed_seq image_seed{static_cast<std::uint32_t>(options.seed),
+                           static_cast<std::uint32_t>(options.seed >> 32), std::uint32_t{1}};
+  std::mt19937_64 image_rng(image_seed);
+
+  SimulatedDataset dataset{.options = options,
+                           .cell = *cell,
+                           .gt_kinematic_errors = controller.kinematic_errors(),
+                           .poses = {}};
+  for (const TrajectoryPose& planned : *trajectory) {
+    SimulatedPose pose;
+    pose.id = planned.id;
+    pose.kind = planned.kind;
+    pose.q_serial = planned.q_serial;
+    pose.q_controller = cell->nominal_robot.ControllerFromSerialJoints(planned.q_serial);
+    const ControllerMove move = controller.Move(pose.q_controller);
+    pose.base_from_flange = move.reported_base_from_flange;
+    pose.gt_base_from_flange = move.gt_base_from_flange;
+
+    const Rigid3 left_from_tool = cell->SensorFromTool(pose.gt_base_from_flange);
+    const Rigid3 right_from_tool = cell->rig.right_from_left * left_from_tool;
+    pose.gt_tcp_in_sensor = left_from_tool.translation;
+    const std::optional<Eigen::Vector2d> uv_left =
+        cell->rig.left.Project(left_from_tool.translation);
+    const std::optional<Eigen::Vector2d> uv_right =
+        cell->rig.right.Project(right_from_tool.translation);
+    if (!uv_left || !uv_right) {
+      return OutOfRange("pose " + pose.id + ": the true TCP is behind the " +
+                        (uv_left ? "right" : "left") + " camera");
+    }
+    pose.gt_uv_left = *uv_left;
+    pose.gt_uv_right = *uv_right;
+
+    if (options.render_images) {
+      std::vector<MarkerView> left_views;
+      std::vector<MarkerView> right_views;
+      for (const Marker& marker : cell->markers) {
+        left_views.push_back({marker, left_from_tool});
+        right_views.push_back({marker, right_from_tool});
+      }
+      pose.left_image = RenderMarkers(cell->rig.left, left_views, options.render, image_rng);
+      pose.right_image = RenderMarkers(cell->rig.right, right_views, options.render, image_rng);
+    }
+    dataset.poses.push_back(std::move(pose));
+  }
+  return dataset;
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,91 @@
+// The simulator as a library: options -> Simulate() -> a dataset with its ground truth
+// (COLMAP's scene/synthetic.h pattern). The dataset writer (dataset_writer.h) and
+// `tcpcal simulate` put it on disk; tests of later layers call Simulate() directly, usually
+// with render_images = false.
+//
+// For every pose of the trajectory (trajectory.h), in order:
+//   1. joints: IK on the NOMINAL chain for the commanded flange pose (PlanTrajectory);
+//   2. the simulated controller moves there (robot_error.h): it reports the nominal FK of its
+//      joints (base_from_flange, what poses.csv holds), while the flange really is at the
+//      TRUE chain's FK times this move's repeatability noise (gt_base_from_flange);
+//   3. the exact projections of the true TCP (the tool origin) through both cameras
+//      (gt_uv_left, gt_uv_right: noise-free, what observations.csv holds);
+//   4. optionally the left and right images of every marker, rendered from the TRUE pose
+//      (renderer.h), with defocus and read noise.
+// Random streams, all from `seed`: the robot's kinematic errors and then the per-move noise
+// come from SimulatedController(seed); the images from one std::mt19937_64 seeded with
+// std::seed_seq{seed, 1}, used left then right for each pose in order. Same options, same
+// dataset, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "tcpcal/robot/robot_error.h"
+#include "tcpcal/sim/cell.h"
+#include "tcpcal/sim/renderer.h"
+#include "tcpcal/sim/trajectory.h"
+#include "tcpcal/util/status.h"
+
+namespace tcpcal {
+
+// The renderer's defaults for simulated datasets: 2 DN read noise and 0.7 px defocus, which
+// give a disk centroid scatter of a few hundredths of a pixel, as measured on real
+// retro-reflective targets (docs/formats.md).
+RenderOptions DefaultSimulationRenderOptions();
+
+struct SimulationOptions {
+  // Seeds everything random (see the file comment).
+  std::uint64_t seed = 1;
+  CellOptions cell;
+  TrajectoryOptions trajectory;
+  // When false the true chain is the nominal one (only repeatability noise remains).
+  bool kinematic_errors = false;
+  // Sizes of the kinematic errors when kinematic_errors is true.
+  KinematicErrorOptions kinematic_error_sizes;
+  // Per-move repeatability noise (default sigma 0.02 mm and 0.002 deg per axis).
+  RepeatabilityOptions repeatability;
+  // Render the images. Tests that only need poses and projections turn this off (fast).
+  bool render_images = true;
+  // Image formation (levels, super-sampling, blur sigma, read noise, shot noise).
+  RenderOptions render = DefaultSimulationRenderOptions();
+
+  // CHECKs every nested Check().
+  void Check() const;
+};
+
+struct SimulatedPose {
+  std::string id;  // "t01", ..., "o06"
+  PoseKind kind = PoseKind::kTranslation;
+  Joints q_serial = Joints::Zero();      // IK on the nominal chain, rad
+  Joints q_controller = Joints::Zero();  // what the controller was commanded and shows, rad
+  // What the controller reports: nominal FK of q_controller (tool0 in wobj0).
+  Rigid3 base_from_flange;
+  // Where the flange really was: true chain FK * repeatability noise.
+  Rigid3 gt_base_from_flange;
+  // The true TCP in the sensor (left camera) frame, mm, and its exact projections, px.
+  Eigen::Vector3d gt_tcp_in_sensor = Eigen::Vector3d::Zero();
+  Eigen::Vector2d gt_uv_left = Eigen::Vector2d::Zero();
+  Eigen::Vector2d gt_uv_right = Eigen::Vector2d::Zero();
+  // CV_8UC1 images; empty when SimulationOptions::render_images is false.
+  cv::Mat left_image;
+  cv::Mat right_image;
+};
+
+struct SimulatedDataset {
+  SimulationOptions options;
+  Cell cell;
+  // The robot's true errors (all zero when kinematic_errors is false).
+  KinematicErrors gt_kinematic_errors;
+  std::vector<SimulatedPose> poses;
+};
+
+// Builds the cell, plans the trajectory and simulates every pose (file comment). Fails, with
+// the pose and the reason, when the cell cannot be built (unknown rig preset, start joints out
+// of limits) or a pose is unreachable or leaves an image (PlanTrajectory), or when the true TCP
+// does not project (it lies behind a camera). CHECKs options.Check().
+StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options);
+
+}  // namespace tcpcal
