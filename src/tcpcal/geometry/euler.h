@@ -1,7 +1,8 @@
 // Z-Y-X Euler angles, the one Euler convention of the robot vendors tcpcal talks to:
 //
-//   R = Rz(a) * Ry(b) * Rx(c)        (rotating frame: first a about z, then b about the new y,
-//                                     then c about the newest x; equivalently fixed x, y, z)
+//   R = Rz(a) * Ry(b) * Rx(c)        (rotating axes: a about z, then b about the new y, then c
+//                                     about the newest x; equivalently c about the fixed x,
+//                                     then b about the fixed y, then a about the fixed z)
 //
 // with Rz, Ry, Rx the elementary right-handed rotations. The vendors spell (a, b, c) as
 //   KUKA      A, B, C       R = Rz(A) * Ry(B) * Rx(C)

@@ -158,7 +158,7 @@ class Cursor {
 
 std::string FormatFixed6(double value) {
   TCPCAL_CHECK_MSG(std::isfinite(value), "formatting a non-finite pose number " << value);
-  char buffer[64];
+  char buffer[400];  // %.6f of the largest double is 316 characters
   std::snprintf(buffer, sizeof(buffer), "%.6f", value);
   std::string out(buffer);
   // Rounds to zero from below: "-0.000000" would read as a sign that is not there.

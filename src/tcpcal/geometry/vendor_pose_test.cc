@@ -341,6 +341,11 @@ TEST(VendorPoseTest, FormatsInEachVendorsSyntax) {
             "X 600.000000 Y -500.000000 Z 225.300000 Rx 10.000000 Ry 20.000000 Rz 30.000000");
   EXPECT_EQ(FormatVendorPose(pose, PoseConvention::kUr),
             "p[0.600000,-0.500000,0.225300,0.077525,0.384852,0.486479]");
+  // Whatever the magnitude, all digits are printed (no truncation, no exponent).
+  const Rigid3 far(Eigen::Quaterniond::Identity(), {-1e300, 0, 0});
+  const std::string text = FormatVendorPose(far, PoseConvention::kKuka);
+  EXPECT_EQ(text.find('e'), std::string::npos) << text;
+  EXPECT_EQ(ParseVendorPose(PoseConvention::kKuka, text).translation.x(), -1e300);
 }
 
 // ---------------------------------------------------------------------------------------------
