@@ -145,11 +145,22 @@ Attempt RunAttempt(const SerialChain& chain, const Rigid3& target, const Joints&
   out.error = ComputePoseError(chain, target, out.q_serial, options.rotation_weight_mm);
   double mu = -1.0;
   int rejections = 0;
+  // Costs of the last kWindow iterations: an attempt that creeps (a stationary point with a
+  // non-zero error, approached linearly) is stalled, not short of iterations.
+  constexpr int kWindow = 10;
+  constexpr double kCreepRelative = 1e-9;
+  std::array<double, kWindow> recent_costs;
   for (; out.iterations < options.max_iterations; ++out.iterations) {
     if (WithinTolerance(out.error, options)) {
       out.converged = true;
       return out;
     }
+    double& slot = recent_costs[out.iterations % kWindow];
+    if (out.iterations >= kWindow && slot - out.error.cost() <= kCreepRelative * slot) {
+      out.stalled = true;
+      return out;
+    }
+    slot = out.error.cost();
     const Joints q_controller = chain.ControllerFromSerialJoints(out.q_serial);
     Matrix6d jac = chain.Jacobian(out.q_serial) * serial_from_controller;
     jac.bottomRows<3>() *= options.rotation_weight_mm;
@@ -339,6 +350,7 @@ IkSummary SolveIkWithSummary(const SerialChain& chain, const Rigid3& target_base
   options.Check();
   TCPCAL_CHECK_MSG(seed_q_serial.allFinite(), "IK seed not finite");
   IkSummary summary;
+  summary.chain_name = chain.name();
   const auto fill = [&summary](const Attempt& attempt) {
     summary.q_serial = attempt.q_serial;
     summary.position_error_mm = attempt.error.position_mm;
@@ -387,20 +399,25 @@ IkSummary SolveIkWithSummary(const SerialChain& chain, const Rigid3& target_base
   return summary;
 }
 
+Status IkSummary::status() const {
+  switch (termination) {
+    case IkTermination::kConverged:
+      return Status::Ok();
+    case IkTermination::kUnreachable:
+    case IkTermination::kJointLimits:
+      return OutOfRange(chain_name + ": " + message);
+    case IkTermination::kNotConverged:
+      break;
+  }
+  return NotConverged(chain_name + ": " + message);
+}
+
 StatusOr<Joints> SolveIk(const SerialChain& chain, const Rigid3& target_base_from_flange,
                          const Joints& seed_q_serial, const IkOptions& options) {
   const IkSummary summary =
       SolveIkWithSummary(chain, target_base_from_flange, seed_q_serial, options);
-  switch (summary.termination) {
-    case IkTermination::kConverged:
-      return summary.q_serial;
-    case IkTermination::kUnreachable:
-    case IkTermination::kJointLimits:
-      return OutOfRange(chain.name() + ": " + summary.message);
-    case IkTermination::kNotConverged:
-      return NotConverged(chain.name() + ": " + summary.message);
-  }
-  return NotConverged(summary.message);
+  if (!summary.converged()) return summary.status();
+  return summary.q_serial;
 }
 
 }  // namespace tcpcal

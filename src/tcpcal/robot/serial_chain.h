@@ -163,9 +163,13 @@ struct IkSummary {
   double rotation_error_rad = 0.0;   // angle between R(q_serial) and R_target
   int iterations = 0;                // summed over all attempts
   int attempts = 0;
-  std::string message;  // why it failed (empty on success)
+  std::string message;     // why it failed (empty on success)
+  std::string chain_name;  // for status()
 
   bool converged() const { return termination == IkTermination::kConverged; }
+  // OK when converged; else kOutOfRange ("unreachable: ...", "joint limits: ...") or
+  // kNotConverged ("not converged: ..."), prefixed by the chain's name.
+  Status status() const;
   std::string BriefReport() const;
 };
 

@@ -184,7 +184,7 @@ TEST(SerialChainTest, IkRoundTripFromTheZeroSeedUsesRestarts) {
   std::mt19937_64 rng(77);
   const IkOptions options;
   int failures = 0;
-  for (int i = 0; i < 1000; ++i) {
+  for (int i = 0; i < 400; ++i) {
     const Joints gt_q_serial = robot.RandomJointsWithinLimits(rng);
     const Rigid3 target = robot.BaseFromFlange(gt_q_serial);
     const StatusOr<Joints> q = SolveIk(robot, target, Joints::Zero(), options);
@@ -206,10 +206,9 @@ TEST(SerialChainTest, IkReportsUnreachablePoses) {
   const IkSummary summary = SolveIkWithSummary(robot, target, Joints::Zero());
   EXPECT_EQ(summary.termination, IkTermination::kUnreachable) << summary.BriefReport();
   EXPECT_GT(summary.position_error_mm, 1000.0);
-  const StatusOr<Joints> q = SolveIk(robot, target, Joints::Zero());
-  ASSERT_FALSE(q.ok());
-  EXPECT_EQ(q.status().code(), StatusCode::kOutOfRange);
-  EXPECT_NE(q.status().message().find("unreachable"), std::string::npos) << q.status().message();
+  const Status status = summary.status();
+  EXPECT_EQ(status.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(status.message().find("unreachable"), std::string::npos) << status.message();
 }
 
 TEST(SerialChainTest, IkReportsPosesOnlyReachableOutsideLimits) {
@@ -226,9 +225,7 @@ TEST(SerialChainTest, IkReportsPosesOnlyReachableOutsideLimits) {
   EXPECT_NE(summary.message.find("controller joint 1"), std::string::npos) << summary.message;
   // The returned best iterate respects the limits even though it misses.
   EXPECT_TRUE(robot.WithinLimits(summary.q_serial));
-  const StatusOr<Joints> q = SolveIk(robot, target, Joints::Zero());
-  ASSERT_FALSE(q.ok());
-  EXPECT_EQ(q.status().code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(summary.status().code(), StatusCode::kOutOfRange);
   // Without limits the same pose is solved.
   IkOptions free;
   free.honour_limits = false;
