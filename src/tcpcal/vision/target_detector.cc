@@ -1,0 +1,473 @@
+#include "tcpcal/vision/target_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "tcpcal/util/check.h"
+#include "tcpcal/vision/circle_pose.h"
+
+namespace tcpcal {
+namespace {
+
+// Automatic profile half length (px): plateaus of a step blurred by sigma <= ~1 px are reached
+// within 3 sigma of the edge, plus up to 0.5 px of coarse-ellipse error.
+constexpr double kAutoProfileHalfLengthPx = 3.5;
+// Plateau levels are averaged over this length at each end of a profile (px).
+constexpr double kPlateauLengthPx = 1.0;
+// The line fit that locates the mid-level crossing uses the samples between these fractions of
+// the local contrast: the near-linear part of a blurred step.
+constexpr double kEdgeBandFraction = 0.25;
+// More profiles than this fraction leaving the image means the target is cut by the border.
+constexpr double kMaxOffImageFraction = 0.05;
+constexpr int kMinEdgePoints = 12;
+
+std::string FormatPx(const Eigen::Vector2d& p) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(1);
+  os << "(" << p.x() << ", " << p.y() << ")";
+  return os.str();
+}
+
+// Bilinear interpolation; caller guarantees 0 <= u <= cols - 1, 0 <= v <= rows - 1.
+double SampleBilinear(const cv::Mat& img, double u, double v) {
+  const int u0 = std::min(static_cast<int>(u), img.cols - 2);
+  const int v0 = std::min(static_cast<int>(v), img.rows - 2);
+  const double fu = u - u0, fv = v - v0;
+  const uchar* r0 = img.ptr<uchar>(v0);
+  const uchar* r1 = img.ptr<uchar>(v0 + 1);
+  return (1.0 - fv) * ((1.0 - fu) * r0[u0] + fu * r0[u0 + 1]) +
+         fv * ((1.0 - fu) * r1[u0] + fu * r1[u0 + 1]);
+}
+
+struct EdgePoint {
+  Eigen::Vector2d point;  // in the working image's coordinates
+  double high = 0.0;      // inner plateau (target) level, DN in the working polarity
+  double low = 0.0;       // outer plateau (background) level
+};
+
+enum class EdgeOutcome { kOk, kOffImage, kNoEdge };
+
+// The mid-level crossing of the intensity profile through p along the outward normal n.
+EdgeOutcome EdgeAlongNormal(const cv::Mat& img, const Eigen::Vector2d& p, const Eigen::Vector2d& n,
+                            double half, double step, double min_contrast, EdgePoint* out) {
+  const Eigen::Vector2d a = p - half * n, b = p + half * n;
+  const double max_u = img.cols - 1, max_v = img.rows - 1;
+  if (std::min(a.x(), b.x()) < 0.0 || std::min(a.y(), b.y()) < 0.0 ||
+      std::max(a.x(), b.x()) > max_u || std::max(a.y(), b.y()) > max_v) {
+    return EdgeOutcome::kOffImage;
+  }
+  const int num_steps = static_cast<int>(std::lround(half / step));
+  const int num = 2 * num_steps + 1;
+  double f[256];
+  TCPCAL_CHECK_MSG(num <= 256, "profile of " << num << " samples");
+  for (int k = 0; k < num; ++k) {
+    const Eigen::Vector2d q = p + ((k - num_steps) * step) * n;
+    f[k] = SampleBilinear(img, q.x(), q.y());
+  }
+  const int plateau =
+      std::max(1, static_cast<int>(std::lround(std::min(kPlateauLengthPx, half / 3) / step)));
+  double high = 0.0, low = 0.0;
+  for (int k = 0; k < plateau; ++k) {
+    high += f[k];
+    low += f[num - 1 - k];
+  }
+  high /= plateau;
+  low /= plateau;
+  const double contrast = high - low;
+  if (!(contrast >= min_contrast)) return EdgeOutcome::kNoEdge;
+  const double mid = 0.5 * (high + low);
+  // Among the downward mid-level crossings, the steepest is the edge (noise makes extra
+  // crossings only where the profile is flat).
+  int best = -1;
+  double best_drop = 0.0;
+  for (int k = 0; k + 1 < num; ++k) {
+    if (f[k] >= mid && f[k + 1] < mid && f[k] - f[k + 1] > best_drop) {
+      best_drop = f[k] - f[k + 1];
+      best = k;
+    }
+  }
+  if (best < 0) return EdgeOutcome::kNoEdge;
+  const double band_high = high - kEdgeBandFraction * contrast;
+  const double band_low = low + kEdgeBandFraction * contrast;
+  int first = best, last = best + 1;
+  while (first - 1 >= 0 && f[first - 1] <= band_high && f[first - 1] >= f[first]) --first;
+  while (last + 1 < num && f[last + 1] >= band_low && f[last + 1] <= f[last]) ++last;
+  // Least-squares line f = alpha + beta s over [first, last] (s in steps from `best`).
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const int m = last - first + 1;
+  for (int k = first; k <= last; ++k) {
+    const double s = k - best;
+    sx += s;
+    sy += f[k];
+    sxx += s * s;
+    sxy += s * f[k];
+  }
+  const double denom = m * sxx - sx * sx;
+  const double beta = (m * sxy - sx * sy) / denom;
+  const double alpha = (sy - beta * sx) / m;
+  if (!(beta < 0.0)) return EdgeOutcome::kNoEdge;
+  double s0 = (mid - alpha) / beta;  // in steps from `best`
+  s0 = std::clamp(s0, static_cast<double>(first - best) - 1.0,
+                  static_cast<double>(last - best) + 1.0);
+  const double s_px = (best - num_steps + s0) * step;
+  out->point = p + s_px * n;
+  out->high = high;
+  out->low = low;
+  return EdgeOutcome::kOk;
+}
+
+double Median(std::vector<double> v) {
+  TCPCAL_CHECK(!v.empty());
+  const auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+struct Candidate {
+  Ellipse coarse;  // working-image coordinates
+  double area_px = 0.0;
+  double saturated_fraction = 0.0;
+  Status rejection;  // OK when accepted
+};
+
+cv::RotatedRect ToRotatedRect(const Ellipse& e, double grow) {
+  return cv::RotatedRect(
+      cv::Point2f(e.center.x(), e.center.y()),
+      cv::Size2f(2 * std::max(e.semi_major + grow, 0.5), 2 * std::max(e.semi_minor + grow, 0.5)),
+      e.angle_rad * 180.0 / M_PI);
+}
+
+// Contrast and saturation from filled-ellipse masks: the inner region shrunk by 2 px, the
+// background ring 2-5 px outside. Mask pixels outside `img` are simply absent.
+void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, double* saturated) {
+  const double reach = e.semi_major + 6.0;
+  const cv::Rect box = cv::Rect(static_cast<int>(std::floor(e.center.x() - reach)),
+                                static_cast<int>(std::floor(e.center.y() - reach)),
+                                static_cast<int>(2 * reach + 2), static_cast<int>(2 * reach + 2)) &
+                       cv::Rect(0, 0, img.cols, img.rows);
+  Ellipse local = e;
+  local.center -= Eigen::Vector2d(box.x, box.y);
+  cv::Mat inner(box.size(), CV_8U, cv::Scalar(0)), ring(box.size(), CV_8U, cv::Scalar(0));
+  cv::ellipse(inner, ToRotatedRect(local, -2.0), cv::Scalar(255), cv::FILLED);
+  cv::ellipse(ring, ToRotatedRect(local, 5.0), cv::Scalar(255), cv::FILLED);
+  cv::ellipse(ring, ToRotatedRect(local, 2.0), cv::Scalar(0), cv::FILLED);
+  const cv::Mat patch = img(box);
+  const int num_inner = cv::countNonZero(inner);
+  if (num_inner == 0 || cv::countNonZero(ring) == 0) {
+    *contrast = 0.0;
+    *saturated = 0.0;
+    return;
+  }
+  *contrast = cv::mean(patch, inner)[0] - cv::mean(patch, ring)[0];
+  const cv::Mat at_max = (patch == 255) & inner;
+  *saturated = static_cast<double>(cv::countNonZero(at_max)) / num_inner;
+}
+
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ProfilesAlong(const Ellipse& e,
+                                                                       double spacing) {
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> out;
+  double t = 0.0;
+  while (t < 2.0 * M_PI) {
+    out.emplace_back(EllipsePoint(e, t), EllipseNormal(e, t));
+    const double speed = std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t));
+    t += spacing / std::max(speed, 1e-6);
+  }
+  return out;
+}
+
+// Sub-pixel refinement of one candidate. `work` is the bright-target image, `offset` where its
+// (0, 0) is in the full image.
+StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offset,
+                                const Candidate& candidate, const Camera* camera,
+                                const TargetDetectorOptions& options) {
+  Ellipse current = candidate.coarse;
+  CircularTarget target;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double half = options.profile_half_length_px > 0.0
+                            ? options.profile_half_length_px
+                            : std::min(kAutoProfileHalfLengthPx, 0.45 * current.semi_minor);
+    const auto profiles = ProfilesAlong(current, options.edge_spacing_px);
+    std::vector<EdgePoint> edges;
+    int off_image = 0;
+    for (const auto& [p, n] : profiles) {
+      EdgePoint edge;
+      const EdgeOutcome outcome = EdgeAlongNormal(work, p, n, half, options.profile_step_px,
+                                                  0.5 * options.min_contrast_dn, &edge);
+      if (outcome == EdgeOutcome::kOk) edges.push_back(edge);
+      if (outcome == EdgeOutcome::kOffImage) ++off_image;
+    }
+    const Eigen::Vector2d where = current.center + offset;
+    if (off_image > kMaxOffImageFraction * profiles.size()) {
+      return OutOfRange("target at " + FormatPx(where) + " touches the image border");
+    }
+    if (static_cast<int>(edges.size()) < kMinEdgePoints) {
+      return FailedCheck("target at " + FormatPx(where) + ": only " + std::to_string(edges.size()) +
+                         " edge points of " + std::to_string(profiles.size()) + " profiles");
+    }
+    const bool final_pass = pass == 1;
+    const bool undistort = final_pass && camera != nullptr;
+    std::vector<Eigen::Vector2d> points;
+    points.reserve(edges.size());
+    for (const EdgePoint& e : edges) {
+      const Eigen::Vector2d uv = e.point + offset;
+      if (!undistort) {
+        points.push_back(uv);
+        continue;
+      }
+      const StatusOr<Eigen::Vector2d> xn = camera->Undistort(uv, options.undistort);
+      if (!xn.ok()) continue;  // far outside the lens's valid field; the rest still fit
+      points.emplace_back(camera->fx * xn->x() + camera->cx, camera->fy * xn->y() + camera->cy);
+    }
+    const StatusOr<Ellipse> direct = FitEllipseDirect(points);
+    if (!direct.ok()) {
+      return FailedCheck("target at " + FormatPx(where) + ": " + direct.status().message());
+    }
+    const StatusOr<EllipseFit> fit = FitEllipseGeometric(points, *direct, options.fit);
+    if (!fit.ok()) {
+      return FailedCheck("target at " + FormatPx(where) + ": " + fit.status().message());
+    }
+    if (!final_pass) {
+      current = fit->ellipse;
+      current.center -= offset;
+      continue;
+    }
+    target.undistorted = undistort;
+    target.ellipse = fit->ellipse;
+    target.conic = NormalizeConic(ConicFromEllipse(fit->ellipse));
+    target.center_covariance_px2 = fit->covariance.topLeftCorner<2, 2>();
+    target.center_px =
+        undistort
+            ? PixelFromNormalized(
+                  *camera, Eigen::Vector2d((fit->ellipse.center.x() - camera->cx) / camera->fx,
+                                           (fit->ellipse.center.y() - camera->cy) / camera->fy))
+            : fit->ellipse.center;
+    std::vector<double> high, low, contrast;
+    for (const EdgePoint& e : edges) {
+      high.push_back(e.high);
+      low.push_back(e.low);
+      contrast.push_back(e.high - e.low);
+    }
+    const bool dark = options.polarity == TargetPolarity::kDark;
+    TargetQuality& q = target.quality;
+    q.edge_rms_px = fit->rms;
+    q.contrast_dn = Median(contrast);
+    q.foreground_dn = dark ? 255.0 - Median(high) : Median(high);
+    q.background_dn = dark ? 255.0 - Median(low) : Median(low);
+    q.num_edge_points = fit->num_inliers;
+    q.num_outliers = static_cast<int>(points.size()) - fit->num_inliers;
+    q.saturated_fraction = candidate.saturated_fraction;
+  }
+  return target;
+}
+
+}  // namespace
+
+void TargetDetectorOptions::Check() const {
+  TCPCAL_CHECK_MSG(adaptive_block_px >= 3 && adaptive_block_px % 2 == 1,
+                   "adaptive_block_px=" << adaptive_block_px);
+  TCPCAL_CHECK_MSG(std::isfinite(adaptive_offset_dn), "adaptive_offset_dn");
+  TCPCAL_CHECK_MSG(min_diameter_px > 0.0, "min_diameter_px=" << min_diameter_px);
+  TCPCAL_CHECK_MSG(max_diameter_px == 0.0 || max_diameter_px >= min_diameter_px,
+                   "max_diameter_px=" << max_diameter_px);
+  TCPCAL_CHECK_MSG(min_blob_area_px >= 1, "min_blob_area_px=" << min_blob_area_px);
+  TCPCAL_CHECK_MSG(min_contrast_dn > 0.0 && min_contrast_dn < 255.0,
+                   "min_contrast_dn=" << min_contrast_dn);
+  TCPCAL_CHECK_MSG(min_convexity > 0.0 && min_convexity <= 1.0, "min_convexity=" << min_convexity);
+  TCPCAL_CHECK_MSG(max_coarse_residual_px > 0.0,
+                   "max_coarse_residual_px=" << max_coarse_residual_px);
+  TCPCAL_CHECK_MSG(max_saturated_fraction >= 0.0 && max_saturated_fraction <= 1.0,
+                   "max_saturated_fraction=" << max_saturated_fraction);
+  TCPCAL_CHECK_MSG(expected_diameter_px >= 0.0, "expected_diameter_px=" << expected_diameter_px);
+  TCPCAL_CHECK_MSG(edge_spacing_px >= 0.1, "edge_spacing_px=" << edge_spacing_px);
+  TCPCAL_CHECK_MSG(profile_half_length_px >= 0.0 && profile_half_length_px <= 30.0,
+                   "profile_half_length_px=" << profile_half_length_px);
+  TCPCAL_CHECK_MSG(profile_step_px >= 0.05 && profile_step_px <= 1.0,
+                   "profile_step_px=" << profile_step_px);
+  fit.Check();
+  undistort.Check();
+}
+
+StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image,
+                                                            const Camera* camera,
+                                                            const TargetDetectorOptions& options) {
+  TCPCAL_CHECK_MSG(!image.empty() && image.type() == CV_8UC1,
+                   "DetectCircularTargets needs a CV_8UC1 image, got type " << image.type());
+  options.Check();
+  const cv::Rect full(0, 0, image.cols, image.rows);
+  const cv::Rect region = options.roi ? (*options.roi & full) : full;
+  if (region.empty()) return InvalidArgument("the ROI lies outside the image");
+
+  // Working image: the region plus a margin for the edge profiles, bright-target polarity.
+  const int margin = static_cast<int>(
+      std::ceil(std::max(options.profile_half_length_px, kAutoProfileHalfLengthPx) + 2.0));
+  const cv::Rect expanded = cv::Rect(region.x - margin, region.y - margin,
+                                     region.width + 2 * margin, region.height + 2 * margin) &
+                            full;
+  cv::Mat work;
+  if (options.polarity == TargetPolarity::kDark) {
+    cv::bitwise_not(image(expanded), work);
+  } else {
+    work = image(expanded);
+  }
+  const Eigen::Vector2d offset(expanded.x, expanded.y);
+  const cv::Rect region_in_work(region.x - expanded.x, region.y - expanded.y, region.width,
+                                region.height);
+  const cv::Mat search = work(region_in_work);
+
+  double min_dn = 0.0, max_dn = 0.0;
+  cv::minMaxLoc(search, &min_dn, &max_dn);
+  if (max_dn - min_dn < options.min_contrast_dn) {
+    std::ostringstream os;
+    os << "no target: the " << (region == full ? "image" : "ROI") << " is uniform (" << min_dn
+       << ".." << max_dn << " DN, less than min_contrast_dn " << options.min_contrast_dn << ")";
+    return NotFound(os.str());
+  }
+  cv::Mat binary;
+  if (options.threshold == ThresholdMethod::kOtsu) {
+    cv::threshold(search, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  } else {
+    cv::adaptiveThreshold(search, binary, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
+                          options.adaptive_block_px, -options.adaptive_offset_dn);
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+
+  const bool region_is_image = region == full;
+  std::vector<Candidate> candidates;
+  for (const auto& contour : contours) {
+    if (contour.size() < 5) continue;
+    const double area = cv::contourArea(contour) + 0.5 * cv::arcLength(contour, true) + 1.0;
+    if (area < options.min_blob_area_px) continue;
+    Candidate c;
+    c.area_px = area;
+    const cv::RotatedRect rr = cv::fitEllipse(contour);
+    // The contour runs through the blob's boundary pixel centres, half a pixel inside the edge.
+    double a = 0.5 * rr.size.width + 0.5, b = 0.5 * rr.size.height + 0.5;
+    double angle = rr.angle * M_PI / 180.0;
+    if (a < b) {
+      std::swap(a, b);
+      angle += M_PI / 2;
+    }
+    c.coarse.center =
+        Eigen::Vector2d(rr.center.x + region_in_work.x, rr.center.y + region_in_work.y);
+    c.coarse.semi_major = a;
+    c.coarse.semi_minor = b;
+    c.coarse.angle_rad = std::remainder(angle, M_PI);
+    const Eigen::Vector2d where = c.coarse.center + offset;
+    const std::string at = "candidate at " + FormatPx(where) + " (" +
+                           std::to_string(static_cast<int>(std::lround(2 * a))) + " px across)";
+
+    const cv::Rect box = cv::boundingRect(contour);
+    if (box.x <= 0 || box.y <= 0 || box.x + box.width >= region.width ||
+        box.y + box.height >= region.height) {
+      c.rejection = OutOfRange(at + " touches the " +
+                               std::string(region_is_image ? "image" : "ROI") + " border");
+    } else if (2 * b < options.min_diameter_px) {
+      std::ostringstream os;
+      os.precision(3);
+      os << at << " is too small: " << 2 * b << " px across < " << options.min_diameter_px << " px";
+      c.rejection = FailedCheck(os.str());
+    } else if (options.max_diameter_px > 0.0 && 2 * a > options.max_diameter_px) {
+      c.rejection = FailedCheck(at + " is larger than max_diameter_px");
+    } else {
+      std::vector<cv::Point> hull;
+      cv::convexHull(contour, hull);
+      const double convexity = cv::contourArea(contour) / std::max(cv::contourArea(hull), 1.0);
+      Ellipse fitted = c.coarse;
+      fitted.semi_major -= 0.5;
+      fitted.semi_minor -= 0.5;
+      const EllipseParams params = ParamsFromEllipse(fitted);
+      double sum_r2 = 0.0;
+      for (const cv::Point& p : contour) {
+        const Eigen::Vector2d q(p.x + region_in_work.x, p.y + region_in_work.y);
+        if ((q - fitted.center).norm() > 1e-9) sum_r2 += std::pow(SampsonDistance(params, q), 2);
+      }
+      const double coarse_rms = std::sqrt(sum_r2 / contour.size());
+      double contrast = 0.0;
+      MeasureRegions(work, c.coarse, &contrast, &c.saturated_fraction);
+      std::ostringstream os;
+      os.precision(3);
+      if (convexity < options.min_convexity) {
+        os << at << " is not convex (area/hull " << convexity << " < " << options.min_convexity
+           << ")";
+        c.rejection = FailedCheck(os.str());
+      } else if (coarse_rms > options.max_coarse_residual_px) {
+        os << at << " is not elliptical (contour residual " << coarse_rms << " px > "
+           << options.max_coarse_residual_px << " px)";
+        c.rejection = FailedCheck(os.str());
+      } else if (contrast < options.min_contrast_dn) {
+        os << at << " has too little contrast (" << contrast << " DN < " << options.min_contrast_dn
+           << " DN)";
+        c.rejection = FailedCheck(os.str());
+      } else if (c.saturated_fraction > options.max_saturated_fraction) {
+        os << at << " is saturated (" << 100.0 * c.saturated_fraction << " % of its pixels at "
+           << (options.polarity == TargetPolarity::kDark ? 0 : 255) << " DN)";
+        c.rejection = FailedCheck(os.str());
+      }
+    }
+    candidates.push_back(c);
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.area_px > y.area_px; });
+
+  std::vector<CircularTarget> targets;
+  Status first_rejection;
+  for (Candidate& c : candidates) {
+    if (c.rejection.ok()) {
+      StatusOr<CircularTarget> t = Refine(work, offset, c, camera, options);
+      if (t.ok()) {
+        targets.push_back(std::move(*t));
+        continue;
+      }
+      c.rejection = t.status();
+    }
+    if (first_rejection.ok()) first_rejection = c.rejection;
+  }
+  if (!targets.empty()) return targets;
+  if (!first_rejection.ok()) {
+    return Status(first_rejection.code(),
+                  "no target accepted: " + first_rejection.message() +
+                      (candidates.size() > 1 ? " (and " + std::to_string(candidates.size() - 1) +
+                                                   " smaller candidates rejected)"
+                                             : ""));
+  }
+  return NotFound(std::string("no target: no ") +
+                  (options.polarity == TargetPolarity::kDark ? "dark" : "bright") +
+                  " blob in the " + (region_is_image ? "image" : "ROI"));
+}
+
+StatusOr<CircularTarget> DetectCircularTarget(const cv::Mat& image, const Camera* camera,
+                                              const TargetDetectorOptions& options) {
+  StatusOr<std::vector<CircularTarget>> all = DetectCircularTargets(image, camera, options);
+  if (!all.ok()) return all.status();
+  std::vector<CircularTarget>& targets = *all;
+  if (targets.size() == 1) return std::move(targets[0]);
+  const bool has_expectation = options.expected_center_px || options.expected_diameter_px > 0.0;
+  if (!has_expectation) {
+    std::ostringstream os;
+    os << targets.size() << " targets where one was expected:";
+    for (const CircularTarget& t : targets) {
+      os << " " << FormatPx(t.center_px) << " " << std::lround(2 * t.ellipse.semi_major) << " px;";
+    }
+    os << " give an ROI or an expected position/size";
+    return FailedCheck(os.str());
+  }
+  // Distance to the expectation in units of the expected (else the found) size.
+  auto score = [&](const CircularTarget& t) {
+    const double d = 2.0 * t.ellipse.semi_major;
+    const double scale = options.expected_diameter_px > 0.0 ? options.expected_diameter_px : d;
+    double s = 0.0;
+    if (options.expected_center_px) s += (t.center_px - *options.expected_center_px).norm() / scale;
+    if (options.expected_diameter_px > 0.0) s += std::abs(d - options.expected_diameter_px) / scale;
+    return s;
+  };
+  const auto best = std::min_element(
+      targets.begin(), targets.end(),
+      [&](const CircularTarget& x, const CircularTarget& y) { return score(x) < score(y); });
+  return std::move(*best);
+}
+
+}  // namespace tcpcal
