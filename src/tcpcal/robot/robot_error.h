@@ -13,8 +13,9 @@
 //   - each move's flange pose is multiplied on the right (in the flange frame) by
 //     Rigid3(Exp(w), t) with t ~ N(0, position_sigma_mm^2 I3) and w ~ N(0, rotation_sigma_rad^2
 //     I3): sigma per axis, so the 3-D RMS is sqrt(3) sigma.
-// Standard DH cannot express a tilt of joint 3 about an axis parallel to joint 2 (Hayati 1985);
-// the model ignores that error, which is below the others for a σ of 0.01°.
+// Standard DH cannot express a small tilt of a joint axis about an axis parallel to the
+// previous one (IRB 2400 joints 2 and 3; Hayati 1985 adds a beta angle for it): this model
+// leaves that error out, and perturbs neither base_from_frame0 nor frame6_from_flange.
 //
 // Gaussian draws use NormalDraw() below, not std::normal_distribution, so that a seed gives the
 // same robot on every standard library (datasets must be byte-identical per seed).
