@@ -139,8 +139,8 @@ struct IkOptions {
   double max_step_rad = 0.5;
   // Initial Levenberg-Marquardt damping, relative to the largest diagonal entry of J^T J.
   double initial_damping = 1e-3;
-  // When true, every iterate is clamped into the joint limits (ClampToLimits) and a result
-  // outside them is never returned; when false the limits are ignored.
+  // When true, every iterate is kept within the joint limits (see SolveIkWithSummary) and a
+  // result outside them is never returned; when false the limits are ignored.
   bool honour_limits = true;
 
   void Check() const;
@@ -149,7 +149,8 @@ struct IkOptions {
 enum class IkTermination {
   kConverged,     // within both tolerances (and the limits when honoured)
   kUnreachable,   // no joint angles reach the pose, limits or not: the best attempt stalled
-                  // at a local minimum of the pose error (the edge of the workspace)
+                  // (or crept by < 1e-9 of its cost per 10 iterations) at a local minimum of
+                  // the pose error, the edge of the workspace
   kJointLimits,   // reachable only with some controller joint outside its limit
   kNotConverged,  // iterations ran out while the error was still falling
 };
@@ -176,11 +177,14 @@ struct IkSummary {
 // Inverse kinematics by damped least squares (Levenberg-Marquardt on the 6-vector
 // [dp; rotation_weight_mm * Log(R_target R^T)], Wampler 1986; Buss, "Introduction to inverse
 // kinematics with Jacobian transpose, pseudoinverse and damped least squares", 2004).
-// seed_q_serial is the starting guess (the current joints for a nearby move). Joint limits
-// are honoured by clamping each iterate; when all constrained attempts fail, the same attempts
-// are repeated without limits to tell kJointLimits from kUnreachable. Each attempt's answer
-// is wrapped by multiples of 2 pi into the limits when that helps (joints 4 and 6 span more
-// than a turn). Cost: ~2.5 us per iteration; a nearby seed converges in ~10 iterations.
+// seed_q_serial is the starting guess (the current joints for a nearby move). The iteration
+// runs in controller joints, where the limits are a box: joints resting on a limit that the
+// step would push outward are held for that step (an active set), the others are clamped
+// (ClampToLimits), so no iterate leaves the limits. When all constrained attempts fail, the
+// same attempts are repeated without limits to tell kJointLimits from kUnreachable. Each
+// answer is wrapped by multiples of 2 pi into the limits when that helps (joints 4 and 6 span
+// more than a turn). Cost, IRB 2400, seeds ~6 deg per joint away: 5.5 iterations and ~40 us per
+// solve on average (measured on a loaded 2-core machine, Release).
 IkSummary SolveIkWithSummary(const SerialChain& chain, const Rigid3& target_base_from_flange,
                              const Joints& seed_q_serial, const IkOptions& options = {});
 
