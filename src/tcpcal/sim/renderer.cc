@@ -168,6 +168,36 @@ std::vector<cv::Rect> MergedGrownRects(const std::vector<PrimitiveOnCanvas>& ite
   return rects;
 }
 
+// An exact Poisson sampler for one mean by inversion of its tabulated CDF: one uniform and a
+// binary search per draw. The table spans the mean +- 12 sigma (the mass beyond is < 1e-30), so
+// the draws follow the Poisson law to double precision; it only makes the uniform background's
+// 1.3 million draws cheap.
+class PoissonTable {
+ public:
+  explicit PoissonTable(double mean) {
+    const double spread = 12.0 * std::sqrt(mean) + 10.0;
+    first_ = static_cast<long>(std::max(0.0, std::floor(mean - spread)));
+    const long last = static_cast<long>(std::ceil(mean + spread));
+    double total = 0.0;
+    for (long k = first_; k <= last; ++k) {
+      total += std::exp(static_cast<double>(k) * std::log(mean) - mean -
+                        std::lgamma(static_cast<double>(k) + 1.0));
+      cdf_.push_back(total);
+    }
+    for (double& c : cdf_) c /= total;
+  }
+  long Draw(std::mt19937_64& rng) {
+    const double u = uniform_(rng);
+    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
+    return first_ + std::min<long>(it - cdf_.begin(), static_cast<long>(cdf_.size()) - 1);
+  }
+
+ private:
+  long first_ = 0;
+  std::vector<double> cdf_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+};
+
 }  // namespace
 
 void RenderOptions::Check() const {
@@ -358,20 +388,30 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
   std::normal_distribution<double> normal(0.0, 1.0);
   std::poisson_distribution<long> poisson;
   double poisson_for_dn = std::numeric_limits<double>::quiet_NaN();
+  std::optional<PoissonTable> background_poisson;
+  if (options.shot_noise && options.background_dn > 0.0) {
+    background_poisson.emplace(options.background_dn * options.electrons_per_dn);
+  }
   for (int v = 0; v < camera.height; ++v) {
     const double* in = canvas.ptr<double>(v + pad) + pad;
     uint8_t* out = image.ptr<uint8_t>(v);
     for (int u = 0; u < camera.width; ++u) {
       double dn = in[u];
-      if (options.shot_noise) {
-        // Rebuilding the distribution only when the mean changes keeps the uniform background
-        // cheap; every pixel still gets its own draw.
-        if (dn != poisson_for_dn) {
-          poisson.param(std::poisson_distribution<long>::param_type(std::max(dn, 1e-12) *
-                                                                    options.electrons_per_dn));
-          poisson_for_dn = dn;
+      if (options.shot_noise && dn > 0.0) {
+        long electrons = 0;
+        if (dn == options.background_dn) {
+          electrons = background_poisson->Draw(rng);
+        } else {
+          // Rebuild the distribution only when the mean changes (runs of equal values inside
+          // a target); every pixel still gets its own draw.
+          if (dn != poisson_for_dn) {
+            poisson.param(
+                std::poisson_distribution<long>::param_type(dn * options.electrons_per_dn));
+            poisson_for_dn = dn;
+          }
+          electrons = poisson(rng);
         }
-        dn = static_cast<double>(poisson(rng)) / options.electrons_per_dn;
+        dn = static_cast<double>(electrons) / options.electrons_per_dn;
       }
       if (options.read_noise_dn > 0.0) dn += options.read_noise_dn * normal(rng);
       // Ties to even: with shot noise alone the values lie on a lattice of 1 / electrons_per_dn

@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace tcpcal {
 namespace {
@@ -297,14 +298,30 @@ TEST(RendererTest, ReadNoiseSigmaMatchesStatistically) {
 TEST(RendererTest, ShotNoiseVarianceIsSignalOverGain) {
   const Camera camera = PinholeCamera(640, 480);
   RenderOptions options;
-  options.background_dn = 100.0;
+  options.background_dn = 100.0;  // 400 electrons: variance 100 / 4 = 25 DN^2
+  options.foreground_dn = 150.0;  // 600 electrons: variance 37.5 DN^2
   options.shot_noise = true;
-  options.electrons_per_dn = 4.0;  // 400 electrons: variance 100 / 4 = 25 DN^2
+  options.electrons_per_dn = 4.0;
   std::mt19937_64 rng(9);
-  const cv::Mat image = RenderMarkers(camera, {}, options, rng);
+  // A disk 356 px across in the middle: background and target levels both get their own draws.
+  const Eigen::Vector3d center(0.0, 0.0, 200.0);
+  const cv::Mat image = RenderMarkers(camera, {FacingView(center, 30.0)}, options, rng);
+  const Eigen::Vector2d c_px = *camera.Project(center);
+  cv::Mat inside = cv::Mat::zeros(image.size(), CV_8UC1);
+  cv::circle(inside, cv::Point(static_cast<int>(c_px.x()), static_cast<int>(c_px.y())), 150,
+             cv::Scalar(255), cv::FILLED);
+  cv::Mat outside = cv::Mat::zeros(image.size(), CV_8UC1);
+  cv::circle(outside, cv::Point(static_cast<int>(c_px.x()), static_cast<int>(c_px.y())), 200,
+             cv::Scalar(255), cv::FILLED);
+  cv::bitwise_not(outside, outside);
   cv::Scalar mean, stddev;
-  cv::meanStdDev(image, mean, stddev);
-  EXPECT_NEAR(stddev[0], std::sqrt(25.0 + 1.0 / 12.0), 0.04);  // 6 standard errors
+  // Standard errors of the sample sigma: 5 / sqrt(2 * 70,000) = 0.013 DN (inside),
+  // 5 / sqrt(2 * 180,000) = 0.008 DN (outside); allow ~5 of them. Rounding adds 1/12 DN^2.
+  cv::meanStdDev(image, mean, stddev, inside);
+  EXPECT_NEAR(stddev[0], std::sqrt(37.5 + 1.0 / 12.0), 0.07);
+  EXPECT_NEAR(mean[0], 150.0, 0.1);
+  cv::meanStdDev(image, mean, stddev, outside);
+  EXPECT_NEAR(stddev[0], std::sqrt(25.0 + 1.0 / 12.0), 0.04);
   EXPECT_NEAR(mean[0], 100.0, 0.06);
 }
 
