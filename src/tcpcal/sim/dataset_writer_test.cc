@@ -78,10 +78,26 @@ Rigid3 TransformFromJson(const nlohmann::json& j) {
   return Rigid3(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2]));
 }
 
-TEST(DatasetWriter, FolderHoldsExactlyTheDocumentedFiles) {
-  TempDir tmp;
-  const SimulatedDataset dataset = SmallDataset();
-  WriteDataset(dataset, tmp.path() / "ds");
+// One rendered dataset written once, read by the tests of the folder's contents (writing is
+// dominated by fsync, so the tests share it).
+class WrittenDataset : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir;
+    dataset_ = new SimulatedDataset(SmallDataset());
+    WriteDataset(*dataset_, tmp_->path() / "ds");
+  }
+  static void TearDownTestSuite() {
+    delete dataset_;
+    delete tmp_;
+  }
+  static inline TempDir* tmp_ = nullptr;
+  static inline SimulatedDataset* dataset_ = nullptr;
+};
+
+TEST_F(WrittenDataset, FolderHoldsExactlyTheDocumentedFiles) {
+  const TempDir& tmp = *tmp_;
+  const SimulatedDataset& dataset = *dataset_;
   const std::vector<std::string> expected = {
       "dataset.json",     "left/o01.png", "left/o02.png",  "left/t01.png",  "left/t02.png",
       "observations.csv", "poses.csv",    "right/o01.png", "right/o02.png", "right/t01.png",
@@ -102,12 +118,10 @@ TEST(DatasetWriter, FolderHoldsExactlyTheDocumentedFiles) {
   EXPECT_EQ(meta.at("markers")[0].at("diameter_mm"), 6.0);
 }
 
-TEST(DatasetWriter, PosesCsvRoundTrips) {
-  TempDir tmp;
-  const SimulatedDataset dataset = SmallDataset();
-  WriteDataset(dataset, tmp.path());
+TEST_F(WrittenDataset, PosesCsvRoundTrips) {
+  const SimulatedDataset& dataset = *dataset_;
   std::string header;
-  const auto rows = ReadCsv(tmp.path() / "poses.csv", &header);
+  const auto rows = ReadCsv(tmp_->path() / "ds/poses.csv", &header);
   EXPECT_EQ(header, "id,x_mm,y_mm,z_mm,q1,q2,q3,q4,kind");
   ASSERT_EQ(rows.size(), dataset.poses.size());
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -129,10 +143,9 @@ TEST(DatasetWriter, PosesCsvRoundTrips) {
 
 // The acceptance check of issue 3: observations.csv against an independent projection of
 // truth.json's TCP through rig.yaml (read with cv::FileStorage, projected by cv::projectPoints).
-TEST(DatasetWriter, ObservationsAgreeWithProjectingTheTruthThroughTheRig) {
-  TempDir tmp;
-  WriteDataset(SmallDataset(), tmp.path());
-  cv::FileStorage fs((tmp.path() / "rig.yaml").string(), cv::FileStorage::READ);
+TEST_F(WrittenDataset, ObservationsAgreeWithProjectingTheTruthThroughTheRig) {
+  const fs::path dir = tmp_->path() / "ds";
+  cv::FileStorage fs((dir / "rig.yaml").string(), cv::FileStorage::READ);
   ASSERT_TRUE(fs.isOpened());
   cv::Mat m1, d1, m2, d2, r, t;
   fs["M1"] >> m1;
@@ -145,7 +158,7 @@ TEST(DatasetWriter, ObservationsAgreeWithProjectingTheTruthThroughTheRig) {
   cv::Mat rvec_right;
   cv::Rodrigues(r, rvec_right);
 
-  const nlohmann::json truth = nlohmann::json::parse(ReadFileToString(tmp.path() / "truth.json"));
+  const nlohmann::json truth = nlohmann::json::parse(ReadFileToString(dir / "truth.json"));
   const auto& tcp = truth.at("tcp_mm");
   const Eigen::Vector3d tcp_in_flange(tcp[0], tcp[1], tcp[2]);
   const Rigid3 sensor_from_base = TransformFromJson(truth.at("sensor_from_base"));
@@ -156,7 +169,7 @@ TEST(DatasetWriter, ObservationsAgreeWithProjectingTheTruthThroughTheRig) {
   }
 
   std::string header;
-  const auto rows = ReadCsv(tmp.path() / "observations.csv", &header);
+  const auto rows = ReadCsv(dir / "observations.csv", &header);
   EXPECT_EQ(header, "id,u_left,v_left,u_right,v_right");
   ASSERT_EQ(rows.size(), tcp_in_sensor.size());
   for (const auto& row : rows) {
@@ -178,7 +191,7 @@ TEST(DatasetWriter, SameSeedGivesByteIdenticalFolders) {
   TempDir tmp;
   WriteDataset(SmallDataset(7, 1, 1), tmp.path() / "a");
   WriteDataset(SmallDataset(7, 1, 1), tmp.path() / "b");
-  WriteDataset(SmallDataset(8, 1, 1), tmp.path() / "c");
+  const SimulatedDataset other_seed = SmallDataset(8, 1, 1);
   const std::vector<std::string> files = ListFiles(tmp.path() / "a");
   ASSERT_EQ(files, ListFiles(tmp.path() / "b"));
   for (const std::string& f : files) {
@@ -186,12 +199,10 @@ TEST(DatasetWriter, SameSeedGivesByteIdenticalFolders) {
     EXPECT_EQ(ReadFileToString(tmp.path() / "a" / f), ReadFileToString(tmp.path() / "b" / f));
   }
   // Another seed: other noise in the images and the truth, the same commanded poses.
-  EXPECT_NE(ReadFileToString(tmp.path() / "a/left/t01.png"),
-            ReadFileToString(tmp.path() / "c/left/t01.png"));
-  EXPECT_NE(ReadFileToString(tmp.path() / "a/truth.json"),
-            ReadFileToString(tmp.path() / "c/truth.json"));
-  EXPECT_EQ(ReadFileToString(tmp.path() / "a/poses.csv"),
-            ReadFileToString(tmp.path() / "c/poses.csv"));
+  const cv::Mat a_left = cv::imread((tmp.path() / "a/left/t01.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_GT(cv::norm(a_left, other_seed.poses[0].left_image, cv::NORM_INF), 0.0);
+  EXPECT_NE(ReadFileToString(tmp.path() / "a/truth.json"), FormatTruthJson(other_seed));
+  EXPECT_EQ(ReadFileToString(tmp.path() / "a/poses.csv"), FormatPosesCsv(other_seed));
 }
 
 TEST(DatasetWriter, RefusesAForeignFolderAndReplacesAPreviousDataset) {
@@ -213,12 +224,13 @@ TEST(DatasetWriter, RefusesAForeignFolderAndReplacesAPreviousDataset) {
 
   // A previous dataset with more poses is replaced: the folder then holds exactly the new one.
   const fs::path dir = tmp.path() / "ds";
-  WriteDataset(SmallDataset(7, 2, 1), dir);
+  WriteDataset(SmallDataset(7, 2, 0), dir);
   ASSERT_TRUE(fs::exists(dir / "left/t02.png"));
   WriteDataset(small, dir);
   EXPECT_FALSE(fs::exists(dir / "left/t02.png"));
   EXPECT_FALSE(fs::exists(dir / "right/t02.png"));
   EXPECT_EQ(ListFiles(dir).size(), 9u);  // 5 files + 2 x 2 images
+  EXPECT_TRUE(fs::exists(dir / "left/o01.png"));
   EXPECT_EQ(ReadFileToString(dir / "poses.csv"), FormatPosesCsv(small));
 
   // ... but not when a foreign file sits inside it.
