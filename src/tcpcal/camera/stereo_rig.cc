@@ -66,6 +66,13 @@ StereoRig Paper2015Rig() {
   return rig;
 }
 
+// OpenCV 4.6's FileStorage parser passes its arguments to cv::error swapped, so for a parse
+// error the description ("rig.yml(7): Missing ':'", with the line) is in e.func and the
+// parser's function name in e.err.
+std::string CvMessage(const cv::Exception& e) {
+  return e.code == cv::Error::StsParseError && !e.func.empty() ? e.func : e.err;
+}
+
 // One opened FileStorage and its file name, for reading keys with messages that name both.
 class RigFile {
  public:
@@ -79,8 +86,7 @@ class RigFile {
         throw InputError(name_ + ": cannot open as an OpenCV FileStorage file (YAML/XML/JSON)");
       }
     } catch (const cv::Exception& e) {
-      // e.err is the parser's own message ("... Missing ':' ..."), without OpenCV's source path.
-      throw InputError(name_ + ": malformed file: " + e.err);
+      throw InputError(name_ + ": malformed file: " + CvMessage(e));
     }
   }
 
@@ -107,7 +113,7 @@ class RigFile {
       try {
         node >> mat;
       } catch (const cv::Exception& e) {
-        Fail(key, "not a matrix: " + e.err);
+        Fail(key, "not a matrix: " + CvMessage(e));
       }
     }
     if (mat.empty() || mat.channels() != 1) Fail(key, "not a matrix");
@@ -289,6 +295,25 @@ StereoRig LoadStereoRig(const std::filesystem::path& intrinsics_path,
   return rig;
 }
 
+StereoRig SelectStereoRig(const std::string& preset_name, const std::filesystem::path& path,
+                          const std::filesystem::path& extrinsics_path) {
+  if (!preset_name.empty() && !path.empty()) {
+    throw InputError("--preset " + preset_name + " and --rig " + path.string() +
+                     ": give one stereo rig, not both");
+  }
+  if (!extrinsics_path.empty() && path.empty()) {
+    throw InputError("--extrinsics " + extrinsics_path.string() +
+                     ": needs --rig INTRINSICS_FILE (the two-file form)");
+  }
+  if (!path.empty()) {
+    return extrinsics_path.empty() ? LoadStereoRig(path) : LoadStereoRig(path, extrinsics_path);
+  }
+  if (preset_name.empty()) throw InputError("no stereo rig: give --preset NAME or --rig FILE");
+  StatusOr<StereoRig> preset = StereoRigPreset(preset_name);
+  if (!preset.ok()) throw InputError("--preset: " + preset.status().message());
+  return std::move(preset).value();
+}
+
 void SaveStereoRig(const StereoRig& rig, const std::filesystem::path& path) {
   TCPCAL_CHECK_MSG(rig.left.width == rig.right.width && rig.left.height == rig.right.height,
                    "the one-file rig format has one image size for both cameras");
@@ -312,7 +337,7 @@ void SaveStereoRig(const StereoRig& rig, const std::filesystem::path& path) {
        << ToCvMat(rig.right_from_left.translation);
     contents = fs.releaseAndGetString();
   } catch (const cv::Exception& e) {
-    throw InputError(path.string() + ": cannot format the rig: " + e.err);
+    throw InputError(path.string() + ": cannot format the rig: " + CvMessage(e));
   }
   WriteFileAtomically(path, contents);
 }

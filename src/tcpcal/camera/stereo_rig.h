@@ -23,7 +23,7 @@ struct StereoRig {
 
 // Built-in rigs. "paper-2015" is the stereo sensor of Liu et al. 2015, section 3.1 (two
 // BFLY-PGE-13E4M, 1280x1024): the paper's a_x, a_y, u0, v0, k1, k2, p1, p2 exactly, k3 = 0 (not
-// given), R and T (mm) as printed. The printed R is orthonormal only to ~1e-5, so the preset
+// given), R and T (mm) as printed. The printed R is orthonormal only to 4e-7, so the preset
 // fits it onto SO(3) (FitToRotation) and its notes give the measured error.
 // kNotFound for an unknown name; the message lists the known ones.
 StatusOr<StereoRig> StereoRigPreset(const std::string& name);
@@ -44,6 +44,14 @@ StereoRig LoadStereoRig(const std::filesystem::path& path);
 // extrinsics (R T; its rectification keys R1 R2 P1 P2 Q are ignored).
 StereoRig LoadStereoRig(const std::filesystem::path& intrinsics_path,
                         const std::filesystem::path& extrinsics_path);
+
+// The rig a command line or a job file selects with `--preset NAME | --rig FILE [--extrinsics
+// FILE]`: the preset `preset_name`, or LoadStereoRig(path) (the two-file form when
+// extrinsics_path is given). Throws InputError, naming the flags, when neither or both of
+// preset_name and path are given, for extrinsics_path without path, for an unknown preset (the
+// message lists the known ones) and for a bad file.
+StereoRig SelectStereoRig(const std::string& preset_name, const std::filesystem::path& path,
+                          const std::filesystem::path& extrinsics_path = {});
 
 // Writes the one-file form read by LoadStereoRig (keys image_width, image_height when known, M1,
 // D1 as 1x5, M2, D2, R, T as 3x1) atomically: the file is complete or untouched. Throws
