@@ -5,8 +5,9 @@
 // Default geometry (MakeCell, all derived, nothing hand-tuned):
 //   - the robot starts at controller joints [0, 10, 0, 0, 45, 0] deg: upper arm leaning 10 deg
 //     forward, forearm level, wrist bent 45 deg down, far from every joint limit and from the
-//     wrist singularity (q5 = 0) even after 25 deg tilts. Nominal FK puts tool0 at about
-//     [1042, 0, 1395] mm in the base with the flange z axis pointing forward and 45 deg down.
+//     wrist singularity (q5 = 0) even after 25 deg tilts. Nominal FK puts tool0 at
+//     [1037.53, 0, 1384.19] mm in the base, ABB quaternion [0.382683, 0, 0.923880, 0]
+//     (Ry(135 deg)): the flange z axis points forward and 45 deg down.
 //   - the tool is gt_flange_from_tool, by default run 1 of the paper's Table 1:
 //     translation [0.1245, 0.2543, 165.5307] mm, identity rotation.
 //   - the sensor stands in front of the robot. gt_sensor_from_base is chosen so that, at the
