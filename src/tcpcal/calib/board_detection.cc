@@ -61,8 +61,8 @@ std::optional<std::vector<cv::Point2f>> FindChessboard(const cv::Mat& gray, cons
 
 std::optional<std::vector<cv::Point2f>> FindCircles(const cv::Mat& gray, const BoardSpec& board) {
   const cv::Size pattern(board.cols, board.rows);
-  const int flags = board.type == BoardType::kAsymmetricCircles ? cv::CALIB_CB_ASYMMETRIC_GRID
-                                                                : cv::CALIB_CB_SYMMETRIC_GRID;
+  const int flags = board.type == BoardSpec::Type::kAsymmetricCircles ? cv::CALIB_CB_ASYMMETRIC_GRID
+                                                                      : cv::CALIB_CB_SYMMETRIC_GRID;
   // The default blob detector caps blobs at 5000 px^2: close-up circles (a few mm at 165 mm
   // through a 12 mm lens) are larger than that.
   cv::SimpleBlobDetector::Params params;
@@ -95,11 +95,11 @@ StatusOr<std::vector<Eigen::Vector2d>> DetectBoard(const cv::Mat& image, const B
       "DetectBoard needs an 8-bit 1- or 3-channel image");
   cv::Mat gray = image;
   if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  const std::optional<std::vector<cv::Point2f>> points = board.type == BoardType::kChessboard
+  const std::optional<std::vector<cv::Point2f>> points = board.type == BoardSpec::Type::kChessboard
                                                              ? FindChessboard(gray, board, options)
                                                              : FindCircles(gray, board);
   if (!points) {
-    return NotFound((board.type == BoardType::kChessboard ? "chessboard " : "circle grid ") +
+    return NotFound((board.type == BoardSpec::Type::kChessboard ? "chessboard " : "circle grid ") +
                     std::to_string(board.cols) + "x" + std::to_string(board.rows) + " not found");
   }
   TCPCAL_CHECK(static_cast<int>(points->size()) == board.NumPoints());

@@ -61,7 +61,7 @@ std::vector<Eigen::Vector3d> BoardSpec::ObjectPoints() const {
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
       const double x =
-          type == BoardType::kAsymmetricCircles ? (2 * j + i % 2) * pitch_mm : j * pitch_mm;
+          type == BoardSpec::Type::kAsymmetricCircles ? (2 * j + i % 2) * pitch_mm : j * pitch_mm;
       points.emplace_back(x, i * pitch_mm, 0.0);
     }
   }
@@ -74,9 +74,9 @@ std::string BoardSpec::ToString() const {
   const auto [end, error] = std::to_chars(pitch, pitch + sizeof(pitch), pitch_mm);
   TCPCAL_CHECK(error == std::errc());
   std::ostringstream os;
-  os << (type == BoardType::kChessboard ? "chessboard" : "circles") << ":" << cols << "x" << rows
-     << ":" << std::string_view(pitch, end - pitch);
-  if (type == BoardType::kAsymmetricCircles) os << ":asym";
+  os << (type == BoardSpec::Type::kChessboard ? "chessboard" : "circles") << ":" << cols << "x"
+     << rows << ":" << std::string_view(pitch, end - pitch);
+  if (type == BoardSpec::Type::kAsymmetricCircles) os << ":asym";
   return os.str();
 }
 
@@ -88,20 +88,20 @@ BoardSpec ParseBoardSpec(std::string_view text, const std::string& field) {
     ThrowInputError("", 0, field, quoted + ": " + kGrammar);
   }
   if (parts[0] == "chessboard") {
-    board.type = BoardType::kChessboard;
+    board.type = BoardSpec::Type::kChessboard;
   } else if (parts[0] == "circles") {
-    board.type = BoardType::kSymmetricCircles;
+    board.type = BoardSpec::Type::kSymmetricCircles;
   } else {
     ThrowInputError("", 0, field,
                     quoted + ": unknown board type '" + std::string(parts[0]) + "'; " + kGrammar);
   }
   if (parts.size() == 4) {
-    if (board.type != BoardType::kSymmetricCircles || parts[3] != "asym") {
+    if (board.type != BoardSpec::Type::kSymmetricCircles || parts[3] != "asym") {
       ThrowInputError("", 0, field,
                       quoted + ": unexpected '" + std::string(parts[3]) +
                           "' (only circles boards take the suffix ':asym'); " + kGrammar);
     }
-    board.type = BoardType::kAsymmetricCircles;
+    board.type = BoardSpec::Type::kAsymmetricCircles;
   }
   const std::vector<std::string_view> size = Split(parts[1], 'x');
   const std::optional<int> cols = size.size() == 2 ? ParseCount(size[0]) : std::nullopt;

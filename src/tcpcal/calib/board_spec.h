@@ -20,10 +20,11 @@
 
 namespace tcpcal {
 
-enum class BoardType { kChessboard, kSymmetricCircles, kAsymmetricCircles };
-
+// What calibrate-rig needs to know of a board to detect it and to calibrate with it. (The
+// simulator's sim/board.h Board adds what rendering needs: dot size, paper margin.)
 struct BoardSpec {
-  BoardType type = BoardType::kChessboard;
+  enum class Type { kChessboard, kSymmetricCircles, kAsymmetricCircles };
+  Type type = Type::kChessboard;
   int cols = 9;           // points per row (inner corners for a chessboard)
   int rows = 6;           // rows of points
   double pitch_mm = 1.0;  // square size (chessboard) or circle spacing (see header comment)

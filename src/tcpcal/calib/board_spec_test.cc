@@ -11,15 +11,15 @@ namespace {
 
 TEST(BoardSpecTest, ParsesEveryKind) {
   const BoardSpec chessboard = ParseBoardSpec("chessboard:9x6:25");
-  EXPECT_EQ(chessboard.type, BoardType::kChessboard);
+  EXPECT_EQ(chessboard.type, BoardSpec::Type::kChessboard);
   EXPECT_EQ(chessboard.cols, 9);
   EXPECT_EQ(chessboard.rows, 6);
   EXPECT_EQ(chessboard.pitch_mm, 25.0);
   const BoardSpec circles = ParseBoardSpec("circles:7x5:2.5");
-  EXPECT_EQ(circles.type, BoardType::kSymmetricCircles);
+  EXPECT_EQ(circles.type, BoardSpec::Type::kSymmetricCircles);
   EXPECT_EQ(circles.pitch_mm, 2.5);
   const BoardSpec asym = ParseBoardSpec("circles:4x11:1.5e1:asym");
-  EXPECT_EQ(asym.type, BoardType::kAsymmetricCircles);
+  EXPECT_EQ(asym.type, BoardSpec::Type::kAsymmetricCircles);
   EXPECT_EQ(asym.cols, 4);
   EXPECT_EQ(asym.rows, 11);
   EXPECT_EQ(asym.pitch_mm, 15.0);

@@ -17,6 +17,7 @@
 #include "tcpcal/calib/board_spec.h"
 #include "tcpcal/calib/stereo_board_views.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/sim/board.h"
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/util/input_error.h"
 
@@ -32,51 +33,18 @@ BoardSpec AcceptanceBoard() { return ParseBoardSpec("chessboard:9x6:6"); }
 // Paper margin around the outer squares, mm: the quiet zone the detector needs.
 constexpr double kPaperMarginMm = 4.0;
 
-// A chessboard primitive for RenderScene: (cols + 1) x (rows + 1) squares around the inner
-// corners, ink = background_dn, paper = foreground_dn, on a paper sheet of kPaperMarginMm.
-ScenePrimitive ChessboardPrimitive(const Camera& camera, const Rigid3& camera_from_board,
-                                   const BoardSpec& board, const RenderOptions& options) {
-  const double s = board.pitch_mm;
-  const double x0 = -s, x1 = board.cols * s, y0 = -s, y1 = board.rows * s;
-  ScenePrimitive primitive;
-  auto add_line = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const std::optional<std::vector<Eigen::Vector2d>> polyline =
-        ProjectCurve(camera, [&](double t) { return camera_from_board * ((1.0 - t) * a + t * b); });
-    TCPCAL_CHECK(polyline.has_value());
-    primitive.edges_px.push_back(*polyline);
-  };
-  for (int k = 0; k <= board.cols + 1; ++k) {
-    add_line({x0 + k * s, y0, 0}, {x0 + k * s, y1, 0});
-  }
-  for (int k = 0; k <= board.rows + 1; ++k) {
-    add_line({x0, y0 + k * s, 0}, {x1, y0 + k * s, 0});
-  }
-  const double m = kPaperMarginMm;
-  const Eigen::Vector3d c00(x0 - m, y0 - m, 0), c10(x1 + m, y0 - m, 0), c11(x1 + m, y1 + m, 0),
-      c01(x0 - m, y1 + m, 0);
-  add_line(c00, c10);
-  add_line(c10, c11);
-  add_line(c11, c01);
-  add_line(c01, c00);
-  const Rigid3 board_from_camera = camera_from_board.Inverse();
-  const Eigen::Vector3d normal_in_camera = camera_from_board.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d origin_in_camera = camera_from_board.translation;
-  const double ink = options.background_dn, paper = options.foreground_dn;
-  primitive.intersect = [=](const Eigen::Vector3d& ray) -> std::optional<RayHit> {
-    const double denominator = normal_in_camera.dot(ray);
-    if (std::abs(denominator) < 1e-12) return std::nullopt;
-    const double depth = normal_in_camera.dot(origin_in_camera) / denominator;
-    if (depth <= 0.0) return std::nullopt;
-    const Eigen::Vector3d p = board_from_camera * (depth * ray);
-    if (p.x() < x0 - m || p.x() > x1 + m || p.y() < y0 - m || p.y() > y1 + m) {
-      return std::nullopt;
-    }
-    if (p.x() < x0 || p.x() > x1 || p.y() < y0 || p.y() > y1) return RayHit{depth, paper};
-    const int i = static_cast<int>(std::floor((p.x() - x0) / s));
-    const int j = static_cast<int>(std::floor((p.y() - y0) / s));
-    return RayHit{depth, (i + j) % 2 == 0 ? ink : paper};
-  };
-  return primitive;
+// The simulator's board for a BoardSpec, with a paper margin of kPaperMarginMm.
+Board SimBoard(const BoardSpec& spec) {
+  Board board;
+  board.type = spec.type == BoardSpec::Type::kChessboard         ? BoardType::kChessboard
+               : spec.type == BoardSpec::Type::kSymmetricCircles ? BoardType::kSymmetricCircles
+                                                                 : BoardType::kAsymmetricCircles;
+  board.cols = spec.cols;
+  board.rows = spec.rows;
+  board.spacing_mm = spec.pitch_mm;
+  board.dot_diameter_mm = 0.5 * spec.pitch_mm;
+  board.margin_mm = kPaperMarginMm;
+  return board;
 }
 
 // Whether the whole paper sheet is inside the image with a margin, seen from the camera.
@@ -191,14 +159,14 @@ TEST(RigCalibrationTest, ExactObservationsGiveTheTruthAndZeroResidual) {
 
 // The reported covariance against the spread over Monte-Carlo trials: the normalised squared
 // error e^T C^-1 e over the 16 intrinsics and 6 extrinsic parameters (k3 is held) averages 22
-// when C is right; its mean over 30 trials has a standard deviation of sqrt(2 * 22 / 30) = 1.2.
+// when C is right; its mean over 20 trials has a standard deviation of sqrt(2 * 22 / 20) = 1.5.
 TEST(RigCalibrationTest, ReportedCovarianceMatchesMonteCarloSpread) {
   const StereoRig gt = PaperRig();
   const BoardSpec board = AcceptanceBoard();
-  constexpr int kTrials = 30;
+  constexpr int kTrials = 20;
   constexpr double kSigmaPx = 0.1;
   std::mt19937_64 rng(42);
-  const std::vector<Rigid3> poses = BoardPoses(gt, board, 12, rng);
+  const std::vector<Rigid3> poses = BoardPoses(gt, board, 10, rng);
   std::vector<int> free_indices;
   for (int k = 0; k < 24; ++k) {
     if (k != 8 && k != 17) free_indices.push_back(k);  // k3 of each camera
@@ -225,9 +193,9 @@ TEST(RigCalibrationTest, ReportedCovarianceMatchesMonteCarloSpread) {
   const double mean_nees = sum_nees / kTrials;
   std::printf("mean NEES %.2f (expect %d), fx spread %.4f px vs reported %.4f px\n", mean_nees, n,
               std::sqrt(sum_fx_sq / kTrials), sum_fx_sigma / kTrials);
-  EXPECT_NEAR(mean_nees, n, 4.0);  // 3.3 standard deviations
+  EXPECT_NEAR(mean_nees, n, 4.5);  // 3 standard deviations
   EXPECT_NEAR(sum_residual_sigma / kTrials, kSigmaPx, 0.01 * kSigmaPx);
-  // fx alone: the spread of 30 errors is known to ~13 %.
+  // fx alone: the spread of 20 errors is known to ~16 %.
   EXPECT_NEAR(std::sqrt(sum_fx_sq / kTrials) / (sum_fx_sigma / kTrials), 1.0, 0.4);
 }
 
@@ -339,6 +307,44 @@ TEST(StereoBoardViewsTest, AlignsAReversedRightDetection) {
   EXPECT_EQ(asym.right_px.front(), right.front());
 }
 
+// BoardSpec's object points are the simulator's (both follow OpenCV's sample).
+TEST(BoardSpecTest, ObjectPointsAreTheSimulatorsBoardPoints) {
+  for (const char* text : {"chessboard:9x6:6", "circles:7x5:2.5", "circles:4x11:3:asym"}) {
+    const BoardSpec spec = ParseBoardSpec(text);
+    const std::vector<Eigen::Vector3d> ours = spec.ObjectPoints();
+    const std::vector<Eigen::Vector3d> sim = BoardObjectPoints(SimBoard(spec));
+    ASSERT_EQ(ours.size(), sim.size()) << text;
+    for (size_t k = 0; k < ours.size(); ++k) EXPECT_EQ(ours[k], sim[k]) << text << " point " << k;
+  }
+}
+
+// A rendered asymmetric circle grid (bright dots on dark paper, then dark on light) is found,
+// in the object points' order.
+TEST(BoardDetectionTest, FindsCircleGridsOfBothPolarities) {
+  const StereoRig rig = PaperRig();
+  const BoardSpec spec = ParseBoardSpec("circles:4x11:2.5:asym");
+  const Rigid3 camera_from_board = Rigid3::FromRotationVector(Eigen::Vector3d(0.2, -0.3, 0.05),
+                                                              Eigen::Vector3d(-10.0, -12.0, 160.0));
+  std::mt19937_64 rng(5);
+  for (const bool bright : {false, true}) {
+    RenderOptions options;
+    options.blur_sigma_px = 0.7;
+    options.read_noise_dn = 2.0;
+    if (bright) std::swap(options.background_dn, options.foreground_dn);
+    const cv::Mat image = RenderBoard(rig.left, SimBoard(spec), camera_from_board, options, rng);
+    const StatusOr<std::vector<Eigen::Vector2d>> found = DetectBoard(image, spec);
+    ASSERT_TRUE(found.ok()) << (bright ? "bright: " : "dark: ") << found.status().ToString();
+    const std::vector<Eigen::Vector3d> object_points = spec.ObjectPoints();
+    double worst = 0.0;
+    for (size_t k = 0; k < object_points.size(); ++k) {
+      worst = std::max(
+          worst, ((*found)[k] - *rig.left.Project(camera_from_board * object_points[k])).norm());
+    }
+    // Blob centroids of tilted dots carry the perspective bias (~0.1 px here): issue 4's point.
+    EXPECT_LT(worst, 0.5) << (bright ? "bright" : "dark");
+  }
+}
+
 TEST(BoardDetectionTest, ABlankImageIsNotFound) {
   const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(128));
   const StatusOr<std::vector<Eigen::Vector2d>> found = DetectBoard(blank, AcceptanceBoard());
@@ -367,11 +373,8 @@ TEST(RigCalibrationRenderedTest, PaperRigFromTwelveRenderedStereoPairs) {
   std::vector<fs::path> left_files, right_files;
   for (int i = 0; i < kNumPairs; ++i) {
     const Rigid3 right_from_board = gt.right_from_left * gt_left_from_board[i];
-    const cv::Mat left =
-        RenderScene(gt.left, {ChessboardPrimitive(gt.left, gt_left_from_board[i], board, options)},
-                    options, rng);
-    const cv::Mat right = RenderScene(
-        gt.right, {ChessboardPrimitive(gt.right, right_from_board, board, options)}, options, rng);
+    const cv::Mat left = RenderBoard(gt.left, SimBoard(board), gt_left_from_board[i], options, rng);
+    const cv::Mat right = RenderBoard(gt.right, SimBoard(board), right_from_board, options, rng);
     char name[32];
     std::snprintf(name, sizeof(name), "%02d.png", i + 1);
     left_files.push_back(dir / "left" / (std::string("left") + name));

@@ -86,7 +86,8 @@ StereoBoardView MakeStereoBoardView(std::string name, std::vector<Eigen::Vector2
   TCPCAL_CHECK(!left_px.empty() && left_px.size() == right_px.size());
   const Eigen::Vector2d left_direction = left_px.back() - left_px.front();
   const Eigen::Vector2d right_direction = right_px.back() - right_px.front();
-  if (board.type != BoardType::kAsymmetricCircles && left_direction.dot(right_direction) < 0.0) {
+  if (board.type != BoardSpec::Type::kAsymmetricCircles &&
+      left_direction.dot(right_direction) < 0.0) {
     std::reverse(right_px.begin(), right_px.end());
   }
   return {std::move(name), std::move(left_px), std::move(right_px)};
