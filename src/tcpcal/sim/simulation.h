@@ -14,8 +14,8 @@
 //      (renderer.h), with defocus and read noise.
 // Random streams, all from `seed`: the robot's kinematic errors and then the per-move noise
 // come from SimulatedController(seed); the images from one std::mt19937_64 seeded with
-// std::seed_seq{seed, 1}, used left then right for each pose in order. Same options, same
-// dataset, bit for bit.
+// std::seed_seq{low 32 bits of seed, high 32 bits, 1}, used left then right for each pose
+// in order. Same options, same dataset, bit for bit.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
 #include "tcpcal/sim/trajectory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -78,7 +79,7 @@ Status CheckMarkerInCamera(const Camera& camera, const char* camera_name, const 
   const double m = options.image_margin_px;
   for (const Eigen::Vector3d& p : *outline) {
     const std::optional<Eigen::Vector2d> uv = camera.Project(p);
-    if (!uv || p.z() <= 0.0) {
+    if (!uv) {
       return OutOfRange(where + "target is behind the " + std::string(camera_name) + " camera");
     }
     if (!camera.IsInImage(*uv, m)) {
