@@ -96,14 +96,18 @@ StatusOr<Eigen::Vector3d> LinearPoint(const StereoRig& rig, const UndistortedPai
   a.row(1) = pair.xn_left.y() * p_left.row(2) - p_left.row(1);
   a.row(2) = pair.xn_right.x() * p_right.row(2) - p_right.row(0);
   a.row(3) = pair.xn_right.y() * p_right.row(2) - p_right.row(1);
-  // Unit rows: each equation then weighs the same, whatever the ray's obliquity.
-  a.rowwise().normalize();
-  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(a, Eigen::ComputeFullV);
-  const Eigen::Vector4d x = svd.matrixV().col(3);
-  if (!(std::abs(x(3)) > 1e-12 * x.head<3>().norm())) {
-    return Degenerate("the rays meet at infinity");
-  }
-  return Eigen::Vector3d(x.head<3>() / x(3));
+  // Each row is a plane through one camera centre that contains that camera's ray. Scaled to a
+  // unit normal, its residual is the point's distance from the plane in mm, so both cameras
+  // weigh alike. (Normalising whole rows instead lets the mm-sized T entries of the right
+  // camera's rows shrink its weight ~100x: the point then follows the left ray alone.)
+  for (int i = 0; i < 4; ++i) a.row(i) /= a.row(i).head<3>().norm();
+  // The inhomogeneous form (w = 1) of the DLT minimises the sum of squared distances exactly;
+  // points at infinity, which would need the homogeneous form, were rejected as parallel rays.
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(
+      a.leftCols<3>(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d sv = svd.singularValues();
+  if (!(sv(2) > 1e-12 * sv(0))) return Degenerate("the rays do not determine a point");
+  return Eigen::Vector3d(svd.solve(-a.col(3)));
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 //
 // Two estimators (Hartley & Zisserman, "Multiple View Geometry", 2nd ed., sections 12.2 and
 // 12.3):
-// - TriangulateLinear: the homogeneous DLT on the undistorted normalised rays, i.e. with the
-//   cameras P_left = [I | 0] and P_right = [R | T]. Closed form, no iteration; not optimal.
+// - TriangulateLinear: the DLT on the undistorted normalised rays, i.e. with the cameras
+//   P_left = [I | 0] and P_right = [R | T]; each of its four equations is scaled to the point's
+//   distance (mm) from a plane through one camera centre that contains that camera's ray, and
+//   solved in least squares (the inhomogeneous form). Closed form, no iteration; not optimal.
 // - TriangulateOptimal: starts from the linear point and minimises the reprojection error in
 //   both images, sum |Project(p) - uv|^2, by Levenberg-Marquardt with the analytic Jacobians of
 //   Camera::Project. With Gaussian pixel noise this is the maximum-likelihood point.

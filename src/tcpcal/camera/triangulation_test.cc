@@ -68,15 +68,26 @@ TEST(TriangulationTest, OptimalReducesTheReprojectionErrorOfLinear) {
   std::mt19937 rng(22);
   std::normal_distribution<double> noise_px(0.0, 1.0);
   const PixelPair uv = Pixels(rig, WorkingPoint(rig));
+  double max_linear_to_optimal_mahalanobis = 0.0, max_linear_residual_px = 0.0;
+  TriangulationOptions one_px;  // the covariance for the noise actually added
+  one_px.sigma_px = 1.0;
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector2d left = uv.left + Eigen::Vector2d(noise_px(rng), noise_px(rng));
     const Eigen::Vector2d right = uv.right + Eigen::Vector2d(noise_px(rng), noise_px(rng));
-    const StatusOr<Triangulation> linear = TriangulateLinear(rig, left, right);
-    const StatusOr<Triangulation> optimal = TriangulateOptimal(rig, left, right);
+    const StatusOr<Triangulation> linear = TriangulateLinear(rig, left, right, one_px);
+    const StatusOr<Triangulation> optimal = TriangulateOptimal(rig, left, right, one_px);
     ASSERT_TRUE(linear.ok() && optimal.ok());
     EXPECT_LE(optimal->residual_px.squaredNorm(), linear->residual_px.squaredNorm() + 1e-12);
     EXPECT_GT(optimal->iterations, 0);
+    const Eigen::Vector3d d = linear->p_in_sensor - optimal->p_in_sensor;
+    max_linear_to_optimal_mahalanobis = std::max(
+        max_linear_to_optimal_mahalanobis, std::sqrt(d.dot(optimal->covariance_mm2.inverse() * d)));
+    max_linear_residual_px = std::max(max_linear_residual_px, linear->residual_px.maxCoeff());
   }
+  // Not optimal, but close: both cameras weigh alike in the linear estimate, so it stays well
+  // inside the optimal point's 1-sigma ellipsoid (for the 1 px noise added here).
+  EXPECT_LT(max_linear_to_optimal_mahalanobis, 0.5);
+  EXPECT_LT(max_linear_residual_px, 5.0);
 }
 
 TEST(TriangulationTest, CovarianceAgreesWithMonteCarloSpread) {
