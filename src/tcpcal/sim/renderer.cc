@@ -168,9 +168,41 @@ std::vector<cv::Rect> MergedGrownRects(const std::vector<PrimitiveOnCanvas>& ite
   return rects;
 }
 
+// A uniform double in [0, 1) from the top 53 bits of one draw. (libstdc++'s
+// generate_canonical, behind std::uniform_real_distribution and std::normal_distribution,
+// evaluates long-double logarithms on every call, which tripled the cost of the noise.)
+double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// Standard normal deviates by Marsaglia's polar method, the second of each pair kept for the
+// next call (as std::normal_distribution does), on Uniform01.
+class StandardNormal {
+ public:
+  double operator()(std::mt19937_64& rng) {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double x, y, r2;
+    do {
+      x = 2.0 * Uniform01(rng) - 1.0;
+      y = 2.0 * Uniform01(rng) - 1.0;
+      r2 = x * x + y * y;
+    } while (r2 >= 1.0 || r2 == 0.0);
+    const double scale = std::sqrt(-2.0 * std::log(r2) / r2);
+    spare_ = y * scale;
+    has_spare_ = true;
+    return x * scale;
+  }
+
+ private:
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
 // An exact Poisson sampler for one mean by inversion of its tabulated CDF: one uniform and a
-// binary search per draw. The table spans the mean +- 12 sigma (the mass beyond is < 1e-30), so
-// the draws follow the Poisson law to double precision; it only makes the uniform background's
+// guide-table lookup per draw (a bucket of the uniform gives the first candidate, a short linear
+// search finishes). The table spans the mean +- 12 sigma (the mass beyond is < 1e-30), so the
+// draws follow the Poisson law to double precision; it only makes the uniform background's
 // 1.3 million draws cheap.
 class PoissonTable {
  public:
@@ -185,17 +217,27 @@ class PoissonTable {
       cdf_.push_back(total);
     }
     for (double& c : cdf_) c /= total;
+    cdf_.back() = 1.0;  // the search below needs a sentinel above every uniform in [0, 1)
+    guide_.resize(kGuideBuckets);
+    size_t i = 0;
+    for (int b = 0; b < kGuideBuckets; ++b) {
+      while (cdf_[i] <= static_cast<double>(b) / kGuideBuckets) ++i;
+      guide_[b] = i;
+    }
   }
+  // The smallest k with CDF(k) > u, u uniform in [0, 1).
   long Draw(std::mt19937_64& rng) {
-    const double u = uniform_(rng);
-    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-    return first_ + std::min<long>(it - cdf_.begin(), static_cast<long>(cdf_.size()) - 1);
+    const double u = Uniform01(rng);
+    size_t i = guide_[std::min(static_cast<int>(u * kGuideBuckets), kGuideBuckets - 1)];
+    while (cdf_[i] <= u) ++i;
+    return first_ + static_cast<long>(i);
   }
 
  private:
+  static constexpr int kGuideBuckets = 4096;
   long first_ = 0;
   std::vector<double> cdf_;
-  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::vector<size_t> guide_;  // guide_[b] = first i with cdf_[i] > b / kGuideBuckets
 };
 
 }  // namespace
@@ -385,7 +427,7 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
 
   // Noise everywhere, drawn row by row in a fixed order, then quantisation.
   cv::Mat image(camera.height, camera.width, CV_8UC1);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  StandardNormal normal;
   std::poisson_distribution<long> poisson;
   double poisson_for_dn = std::numeric_limits<double>::quiet_NaN();
   std::optional<PoissonTable> background_poisson;
