@@ -6,11 +6,13 @@
 // OpenCV's own left/right sample images are chessboard:9x6:S.
 //
 // Object points are in the `target` frame (docs/conventions.md): origin at the first
-// corner/centre, x along a row, y down the columns, z = 0 on the board, in mm, in exactly the
-// order OpenCV's detectors return image points (row-major, as calib3d/camera_calibration.cpp
-// builds them). For the asymmetric grid, SPACING_MM is OpenCV's `squareSize` in that sample:
-// point (row i, col j) is at ((2 j + i mod 2) * s, i * s, 0), so neighbours along a row are 2 s
-// apart and the diagonal neighbour is at (s, s).
+// corner/centre, x along a row, y from row to row, z = x cross y (away from a camera that sees
+// the printed side upright, as OpenCV's poses have it; sim/board.h uses the same frame),
+// board plane z = 0, in mm, in exactly the order OpenCV's detectors return image points
+// (row-major, as samples/cpp/tutorial_code/calib3d/camera_calibration builds them). For the
+// asymmetric grid, SPACING_MM is OpenCV's `squareSize` in that sample: point (row i, col j) is at
+// ((2 j + i mod 2) * s, i * s, 0), so neighbours along a row are 2 s apart and the diagonal
+// neighbour is at (s, s).
 #pragma once
 
 #include <Eigen/Core>
