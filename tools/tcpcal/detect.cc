@@ -1,0 +1,296 @@
+// tcpcal detect: the sub-pixel centre of the circular target in each image, and, when the
+// camera is known, where the target's true centre is (the perspective-bias correction) and how
+// large that bias is. Per-file failures are reported and the other files still processed;
+// the exit status is 2 if any file failed.
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "subcommand.h"
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/circle_pose.h"
+#include "tcpcal/vision/target_detector.h"
+
+namespace tcpcal::cli {
+namespace {
+
+struct DetectOptionsCli {
+  std::vector<std::string> images;
+  std::string preset;
+  std::string rig_path;
+  std::string extrinsics_path;
+  std::string camera = "left";
+  double marker_diameter_mm = 0.0;
+  std::optional<double> tilt_deg;
+  std::string normal;  // "NX,NY,NZ" in the camera frame
+  bool dark = false;
+  bool sphere = false;
+  bool adaptive = false;
+  std::string roi;  // "X,Y,W,H"
+  bool json = false;
+};
+
+// Comma-separated numbers; throws InputError naming the flag.
+std::vector<double> ParseNumbers(const std::string& flag, const std::string& text, int count,
+                                 const std::string& example) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string part;
+  auto fail = [&] { throw InputError(flag + ": expected " + example + ", got '" + text + "'"); };
+  while (std::getline(ss, part, ',')) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      fail();
+    }
+    if (part.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v)) fail();
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != count) fail();
+  return values;
+}
+
+std::string Fixed(double x, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
+  return buf;
+}
+
+std::string Px(const Eigen::Vector2d& p, int decimals = 3) {
+  return "(" + Fixed(p.x(), decimals) + ", " + Fixed(p.y(), decimals) + ")";
+}
+
+nlohmann::json Json2(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+nlohmann::json Json3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+struct Setup {
+  std::optional<Camera> camera;
+  TargetDetectorOptions detector;
+  std::optional<Eigen::Vector3d> normal_in_cam;
+};
+
+Setup Prepare(const DetectOptionsCli& cli) {
+  Setup s;
+  const bool has_rig = !cli.rig_path.empty() || !cli.preset.empty();
+  if (has_rig) {
+    const StereoRig rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
+    if (cli.camera != "left" && cli.camera != "right") {
+      throw InputError("--camera: expected left or right, got '" + cli.camera + "'");
+    }
+    s.camera = cli.camera == "left" ? rig.left : rig.right;
+  }
+  if (!(cli.marker_diameter_mm >= 0.0 && std::isfinite(cli.marker_diameter_mm))) {
+    throw InputError("--marker-diameter-mm: must be a positive length in mm");
+  }
+  if (cli.tilt_deg) {
+    if (!(std::abs(*cli.tilt_deg) < 90.0)) {
+      throw InputError("--tilt-deg: must be within (-90, 90) degrees, got " +
+                       Fixed(*cli.tilt_deg, 3));
+    }
+    if (!s.camera || cli.marker_diameter_mm <= 0.0 || cli.sphere) {
+      throw InputError(
+          "--tilt-deg: needs --rig/--preset and --marker-diameter-mm, and a disk (not --sphere)");
+    }
+  }
+  if (!cli.normal.empty()) {
+    if (!s.camera) throw InputError("--normal-in-camera: needs --rig or --preset");
+    const std::vector<double> n = ParseNumbers("--normal-in-camera", cli.normal, 3, "NX,NY,NZ");
+    s.normal_in_cam = Eigen::Vector3d(n[0], n[1], n[2]);
+    if (!(s.normal_in_cam->norm() > 0.0)) throw InputError("--normal-in-camera: zero vector");
+  }
+  if (!cli.roi.empty()) {
+    const std::vector<double> r = ParseNumbers("--roi", cli.roi, 4, "X,Y,W,H in pixels");
+    for (double v : r) {
+      if (v != std::floor(v)) throw InputError("--roi: X,Y,W,H must be whole pixels");
+    }
+    if (r[2] <= 0 || r[3] <= 0) throw InputError("--roi: W and H must be positive");
+    s.detector.roi = cv::Rect(static_cast<int>(r[0]), static_cast<int>(r[1]),
+                              static_cast<int>(r[2]), static_cast<int>(r[3]));
+  }
+  s.detector.polarity = cli.dark ? TargetPolarity::kDark : TargetPolarity::kBright;
+  s.detector.threshold = cli.adaptive ? ThresholdMethod::kAdaptive : ThresholdMethod::kOtsu;
+  return s;
+}
+
+// One image: the JSON record, and the text lines. Returns false when the file failed.
+bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup& s,
+               nlohmann::json* record, std::ostream& text) {
+  (*record)["file"] = path;
+  auto fail = [&](const std::string& message) {
+    (*record)["ok"] = false;
+    (*record)["error"] = message;
+    std::cerr << "tcpcal: " << path << ": " << message << "\n";
+    return false;
+  };
+  cv::Mat image;
+  try {
+    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    return fail("cannot read image: " + e.err);
+  }
+  if (image.empty()) return fail("cannot read image (missing file or unknown format)");
+  const Camera* camera = s.camera ? &*s.camera : nullptr;
+  if (camera != nullptr && camera->HasImageSize() &&
+      (image.cols != camera->width || image.rows != camera->height)) {
+    return fail("image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                " px but the " + cli.camera + " camera's calibration is for " +
+                std::to_string(camera->width) + "x" + std::to_string(camera->height));
+  }
+  const StatusOr<CircularTarget> found = DetectCircularTarget(image, camera, s.detector);
+  if (!found.ok()) return fail(found.status().message());
+  const CircularTarget& t = *found;
+
+  nlohmann::json& j = *record;
+  j["ok"] = true;
+  j["center_px"] = Json2(t.center_px);
+  j["axes_px"] = {t.ellipse.semi_major, t.ellipse.semi_minor};
+  j["angle_deg"] = t.ellipse.angle_rad * 180.0 / M_PI;
+  const Eigen::Vector2d sigma(std::sqrt(t.center_covariance_px2(0, 0)),
+                              std::sqrt(t.center_covariance_px2(1, 1)));
+  j["center_sigma_px"] = Json2(sigma);
+  j["undistorted"] = t.undistorted;
+  j["quality"] = {{"edge_rms_px", t.quality.edge_rms_px},
+                  {"contrast_dn", t.quality.contrast_dn},
+                  {"foreground_dn", t.quality.foreground_dn},
+                  {"background_dn", t.quality.background_dn},
+                  {"edge_points", t.quality.num_edge_points},
+                  {"outliers", t.quality.num_outliers},
+                  {"saturated_fraction", t.quality.saturated_fraction}};
+  text << path << ": ellipse centre " << Px(t.center_px) << " px  (sigma " << Px(sigma, 4) << ")\n"
+       << "  semi-axes " << Fixed(t.ellipse.semi_major, 3) << " x "
+       << Fixed(t.ellipse.semi_minor, 3) << " px, angle "
+       << Fixed(t.ellipse.angle_rad * 180.0 / M_PI, 2) << " deg"
+       << (t.undistorted ? " (fitted in undistorted pixels)" : "") << "\n"
+       << "  quality: edge RMS " << Fixed(t.quality.edge_rms_px, 4) << " px, contrast "
+       << Fixed(t.quality.contrast_dn, 1) << " DN, " << t.quality.num_edge_points
+       << " edge points, " << t.quality.num_outliers << " outliers\n";
+  if (camera == nullptr) return true;
+
+  const double radius_mm = 0.5 * cli.marker_diameter_mm;
+  const Eigen::Matrix3d q = NormalizedConic(t.conic, *camera);
+  if (cli.sphere) {
+    const StatusOr<SphereCentre> sc = SphereCentreFromConic(q, radius_mm);
+    if (!sc.ok()) return fail("sphere centre: " + sc.status().message());
+    const Eigen::Vector2d corrected = PixelFromNormalized(*camera, sc->center_xn);
+    j["corrected_center_px"] = Json2(corrected);
+    j["bias_px"] = Json2(t.center_px - corrected);
+    if (sc->center_in_cam) j["center_in_camera_mm"] = Json3(*sc->center_in_cam);
+    text << "  sphere centre " << Px(corrected) << " px, bias removed "
+         << Px(t.center_px - corrected) << " px (|" << Fixed((t.center_px - corrected).norm(), 3)
+         << "| px)\n";
+    if (sc->center_in_cam) {
+      text << "  sphere centre in the camera frame [" << Fixed(sc->center_in_cam->x(), 2) << ", "
+           << Fixed(sc->center_in_cam->y(), 2) << ", " << Fixed(sc->center_in_cam->z(), 2)
+           << "] mm\n";
+    }
+    return true;
+  }
+
+  const auto poses = DiskPosesFromConic(q, radius_mm);
+  if (!poses.ok()) return fail("disk pose: " + poses.status().message());
+  nlohmann::json candidates = nlohmann::json::array();
+  for (int k = 0; k < 2; ++k) {
+    const DiskPoseCandidate& p = (*poses)[k];
+    const Eigen::Vector2d corrected = PixelFromNormalized(*camera, p.center_xn);
+    nlohmann::json c = {{"normal_in_camera", Json3(p.normal_in_cam)},
+                        {"corrected_center_px", Json2(corrected)},
+                        {"bias_px", Json2(t.center_px - corrected)}};
+    if (p.center_in_cam) c["center_in_camera_mm"] = Json3(*p.center_in_cam);
+    candidates.push_back(c);
+    const double tilt_deg =
+        std::acos(std::min(1.0, -p.normal_in_cam.dot(p.center_dir_in_cam))) * 180.0 / M_PI;
+    text << "  pose " << k + 1 << ": tilt " << Fixed(tilt_deg, 1) << " deg, true centre "
+         << Px(corrected) << " px, bias removed " << Px(t.center_px - corrected) << " px (|"
+         << Fixed((t.center_px - corrected).norm(), 3) << "| px)\n";
+  }
+  j["candidates"] = candidates;
+  if (s.normal_in_cam) {
+    const int k = ChooseDiskPoseByNormal(*poses, *s.normal_in_cam);
+    j["chosen_candidate"] = k;
+    j["corrected_center_px"] = candidates[k]["corrected_center_px"];
+    j["bias_px"] = candidates[k]["bias_px"];
+    text << "  --normal-in-camera picks pose " << k + 1 << "\n";
+  } else {
+    text << "  (two poses fit the ellipse; --normal-in-camera picks one)\n";
+  }
+  if (cli.tilt_deg && (*poses)[0].center_in_cam) {
+    const Eigen::Vector3d c = *(*poses)[0].center_in_cam;
+    const StatusOr<Eigen::Vector2d> predicted =
+        DiskBiasPx(*camera, c, TiltedNormal(c, *cli.tilt_deg * M_PI / 180.0), radius_mm);
+    if (!predicted.ok()) return fail("predicted bias: " + predicted.status().message());
+    j["predicted_bias_px"] = Json2(*predicted);
+    j["predicted_tilt_deg"] = *cli.tilt_deg;
+    text << "  predicted bias of a " << Fixed(cli.marker_diameter_mm, 2) << " mm disk here ("
+         << Fixed(c.z(), 1) << " mm deep) tilted " << Fixed(*cli.tilt_deg, 1)
+         << " deg: " << Px(*predicted) << " px (|" << Fixed(predicted->norm(), 3) << "| px)\n";
+  }
+  return true;
+}
+
+int RunDetect(const DetectOptionsCli& cli) {
+  const Setup setup = Prepare(cli);
+  nlohmann::json records = nlohmann::json::array();
+  int failed = 0;
+  for (const std::string& path : cli.images) {
+    nlohmann::json record;
+    std::ostringstream text;
+    if (!DetectOne(path, cli, setup, &record, text)) ++failed;
+    records.push_back(record);
+    if (!cli.json) std::cout << text.str();
+  }
+  if (cli.json) {
+    const nlohmann::json j = {{"images", records}, {"failed", failed}};
+    std::cout << j.dump(2) << "\n";
+  }
+  if (failed > 0) {
+    std::cerr << "tcpcal: detect: " << failed << " of " << cli.images.size() << " images failed\n";
+    return 2;
+  }
+  return 0;
+}
+
+void RegisterDetect(CLI::App& app, RunFn& run) {
+  auto options = std::make_shared<DetectOptionsCli>();
+  CLI::App* cmd = app.add_subcommand(
+      "detect",
+      "Sub-pixel centre of the circular target in each image; with a camera, its true centre "
+      "(perspective-bias correction) and the bias removed");
+  cmd->add_option("IMAGE", options->images, "8-bit (or any, read as grey) images")->required();
+  auto* preset = cmd->add_option("--preset", options->preset, "built-in rig: paper-2015");
+  auto* rig = cmd->add_option("--rig", options->rig_path, "OpenCV stereo YAML (M1 D1 M2 D2 R T)");
+  preset->excludes(rig);
+  cmd->add_option("--extrinsics", options->extrinsics_path, "extrinsics file of the two-file form")
+      ->needs(rig);
+  cmd->add_option("--camera", options->camera, "which camera of the rig took the images")
+      ->check(CLI::IsMember({"left", "right"}));
+  cmd->add_option("--marker-diameter-mm", options->marker_diameter_mm,
+                  "physical diameter of the disk or sphere (mm): gives the 3-D centre and "
+                  "enables --tilt-deg");
+  cmd->add_option("--tilt-deg", options->tilt_deg,
+                  "also predict the bias of the disk tilted by this angle from the line of sight");
+  cmd->add_option("--normal-in-camera", options->normal,
+                  "approximate disk normal NX,NY,NZ in the camera frame: picks one of the two "
+                  "poses");
+  cmd->add_flag("--dark", options->dark, "dark target on a light background");
+  cmd->add_flag("--sphere", options->sphere, "the target is a sphere (its outline)");
+  cmd->add_flag("--adaptive", options->adaptive, "adaptive instead of Otsu threshold");
+  cmd->add_option("--roi", options->roi, "search only X,Y,W,H (pixels)");
+  cmd->add_flag("--json", options->json, "print JSON instead of text");
+  cmd->callback([options, &run] { run = [options] { return RunDetect(*options); }; });
+}
+
+}  // namespace
+
+TCPCAL_SUBCOMMAND("detect", RegisterDetect);
+
+}  // namespace tcpcal::cli
