@@ -1,0 +1,1 @@
+tcpcal_layer(plan DEPS tcpcal_calib tcpcal_sim)

@@ -1,0 +1,324 @@
+// tcpcal plan: the calibration trajectory for a real cell (src/tcpcal/plan/), its predicted TCP
+// sigma, and the robot programs that run it. Flags are in mm, degrees and px; the library works
+// in mm and radians.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "subcommand.h"
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/pose_file.h"
+#include "tcpcal/geometry/vendor_pose.h"
+#include "tcpcal/plan/calibration_plan.h"
+#include "tcpcal/plan/design_sigma.h"
+#include "tcpcal/plan/robot_program.h"
+#include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/atomic_file.h"
+#include "tcpcal/util/input_error.h"
+
+namespace tcpcal::cli {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+struct PlanCliOptions {
+  std::string start;
+  std::string pose_format = "abb";
+  std::string preset;
+  std::string rig_path;
+  std::string extrinsics_path;
+  std::vector<double> tcp_mm;
+  std::string robot;
+  int translations = 6;
+  double step_mm = 15.0;
+  int orientations = 6;
+  double tilt_deg = 25.0;
+  std::string marker = "disk";
+  double marker_diameter_mm = 0.0;  // 0: 6 mm disk, 10 mm sphere
+  double margin_px = 20.0;
+  double max_facing_deg = 60.0;
+  double sigma_px = 0.1;
+  double robot_sigma_mm = 0.02;
+  double robot_sigma_deg = 0.0;
+  std::string out_dir;
+  std::string name = "tcpcal_calib";
+  std::string capture = "operator";
+  double speed_mm_s = 100.0;
+  double settle_s = 0.5;
+  bool json = false;
+};
+
+void Require(bool ok, const std::string& flag, const std::string& what) {
+  if (!ok) throw InputError(flag + ": " + what);
+}
+
+std::string Fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
+  return buffer;
+}
+
+// The start pose, in the vendor format of --pose-format (one pose of any layout's convention,
+// or six controller joint angles in degrees for `joints`).
+Rigid3 ParseStart(const PlanCliOptions& o, const SerialChain* robot) {
+  const PoseFileFormat format = ParsePoseFileFormat(o.pose_format, "--pose-format");
+  if (format.layout != PoseFileFormat::Layout::kJoints) {
+    return ParseVendorPose(format.convention, o.start, "--start");
+  }
+  Require(robot != nullptr, "--start", "joint angles need --robot irb2400");
+  // The joints form of a pose file, one row: the same parsing, limits and FK.
+  const std::vector<RobotPose> rows =
+      ParsePoseFile("id,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,j6_deg\nstart," + o.start + "\n", format,
+                    "--start", PoseFileOptions{robot});
+  return rows.front().base_from_flange;
+}
+
+CalibrationPlanOptions ToPlanOptions(const PlanCliOptions& o) {
+  Require(o.translations >= 0, "--translations", "must be >= 0");
+  Require(o.orientations >= 3, "--orientations",
+          "must be >= 3: the tilts must turn about at least two different lines (1 or 2 tilts "
+          "leave the TCP along their axis undetermined)");
+  Require(std::isfinite(o.step_mm) && o.step_mm > 0, "--step-mm", "must be > 0 mm");
+  Require(std::isfinite(o.tilt_deg) && o.tilt_deg > 0 && o.tilt_deg < 90, "--tilt-deg",
+          "must be in (0, 90) deg");
+  Require(std::isfinite(o.margin_px) && o.margin_px >= 0, "--margin-px", "must be >= 0 px");
+  Require(std::isfinite(o.max_facing_deg) && o.max_facing_deg > 0 && o.max_facing_deg <= 90,
+          "--max-facing-deg", "must be in (0, 90] deg");
+  Require(o.tcp_mm.size() == 3 && std::isfinite(o.tcp_mm[0]) && std::isfinite(o.tcp_mm[1]) &&
+              std::isfinite(o.tcp_mm[2]),
+          "--tcp-mm", "expected X,Y,Z in mm (the nominal TCP in the flange frame)");
+  Require(std::isfinite(o.marker_diameter_mm) && o.marker_diameter_mm >= 0, "--marker-diameter-mm",
+          "must be > 0 mm");
+
+  CalibrationPlanOptions p;
+  p.trajectory.num_translations = o.translations;
+  p.trajectory.translation_step_mm = o.step_mm;
+  p.trajectory.num_orientations = o.orientations;
+  p.trajectory.tilt_rad = o.tilt_deg * kDegToRad;
+  p.trajectory.nominal_flange_from_tool =
+      Rigid3::Translation(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
+  p.trajectory.image_margin_px = o.margin_px;
+  p.trajectory.max_facing_angle_rad = o.max_facing_deg * kDegToRad;
+  if (o.marker == "disk") {
+    p.marker.type = MarkerType::kDisk;
+    p.marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
+  } else if (o.marker == "sphere") {
+    p.marker.type = MarkerType::kSphere;
+    p.marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
+  } else {
+    throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");
+  }
+  return p;
+}
+
+RobotProgramOptions ToProgramOptions(const PlanCliOptions& o, const std::string& header) {
+  RobotProgramOptions p;
+  const bool name_ok = !o.name.empty() && o.name.size() <= 24 &&
+                       std::isalpha(static_cast<unsigned char>(o.name[0])) != 0 &&
+                       o.name.find_first_not_of(
+                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTU"
+                           "VWXYZ0123456789_") == std::string::npos;
+  Require(name_ok, "--name",
+          "'" + o.name + "' must be a letter, then letters, digits or '_', at most 24");
+  Require(std::isfinite(o.speed_mm_s) && o.speed_mm_s > 0, "--speed-mm-s", "must be > 0 mm/s");
+  Require(std::isfinite(o.settle_s) && o.settle_s >= 0, "--settle-s", "must be >= 0 s");
+  const std::optional<CaptureSignal> capture = ParseCaptureSignal(o.capture);
+  Require(capture.has_value(), "--capture",
+          "expected operator or handshake, got '" + o.capture + "'");
+  p.name = o.name;
+  p.speed_mm_s = o.speed_mm_s;
+  p.settle_s = o.settle_s;
+  p.capture = *capture;
+  p.header_comments = {header};
+  return p;
+}
+
+int RunPlan(const PlanCliOptions& o) {
+  std::optional<SerialChain> robot;
+  if (!o.robot.empty()) {
+    Require(o.robot == "irb2400", "--robot", "expected irb2400, got '" + o.robot + "'");
+    robot = Irb2400();
+  }
+  const SerialChain* robot_ptr = robot ? &*robot : nullptr;
+  const StereoRig rig = SelectStereoRig(o.preset, o.rig_path, o.extrinsics_path);
+  CalibrationPlanOptions plan_options = ToPlanOptions(o);
+  plan_options.robot = robot_ptr;
+  const Rigid3 start = ParseStart(o, robot_ptr);
+
+  StatusOr<CalibrationPlan> plan = PlanCalibration(rig, start, plan_options);
+  // Every failure comes from the user's start pose, rig or design: bad input, exit 2.
+  if (!plan.ok()) throw InputError("plan: " + plan.status().message());
+
+  std::vector<Rigid3> flanges;
+  for (const TrajectoryPose& pose : plan->poses) flanges.push_back(pose.base_from_flange);
+  DesignSigmaOptions sigma_options;
+  Require(std::isfinite(o.sigma_px) && o.sigma_px > 0, "--sigma-px", "must be > 0 px");
+  Require(std::isfinite(o.robot_sigma_mm) && o.robot_sigma_mm >= 0, "--robot-sigma-mm",
+          "must be >= 0 mm");
+  Require(std::isfinite(o.robot_sigma_deg) && o.robot_sigma_deg >= 0, "--robot-sigma-deg",
+          "must be >= 0 deg");
+  sigma_options.sigma_px = o.sigma_px;
+  sigma_options.robot_sigma_mm = o.robot_sigma_mm;
+  sigma_options.robot_sigma_deg = o.robot_sigma_deg;
+  StatusOr<DesignSigma> sigma = PredictDesignSigma(
+      rig, flanges, plan->assumed_sensor_from_base,
+      plan_options.trajectory.nominal_flange_from_tool.translation, sigma_options);
+  if (!sigma.ok())
+    throw InputError("plan: this design cannot calibrate: " + sigma.status().message());
+
+  std::vector<RobotPose> rows;
+  std::vector<ProgramPose> program_poses;
+  for (const TrajectoryPose& pose : plan->poses) {
+    RobotPose row;
+    row.id = pose.id;
+    row.base_from_flange = pose.base_from_flange;
+    row.kind = pose.kind;
+    rows.push_back(row);
+    std::optional<Joints> q_controller;
+    if (robot) q_controller = robot->ControllerFromSerialJoints(pose.q_serial);
+    program_poses.push_back({pose.id, pose.base_from_flange, q_controller});
+  }
+  const std::string header = std::to_string(o.translations) + " translations of " +
+                             Fixed(o.step_mm, 3) + " mm, " + std::to_string(o.orientations) +
+                             " tilts of " + Fixed(o.tilt_deg, 3) + " deg about the nominal TCP [" +
+                             Fixed(o.tcp_mm[0], 3) + "," + Fixed(o.tcp_mm[1], 3) + "," +
+                             Fixed(o.tcp_mm[2], 3) + "] mm; rig " + rig.name;
+  const RobotProgramOptions program_options = ToProgramOptions(o, header);
+
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!o.out_dir.empty()) {
+    // Everything is generated before anything is written: a failure leaves no partial set.
+    files = {{"poses.csv", FormatPoseCsv(rows, PoseConvention::kAbb)},
+             {o.name + ".mod", FormatRapidModule(start, program_poses, program_options)},
+             {o.name + ".src", FormatKrlProgram(start, program_poses, program_options)},
+             {o.name + ".script", FormatUrScript(start, program_poses, program_options)}};
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (ec) throw InputError(o.out_dir + ": cannot create the folder: " + ec.message());
+    for (const auto& [name, contents] : files) {
+      WriteFileAtomically(std::filesystem::path(o.out_dir) / name, contents);
+    }
+  }
+
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["rig"] = rig.name;
+    j["poses"] = nlohmann::ordered_json::array();
+    for (size_t k = 0; k < plan->poses.size(); ++k) {
+      const TrajectoryPose& pose = plan->poses[k];
+      j["poses"].push_back({{"id", pose.id},
+                            {"kind", PoseKindName(pose.kind)},
+                            {"abb", FormatVendorPose(pose.base_from_flange, PoseConvention::kAbb)},
+                            {"uv_left", {plan->uv_left[k].x(), plan->uv_left[k].y()}},
+                            {"uv_right", {plan->uv_right[k].x(), plan->uv_right[k].y()}}});
+    }
+    j["tcp_sigma_mm"] = {sigma->tcp_sigma_mm.x(), sigma->tcp_sigma_mm.y(), sigma->tcp_sigma_mm.z()};
+    j["tcp_95_radius_mm"] = sigma->tcp_95_radius_mm;
+    j["sigma_px"] = o.sigma_px;
+    j["robot_sigma_mm"] = o.robot_sigma_mm;
+    j["robot_sigma_deg"] = o.robot_sigma_deg;
+    j["reachability_checked"] = robot.has_value();
+    j["files"] = nlohmann::ordered_json::array();
+    for (const auto& f : files)
+      j["files"].push_back((std::filesystem::path(o.out_dir) / f.first).string());
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "plan: " << plan->poses.size() << " poses (" << o.translations << " translations, "
+            << o.orientations << " tilts), rig " << rig.name
+            << (robot ? ", reachable by the " + robot->name() : ", reachability not checked")
+            << "\n";
+  std::cout << "  id   kind         flange pose (ABB [[x,y,z],[q1,q2,q3,q4]])"
+            << "                           left px         right px\n";
+  for (size_t k = 0; k < plan->poses.size(); ++k) {
+    const TrajectoryPose& pose = plan->poses[k];
+    std::string kind = PoseKindName(pose.kind);
+    kind.resize(12, ' ');
+    std::cout << "  " << pose.id << "  " << kind << " "
+              << FormatVendorPose(pose.base_from_flange, PoseConvention::kAbb) << "  ("
+              << Fixed(plan->uv_left[k].x(), 0) << "," << Fixed(plan->uv_left[k].y(), 0) << ")  ("
+              << Fixed(plan->uv_right[k].x(), 0) << "," << Fixed(plan->uv_right[k].y(), 0) << ")\n";
+  }
+  std::cout << "predicted TCP sigma (Cramer-Rao bound, " << Fixed(o.sigma_px, 3) << " px, robot "
+            << Fixed(o.robot_sigma_mm, 3) << " mm / " << Fixed(o.robot_sigma_deg, 4) << " deg): x "
+            << Fixed(sigma->tcp_sigma_mm.x(), 4) << "  y " << Fixed(sigma->tcp_sigma_mm.y(), 4)
+            << "  z " << Fixed(sigma->tcp_sigma_mm.z(), 4) << " mm, 95 % radius "
+            << Fixed(sigma->tcp_95_radius_mm, 4) << " mm\n";
+  for (const auto& f : files) {
+    std::cout << "wrote " << (std::filesystem::path(o.out_dir) / f.first).string() << "\n";
+  }
+  return 0;
+}
+
+void RegisterPlan(CLI::App& app, RunFn& run) {
+  auto o = std::make_shared<PlanCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan",
+      "Plan the calibration trajectory from a start pose at which the target is seen near both "
+      "image centres: N translations and M tilts checked for visibility (and reachability with "
+      "--robot), the TCP sigma the design gives, poses.csv and RAPID/KRL/URScript programs");
+  cmd->add_option("--start", o->start,
+                  "start flange pose (tool0 in the base) in --pose-format, e.g. "
+                  "'[[1042,0,1395],[0.38,0,0.92,0]]' (abb) or '0,10,0,0,45,0' (joints, deg)")
+      ->required();
+  cmd->add_option("--pose-format", o->pose_format,
+                  "format of --start: abb, kuka, fanuc, yaskawa, ur, or joints (with --robot)")
+      ->capture_default_str();
+  auto* preset = cmd->add_option("--preset", o->preset, "built-in rig: paper-2015");
+  auto* file =
+      cmd->add_option("--rig", o->rig_path, "stereo rig file (OpenCV YAML: M1 D1 M2 D2 R T)");
+  preset->excludes(file);
+  cmd->add_option("--extrinsics", o->extrinsics_path,
+                  "extrinsics file (R T) of the two-file form; --rig is then the intrinsics");
+  cmd->add_option("--tcp-mm", o->tcp_mm, "nominal TCP X,Y,Z in the flange frame, mm")
+      ->expected(3)
+      ->delimiter(',')
+      ->required();
+  cmd->add_option("--robot", o->robot, "check reachability with this robot's kinematics: irb2400");
+  cmd->add_option("--translations", o->translations, "number of pure translations N")
+      ->capture_default_str();
+  cmd->add_option("--step-mm", o->step_mm, "translation step S, mm")->capture_default_str();
+  cmd->add_option("--orientations", o->orientations, "number of tilts M (>= 3)")
+      ->capture_default_str();
+  cmd->add_option("--tilt-deg", o->tilt_deg, "tilt angle A, deg")->capture_default_str();
+  cmd->add_option("--marker", o->marker, "target on the tool tip: disk or sphere")
+      ->capture_default_str();
+  cmd->add_option("--marker-diameter-mm", o->marker_diameter_mm,
+                  "target diameter, mm (default 6 for a disk, 10 for a sphere)");
+  cmd->add_option("--margin-px", o->margin_px, "target outline this far inside both images, px")
+      ->capture_default_str();
+  cmd->add_option("--max-facing-deg", o->max_facing_deg,
+                  "largest angle between a disk's normal and the direction to a camera, deg")
+      ->capture_default_str();
+  cmd->add_option("--sigma-px", o->sigma_px, "target centre noise per image coordinate, px")
+      ->capture_default_str();
+  cmd->add_option("--robot-sigma-mm", o->robot_sigma_mm, "robot repeatability per axis, mm")
+      ->capture_default_str();
+  cmd->add_option("--robot-sigma-deg", o->robot_sigma_deg,
+                  "robot rotation repeatability per axis, deg")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_dir,
+                  "write poses.csv, NAME.mod (RAPID), NAME.src (KRL), NAME.script (URScript) here");
+  cmd->add_option("--name", o->name, "program/module name")->capture_default_str();
+  cmd->add_option("--capture", o->capture,
+                  "capture signal at each stop: operator (confirm on the pendant) or handshake "
+                  "(digital output, wait for an input)")
+      ->capture_default_str();
+  cmd->add_option("--speed-mm-s", o->speed_mm_s, "linear speed of the moves, mm/s")
+      ->capture_default_str();
+  cmd->add_option("--settle-s", o->settle_s, "wait after each stop before the capture, s")
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json, "print the plan as JSON");
+  cmd->callback([o, &run] { run = [o] { return RunPlan(*o); }; });
+}
+
+TCPCAL_SUBCOMMAND("plan", RegisterPlan);
+
+}  // namespace
+}  // namespace tcpcal::cli
