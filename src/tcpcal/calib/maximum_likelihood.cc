@@ -1,0 +1,484 @@
+#include "tcpcal/calib/maximum_likelihood.h"
+
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "tcpcal/calib/gaussian_statistics.h"
+#include "tcpcal/calib/measurement_jacobian.h"
+#include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/tcp_fit.h"
+#include "tcpcal/util/check.h"
+
+namespace tcpcal {
+namespace {
+
+struct PixelTraits {
+  static constexpr int kDim = 4;
+  using Sample = PixelSample;
+  StereoRigParams params;
+
+  static Eigen::Vector4d Measured(const PixelSample& s) {
+    Eigen::Vector4d z;
+    z << s.uv_left, s.uv_right;
+    return z;
+  }
+  static Eigen::Matrix4d Own(const PixelSample& s, const NoiseModel& noise) {
+    return s.covariance_px2.value_or(Eigen::Matrix4d::Identity() * noise.sigma_px * noise.sigma_px);
+  }
+  template <typename T>
+  bool Predict(const Rigid3& pose, const T* q, const T* t, const T* tcp, T* out) const {
+    T p[3];
+    PredictTcpInSensor(pose, q, t, tcp, static_cast<const T*>(nullptr), p);
+    return ProjectStereo(params, p, out);
+  }
+  bool Jacobians(const Rigid3& pose, const CellAndTcp& at, MeasurementJacobians<4>* j) const {
+    return PixelMeasurementJacobians(params, pose, at, j);
+  }
+};
+
+struct PointTraits {
+  static constexpr int kDim = 3;
+  using Sample = PointSample;
+
+  static Eigen::Vector3d Measured(const PointSample& s) { return s.p_in_sensor; }
+  static Eigen::Matrix3d Own(const PointSample& s, const NoiseModel& noise) {
+    return s.covariance_mm2.value_or(Eigen::Matrix3d::Identity() * noise.point_sigma_mm *
+                                     noise.point_sigma_mm);
+  }
+  template <typename T>
+  bool Predict(const Rigid3& pose, const T* q, const T* t, const T* tcp, T* out) const {
+    PredictTcpInSensor(pose, q, t, tcp, static_cast<const T*>(nullptr), out);
+    return true;
+  }
+  bool Jacobians(const Rigid3& pose, const CellAndTcp& at, MeasurementJacobians<3>* j) const {
+    PointMeasurementJacobians(pose, at, j);
+    return true;
+  }
+};
+
+template <class Traits>
+struct WhitenedCost {
+  static constexpr int K = Traits::kDim;
+  Traits traits;
+  Rigid3 pose;
+  Eigen::Matrix<double, K, 1> measured;
+  Eigen::Matrix<double, K, K> whitening;  // lower triangular
+
+  template <typename T>
+  bool operator()(const T* q, const T* t, const T* tcp, T* residual) const {
+    T predicted[K];
+    if (!traits.Predict(pose, q, t, tcp, predicted)) return false;
+    for (int r = 0; r < K; ++r) {
+      residual[r] = T(0);
+      for (int c = 0; c <= r; ++c) residual[r] += whitening(r, c) * (measured(c) - predicted[c]);
+    }
+    return true;
+  }
+};
+
+template <class Traits>
+ceres::CostFunction* NewCost(const Traits& traits, const typename Traits::Sample& s,
+                             const Eigen::Matrix<double, Traits::kDim, Traits::kDim>& w) {
+  return new ceres::AutoDiffCostFunction<WhitenedCost<Traits>, Traits::kDim, 4, 3, 3>(
+      new WhitenedCost<Traits>{traits, s.base_from_flange, Traits::Measured(s), w});
+}
+
+std::string FormatG(double v, int precision = 3) {
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+template <class Traits>
+class MlSolver {
+ public:
+  using Sample = typename Traits::Sample;
+  static constexpr int K = Traits::kDim;
+  using MatrixK = Eigen::Matrix<double, K, K>;
+
+  MlSolver(const Traits& traits, const std::vector<Sample>& samples, const NoiseModel& noise,
+           const MaximumLikelihoodOptions& options)
+      : traits_(traits), samples_(samples), noise_(noise), options_(options) {}
+
+  bool known_cell() const { return options_.known_sensor_from_base.has_value(); }
+
+  // Sigma_i and the Jacobians at `at`; false when the point is behind a camera.
+  bool Covariance(int i, const CellAndTcp& at, MatrixK* sigma, MeasurementJacobians<K>* j) const {
+    if (!traits_.Jacobians(samples_[i].base_from_flange, at, j)) return false;
+    *sigma = Traits::Own(samples_[i], noise_) +
+             j->d_robot * RobotPoseCovariance(noise_) * j->d_robot.transpose();
+    return true;
+  }
+
+  // Whitened squared residual of pose i at `at` (infinity behind a camera).
+  double Chi2(int i, const CellAndTcp& at) const {
+    MatrixK sigma;
+    MeasurementJacobians<K> j;
+    if (!Covariance(i, at, &sigma, &j)) return std::numeric_limits<double>::infinity();
+    const Eigen::Matrix<double, K, 1> r = Traits::Measured(samples_[i]) - j.prediction;
+    return r.dot(sigma.ldlt().solve(r));
+  }
+
+  // Solves with the weights recomputed at the estimate until they stop moving.
+  Status Solve(const std::vector<bool>& used, bool robust, CellAndTcp* current) const {
+    for (int pass = 0; pass < options_.max_reweightings; ++pass) {
+      const CellAndTcp previous = *current;
+      const Eigen::Quaterniond& q0 = current->sensor_from_base.rotation;
+      double q[4] = {q0.w(), q0.x(), q0.y(), q0.z()};
+      double* t = current->sensor_from_base.translation.data();
+      double* tcp = current->tcp_in_flange.data();
+      ceres::Problem problem;
+      for (size_t i = 0; i < samples_.size(); ++i) {
+        if (!used[i]) continue;
+        MatrixK sigma;
+        MeasurementJacobians<K> j;
+        if (!Covariance(static_cast<int>(i), *current, &sigma, &j))
+          return OutOfRange("pose " + samples_[i].id + ": the TCP estimate is behind a camera");
+        const std::optional<MatrixK> w = WhiteningMatrix<K>(sigma);
+        if (!w)
+          return InvalidArgument("pose " + samples_[i].id +
+                                 ": its covariance is not positive definite");
+        problem.AddResidualBlock(NewCost(traits_, samples_[i], *w),
+                                 robust ? new ceres::HuberLoss(options_.huber_threshold) : nullptr,
+                                 q, t, tcp);
+      }
+      problem.SetManifold(q, new ceres::QuaternionManifold);
+      if (known_cell()) {
+        problem.SetParameterBlockConstant(q);
+        problem.SetParameterBlockConstant(t);
+      }
+      ceres::Solver::Options solver_options;
+      solver_options.linear_solver_type = ceres::DENSE_QR;
+      solver_options.max_num_iterations = options_.max_iterations;
+      // Tight, but not so tight that round-off at the optimum reads as invalid steps.
+      solver_options.function_tolerance = 1e-13;
+      solver_options.gradient_tolerance = 1e-13;
+      solver_options.parameter_tolerance = 1e-12;
+      solver_options.max_num_consecutive_invalid_steps = 20;
+      solver_options.logging_type = ceres::SILENT;
+      solver_options.num_threads = 1;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver_options, &problem, &summary);
+      // Steps that round-off makes "invalid" at the optimum leave the best iterate in place.
+      const bool stalled_at_optimum = summary.termination_type == ceres::FAILURE &&
+                                      summary.iterations.size() > 1 &&
+                                      summary.final_cost <= summary.initial_cost;
+      if (!summary.IsSolutionUsable() && !stalled_at_optimum)
+        return NotConverged("the maximum-likelihood solve failed: " + summary.message);
+      if (summary.termination_type == ceres::NO_CONVERGENCE)
+        return NotConverged("the maximum-likelihood solve did not converge in " +
+                            std::to_string(options_.max_iterations) + " iterations");
+      current->sensor_from_base.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+      if (!current->tcp_in_flange.allFinite() || !current->sensor_from_base.translation.allFinite())
+        return NotConverged("the maximum-likelihood solve produced a non-finite result");
+      const Eigen::Matrix<double, 9, 1> step = ParameterDifference(previous, *current);
+      if (step.segment<3>(0).norm() < 1e-13 && step.tail<6>().norm() < 1e-10) break;
+    }
+    return Status::Ok();
+  }
+
+  StatusOr<Matrix9d> CovarianceAt(const std::vector<bool>& used, const CellAndTcp& at) const {
+    Matrix9d info = Matrix9d::Zero();
+    for (size_t i = 0; i < samples_.size(); ++i) {
+      if (!used[i]) continue;
+      MatrixK sigma;
+      MeasurementJacobians<K> j;
+      if (!Covariance(static_cast<int>(i), at, &sigma, &j))
+        return OutOfRange("pose " + samples_[i].id + ": the TCP estimate is behind a camera");
+      info += j.d_params.transpose() * sigma.ldlt().solve(j.d_params);
+    }
+    return CovarianceFromInformation(info, known_cell(),
+                                     options_.known_sensor_from_base_covariance);
+  }
+
+ private:
+  Traits traits_;
+  const std::vector<Sample>& samples_;
+  const NoiseModel& noise_;
+  const MaximumLikelihoodOptions& options_;
+};
+
+template <class Sample>
+std::vector<Rigid3> UsedPoses(const std::vector<Sample>& samples, const std::vector<bool>& used) {
+  std::vector<Rigid3> poses;
+  for (size_t i = 0; i < samples.size(); ++i)
+    if (used[i]) poses.push_back(samples[i].base_from_flange);
+  return poses;
+}
+
+// Initial values from 3-D points (given or triangulated): the linear method, or with a known
+// cell the mean of each pose's own TCP, R_i^T (R0^T (p_i - T0) - T_i).
+StatusOr<CellAndTcp> Initialise(const std::vector<PointSample>& points,
+                                const MaximumLikelihoodOptions& options) {
+  if (options.initial.has_value()) return *options.initial;
+  if (options.known_sensor_from_base.has_value()) {
+    const Rigid3& cell = *options.known_sensor_from_base;
+    const Rigid3 base_from_sensor = cell.Inverse();
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const PointSample& s : points)
+      sum += s.base_from_flange.Inverse() * (base_from_sensor * s.p_in_sensor);
+    if (points.empty()) return Degenerate("no poses to initialise the TCP from");
+    return CellAndTcp{cell, sum / static_cast<double>(points.size())};
+  }
+  return SolveLinearMethod(points, options.linear);
+}
+
+template <class Traits>
+StatusOr<TcpEstimate> RunMl(const Traits& traits,
+                            const std::vector<typename Traits::Sample>& samples,
+                            const std::vector<PointSample>& init_points, const NoiseModel& noise,
+                            const MaximumLikelihoodOptions& options,
+                            const std::function<Status(const CellAndTcp&, const std::vector<bool>&,
+                                                       int, TcpEstimate*)>& evaluate) {
+  constexpr int K = Traits::kDim;
+  const bool known = options.known_sensor_from_base.has_value();
+  const int min_poses = known ? options.min_poses_known_cell : options.min_poses;
+  const int num_free = known ? 3 : 9;
+  const Status design =
+      CheckTcpDesign(BaseFromFlanges(samples), min_poses, known, options.observability);
+  if (!design.ok()) return design;
+
+  if (!known && init_points.size() >= 2) {
+    // Measured points on a line (R0 undetermined about it), judged against their own noise
+    // before any estimate: a noisy line would otherwise give the initialisation a garbage S.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double noise_var = 0.0;
+    for (const PointSample& p : init_points) {
+      mean += p.p_in_sensor;
+      noise_var += p.covariance_mm2 ? p.covariance_mm2->trace() / 3.0
+                                    : noise.point_sigma_mm * noise.point_sigma_mm;
+    }
+    const double n = static_cast<double>(init_points.size());
+    mean /= n;
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const PointSample& p : init_points)
+      scatter += (p.p_in_sensor - mean) * (p.p_in_sensor - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter / n);
+    const double across = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
+    if (across < 5.0 * std::sqrt(noise_var / n) + 1e-9)
+      return Degenerate(DescribeCollinearMotion(init_points));
+  }
+  StatusOr<CellAndTcp> init = Initialise(init_points, options);
+  if (!init.ok()) return init.status();
+  CellAndTcp current = *init;
+  {
+    const StatusOr<ObservabilityReport> obs =
+        AnalyzeObservability(BaseFromFlanges(samples), current.sensor_from_base,
+                             current.tcp_in_flange, known, options.observability);
+    if (!obs.ok()) return obs.status();
+  }
+
+  const MlSolver<Traits> solver(traits, samples, noise, options);
+  std::vector<bool> used(samples.size(), true);
+  std::vector<std::string> warnings, rejected;
+  const double threshold = ChiSquareQuantile(1.0 - options.outlier_probability, K);
+
+  Status s = solver.Solve(used, options.reject_outliers, &current);
+  if (!s.ok()) return s;
+  while (options.reject_outliers) {
+    int worst = -1;
+    double worst_chi2 = 0.0;
+    int n_used = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      if (!used[i]) continue;
+      ++n_used;
+      const double chi2 = solver.Chi2(static_cast<int>(i), current);
+      if (chi2 > worst_chi2) worst_chi2 = chi2, worst = static_cast<int>(i);
+    }
+    if (worst < 0 || worst_chi2 <= threshold) break;
+    const std::string& id = samples[worst].id;
+    if (n_used - 1 < min_poses) {
+      warnings.push_back("pose " + id + " fails the outlier test (chi2 " + FormatG(worst_chi2) +
+                         " > " + FormatG(threshold) + ", dof " + std::to_string(K) +
+                         ") but was kept: rejecting it would leave fewer than " +
+                         std::to_string(min_poses) + " poses");
+      break;
+    }
+    std::vector<bool> trial = used;
+    trial[worst] = false;
+    Status trial_design =
+        CheckTcpDesign(UsedPoses(samples, trial), min_poses, known, options.observability);
+    if (trial_design.ok()) {
+      const StatusOr<ObservabilityReport> obs =
+          AnalyzeObservability(UsedPoses(samples, trial), current.sensor_from_base,
+                               current.tcp_in_flange, known, options.observability);
+      trial_design = obs.status();
+    }
+    if (!trial_design.ok()) {
+      warnings.push_back("pose " + id + " fails the outlier test (chi2 " + FormatG(worst_chi2) +
+                         ") but was kept: without it " + trial_design.message());
+      break;
+    }
+    used = trial;
+    rejected.push_back(id);
+    const double rms = std::sqrt((Traits::Measured(samples[worst]) -
+                                  [&] {
+                                    MeasurementJacobians<K> j;
+                                    Eigen::Matrix<double, K, K> sigma;
+                                    return solver.Covariance(worst, current, &sigma, &j)
+                                               ? Eigen::Matrix<double, K, 1>(j.prediction)
+                                               : Eigen::Matrix<double, K, 1>::Constant(
+                                                     std::numeric_limits<double>::quiet_NaN());
+                                  }())
+                                     .squaredNorm() /
+                                 K);
+    warnings.push_back("rejected pose " + id + " as an outlier: chi2 " + FormatG(worst_chi2, 4) +
+                       " > " + FormatG(threshold, 4) + " (dof " + std::to_string(K) + ", p < " +
+                       FormatG(options.outlier_probability) + "), RMS residual " + FormatG(rms, 4) +
+                       (K == 4 ? " px" : " mm"));
+    s = solver.Solve(used, true, &current);
+    if (!s.ok()) return s;
+  }
+  // The final solve is plain least squares on the inliers: the ML estimate under the noise
+  // model, whose covariance is the one reported.
+  s = solver.Solve(used, false, &current);
+  if (!s.ok()) return s;
+
+  const StatusOr<ObservabilityReport> obs =
+      AnalyzeObservability(UsedPoses(samples, used), current.sensor_from_base,
+                           current.tcp_in_flange, known, options.observability);
+  if (!obs.ok()) return obs.status();
+  const StatusOr<Matrix9d> cov = solver.CovarianceAt(used, current);
+  if (!cov.ok()) return cov.status();
+
+  TcpEstimate estimate;
+  estimate.method = TcpMethod::kMaximumLikelihood;
+  estimate.sensor_from_base = current.sensor_from_base;
+  estimate.sensor_from_base_fixed = known;
+  estimate.tcp_in_flange = current.tcp_in_flange;
+  estimate.SetCovariance(*cov);
+  estimate.rejected_poses = rejected;
+  s = evaluate(current, used, num_free, &estimate);
+  if (!s.ok()) return s;
+  estimate.warnings = warnings;
+  for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
+  if (estimate.dof > 0) {
+    const double cdf = ChiSquareCdf(estimate.chi2, estimate.dof);
+    const double factor = std::sqrt(estimate.chi2 / estimate.dof);
+    if (cdf > 1.0 - 1e-3) {
+      estimate.warnings.push_back(
+          "the residuals are larger than the noise model predicts (chi2 " +
+          FormatG(estimate.chi2, 4) + " for " + std::to_string(estimate.dof) +
+          " dof, sqrt(chi2/dof) = " + FormatG(factor) +
+          "): the reported sigmas assume the model and are likely too small by about that "
+          "factor; check --sigma-px / --robot-sigma-mm / --robot-sigma-deg, the rig and the "
+          "poses");
+    } else if (cdf < 1e-3) {
+      estimate.warnings.push_back(
+          "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
+          FormatG(factor) + "): the reported sigmas are likely pessimistic by about that factor");
+    }
+  }
+  return estimate;
+}
+
+bool AllFinite(const std::vector<PixelSample>& pixels, std::string* bad_id) {
+  for (const PixelSample& s : pixels)
+    if (!s.uv_left.allFinite() || !s.uv_right.allFinite()) return *bad_id = s.id, false;
+  return true;
+}
+
+bool AllFinite(const std::vector<PointSample>& points, std::string* bad_id) {
+  for (const PointSample& s : points)
+    if (!s.p_in_sensor.allFinite()) return *bad_id = s.id, false;
+  return true;
+}
+
+}  // namespace
+
+void MaximumLikelihoodOptions::Check() const {
+  TCPCAL_CHECK(huber_threshold > 0.0);
+  TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 0.5);
+  TCPCAL_CHECK(min_poses >= 5 && min_poses_known_cell >= 1);
+  TCPCAL_CHECK(max_reweightings >= 1 && max_iterations >= 1);
+  TCPCAL_CHECK(!known_sensor_from_base_covariance.has_value() ||
+               known_sensor_from_base.has_value());
+  observability.Check();
+  linear.Check();
+}
+
+StatusOr<TcpEstimate> EstimateTcpMaximumLikelihood(const StereoRig& rig,
+                                                   const std::vector<PixelSample>& pixels,
+                                                   const NoiseModel& noise,
+                                                   const MaximumLikelihoodOptions& options) {
+  options.Check();
+  noise.Check();
+  std::string bad;
+  if (!AllFinite(pixels, &bad)) return InvalidArgument("pose " + bad + ": pixels not finite");
+  bool all_same = pixels.size() > 1;
+  for (const PixelSample& s : pixels)
+    all_same = all_same && (s.uv_left - pixels[0].uv_left).norm() < 1e-9 &&
+               (s.uv_right - pixels[0].uv_right).norm() < 1e-9;
+  const Status design = CheckTcpDesign(
+      BaseFromFlanges(pixels),
+      options.known_sensor_from_base ? options.min_poses_known_cell : options.min_poses,
+      options.known_sensor_from_base.has_value(), options.observability);
+  if (!design.ok()) return design;
+  if (all_same)
+    return Degenerate("static measurements: the target centre has the same pixels in all " +
+                      std::to_string(pixels.size()) +
+                      " poses although the robot moved: the target is not on the tool or the "
+                      "images are stale");
+  // Initial values from the triangulated centres; poses that do not triangulate (a gross
+  // outlier can put a point behind a camera) are left out of the initialisation only.
+  std::vector<PointSample> points;
+  for (const PixelSample& s : pixels) {
+    const StatusOr<std::vector<PointSample>> one = TriangulatePixelSamples(rig, {s}, noise);
+    if (one.ok()) points.push_back(one->front());
+  }
+  const PixelTraits traits{StereoRigParams(rig)};
+  return RunMl<PixelTraits>(
+      traits, pixels, points, noise, options,
+      [&](const CellAndTcp& at, const std::vector<bool>& used, int num_free, TcpEstimate* e) {
+        return EvaluatePixelResiduals(rig, pixels, at, noise, used, num_free, e);
+      });
+}
+
+StatusOr<TcpEstimate> EstimateTcpMaximumLikelihood(const std::vector<PointSample>& points,
+                                                   const NoiseModel& noise,
+                                                   const MaximumLikelihoodOptions& options) {
+  options.Check();
+  noise.Check();
+  std::string bad;
+  if (!AllFinite(points, &bad)) return InvalidArgument("pose " + bad + ": point not finite");
+  const Status design = CheckTcpDesign(
+      BaseFromFlanges(points),
+      options.known_sensor_from_base ? options.min_poses_known_cell : options.min_poses,
+      options.known_sensor_from_base.has_value(), options.observability);
+  if (!design.ok()) return design;
+  bool all_same = points.size() > 1;
+  for (const PointSample& s : points)
+    all_same = all_same && (s.p_in_sensor - points[0].p_in_sensor).norm() < 1e-9;
+  if (all_same)
+    return Degenerate("static measurements: the measured point is the same in all " +
+                      std::to_string(points.size()) +
+                      " poses although the robot moved: the target is not on the tool or the "
+                      "measurements are stale");
+  return RunMl<PointTraits>(
+      PointTraits{}, points, points, noise, options,
+      [&](const CellAndTcp& at, const std::vector<bool>& used, int num_free, TcpEstimate* e) {
+        EvaluatePointResiduals(points, at, noise, used, num_free, e);
+        return Status::Ok();
+      });
+}
+
+std::unique_ptr<ceres::CostFunction> MakePixelCost(const StereoRig& rig, const PixelSample& sample,
+                                                   const Eigen::Matrix4d& whitening) {
+  return std::unique_ptr<ceres::CostFunction>(
+      NewCost(PixelTraits{StereoRigParams(rig)}, sample, whitening));
+}
+
+std::unique_ptr<ceres::CostFunction> MakePointCost(const PointSample& sample,
+                                                   const Eigen::Matrix3d& whitening) {
+  return std::unique_ptr<ceres::CostFunction>(NewCost(PointTraits{}, sample, whitening));
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,186 @@
+#include "tcpcal/calib/pivot_calibration.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "tcpcal/calib/gaussian_statistics.h"
+#include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/check.h"
+
+namespace tcpcal {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct PivotSolution {
+  Eigen::Vector3d tcp, fixed;
+  Eigen::Matrix<double, 6, 6> ata_inverse;
+};
+
+// The one-step least squares over `subset`; nullopt when A^T A is (numerically) singular.
+std::optional<PivotSolution> SolveAlgebraic(const std::vector<TouchUpPose>& poses,
+                                            const std::vector<int>& subset) {
+  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int i : subset) {
+    Eigen::Matrix<double, 3, 6> a;
+    a << poses[i].base_from_flange.RotationMatrix(), -Eigen::Matrix3d::Identity();
+    ata += a.transpose() * a;
+    atb += a.transpose() * (-poses[i].base_from_flange.translation);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(ata);
+  if (!(eig.eigenvalues()(0) > 1e-10 * eig.eigenvalues()(5))) return std::nullopt;
+  PivotSolution s;
+  s.ata_inverse = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+                  eig.eigenvectors().transpose();
+  const Eigen::Matrix<double, 6, 1> x = s.ata_inverse * atb;
+  s.tcp = x.head<3>();
+  s.fixed = x.tail<3>();
+  return s;
+}
+
+double Residual(const TouchUpPose& pose, const PivotSolution& s) {
+  return (pose.base_from_flange * s.tcp - s.fixed).norm();
+}
+
+std::vector<int> Inliers(const std::vector<TouchUpPose>& poses, const PivotSolution& s,
+                         double threshold) {
+  std::vector<int> in;
+  for (int i = 0; i < static_cast<int>(poses.size()); ++i)
+    if (Residual(poses[i], s) <= threshold) in.push_back(i);
+  return in;
+}
+
+}  // namespace
+
+void PivotCalibrationOptions::Check() const {
+  TCPCAL_CHECK(min_poses >= 3);
+  TCPCAL_CHECK(inlier_threshold_mm > 0.0 && std::isfinite(inlier_threshold_mm));
+  TCPCAL_CHECK(ransac_iterations >= 1);
+  TCPCAL_CHECK(min_orientation_spread_deg >= 0.0);
+  observability.Check();
+}
+
+StatusOr<PivotCalibration> CalibratePivot(const std::vector<TouchUpPose>& poses,
+                                          const PivotCalibrationOptions& options) {
+  options.Check();
+  std::vector<Rigid3> all;
+  for (const TouchUpPose& p : poses) all.push_back(p.base_from_flange);
+  // The pivot design has no sensor_from_base; its Pe-vs-P_fixed separation is exactly the
+  // common-axis test of CheckTcpDesign with T0 replaced by P_fixed.
+  const Status design = CheckTcpDesign(all, options.min_poses, false, options.observability);
+  if (!design.ok()) return design;
+  const int n = static_cast<int>(poses.size());
+
+  std::vector<int> everything(n);
+  for (int i = 0; i < n; ++i) everything[i] = i;
+  std::vector<int> inliers = everything;
+  if (options.use_ransac && n > options.min_poses) {
+    std::mt19937_64 rng(options.seed);
+    std::vector<int> best;
+    double best_rss = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < options.ransac_iterations; ++it) {
+      std::vector<int> sample = everything;
+      for (int k = 0; k < 3; ++k) {
+        std::uniform_int_distribution<int> pick(k, n - 1);
+        std::swap(sample[k], sample[pick(rng)]);
+      }
+      sample.resize(3);
+      const std::optional<PivotSolution> s = SolveAlgebraic(poses, sample);
+      if (!s) continue;  // three orientations with a common axis
+      const std::vector<int> in = Inliers(poses, *s, options.inlier_threshold_mm);
+      double rss = 0.0;
+      for (int i : in) rss += std::pow(Residual(poses[i], *s), 2);
+      if (in.size() > best.size() || (in.size() == best.size() && rss < best_rss))
+        best = in, best_rss = rss;
+    }
+    // Refit on the consensus set and re-select, until the set is stable.
+    for (int pass = 0; pass < 5 && static_cast<int>(best.size()) >= options.min_poses; ++pass) {
+      const std::optional<PivotSolution> s = SolveAlgebraic(poses, best);
+      if (!s) break;
+      const std::vector<int> in = Inliers(poses, *s, options.inlier_threshold_mm);
+      if (in == best) break;
+      best = in;
+    }
+    if (static_cast<int>(best.size()) < options.min_poses) {
+      std::ostringstream os;
+      os << "no consistent set of touch-ups: the largest agreeing within "
+         << options.inlier_threshold_mm << " mm has " << best.size() << " of " << n
+         << " poses, need " << options.min_poses
+         << ": check the poses or raise the inlier threshold";
+      return Degenerate(os.str());
+    }
+    inliers = best;
+  }
+
+  std::vector<Rigid3> used_poses;
+  for (int i : inliers) used_poses.push_back(poses[i].base_from_flange);
+  const Status used_design =
+      CheckTcpDesign(used_poses, options.min_poses, false, options.observability);
+  if (!used_design.ok()) return used_design;
+  const std::optional<PivotSolution> s = SolveAlgebraic(poses, inliers);
+  if (!s)
+    return Degenerate(
+        "the touch-up orientations do not determine the TCP: add a tilt about the "
+        "tool's X and Y axes");
+
+  PivotCalibration out;
+  out.tcp_in_flange = s->tcp;
+  out.fixed_point_in_base = s->fixed;
+  std::vector<bool> is_inlier(n, false);
+  for (int i : inliers) is_inlier[i] = true;
+  double sum_sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double r = Residual(poses[i], *s);
+    PoseResidual pr;
+    pr.id = poses[i].id;
+    pr.rms = r / std::sqrt(3.0);
+    pr.rejected = !is_inlier[i];
+    out.residuals.push_back(pr);
+    if (is_inlier[i]) {
+      sum_sq += r * r;
+      out.max_mm = std::max(out.max_mm, r);
+      out.poses_used.push_back(poses[i].id);
+    } else {
+      out.rejected_poses.push_back(poses[i].id);
+      std::ostringstream os;
+      os << "rejected touch-up " << poses[i].id << ": residual " << std::setprecision(4) << r
+         << " mm > " << options.inlier_threshold_mm << " mm";
+      out.warnings.push_back(os.str());
+    }
+  }
+  const int m = static_cast<int>(inliers.size());
+  out.rms_mm = std::sqrt(sum_sq / m);
+  const int dof = 3 * m - 6;
+  const double s2 = dof > 0 ? sum_sq / dof : 0.0;
+  out.tcp_covariance_mm2 = s2 * s->ata_inverse.topLeftCorner<3, 3>();
+  out.fixed_point_covariance_mm2 = s2 * s->ata_inverse.bottomRightCorner<3, 3>();
+  out.tcp_sigma_mm = out.tcp_covariance_mm2.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.tcp_95_radius_mm = GaussianBallRadius(out.tcp_covariance_mm2);
+  if (dof <= 0)
+    out.warnings.push_back("only " + std::to_string(m) +
+                           " touch-ups: no redundancy, so no sigma can be estimated; add poses");
+
+  for (size_t a = 0; a < used_poses.size(); ++a)
+    for (size_t b = a + 1; b < used_poses.size(); ++b)
+      out.orientation_spread_deg =
+          std::max(out.orientation_spread_deg,
+                   AngleBetween(used_poses[a].rotation, used_poses[b].rotation) * kRadToDeg);
+  if (out.orientation_spread_deg < options.min_orientation_spread_deg) {
+    std::ostringstream os;
+    os << "the touch-up orientations span only " << std::setprecision(3)
+       << out.orientation_spread_deg << " deg (< " << options.min_orientation_spread_deg
+       << " deg): the TCP is poorly determined; tilt further about the tool's X and Y axes";
+    out.warnings.push_back(os.str());
+  }
+  return out;
+}
+
+}  // namespace tcpcal

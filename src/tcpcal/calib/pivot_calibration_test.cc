@@ -1,0 +1,137 @@
+#include "tcpcal/calib/pivot_calibration.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+#include "tcpcal/geometry/so3.h"
+
+namespace tcpcal {
+namespace {
+
+using ::testing::HasSubstr;
+
+const Eigen::Vector3d kGtTcp(1.2, -0.8, 165.3);
+const Eigen::Vector3d kGtFixed(850.0, -120.0, 410.0);
+
+struct TouchUps {
+  std::vector<TouchUpPose> poses;
+  std::vector<bool> outlier;
+};
+
+// Touch-ups of kGtFixed from random orientations within +-tilt_deg of a tool pointing down,
+// each missing the point by N(0, alignment_mm^2) per axis; a fraction of them are mis-touches
+// off by 4-15 mm.
+TouchUps MakeTouchUps(int n, double alignment_mm, double outlier_fraction, uint64_t seed,
+                      double tilt_deg = 35.0) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const int num_outliers = static_cast<int>(std::round(outlier_fraction * n));
+  TouchUps t;
+  const Eigen::Quaterniond down =
+      QuaternionFromRotationVector(Eigen::Vector3d(std::numbers::pi, 0, 0));
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d rvec(uniform(rng), uniform(rng), 2.0 * uniform(rng));
+    const Eigen::Quaterniond q =
+        (down * QuaternionFromRotationVector(rvec * tilt_deg * std::numbers::pi / 180.0))
+            .normalized();
+    Eigen::Vector3d miss = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)) * alignment_mm;
+    const bool outlier = i < num_outliers;
+    if (outlier) {
+      const Eigen::Vector3d dir =
+          Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      miss += dir * (4.0 + 11.0 * (0.5 + 0.5 * uniform(rng)));
+    }
+    // R Pe + T = P_fixed + miss.
+    t.poses.push_back({std::to_string(i + 1), Rigid3(q, kGtFixed + miss - q * kGtTcp)});
+    t.outlier.push_back(outlier);
+  }
+  return t;
+}
+
+TEST(PivotCalibration, ExactWithoutNoise) {
+  const TouchUps t = MakeTouchUps(6, 0.0, 0.0, 1);
+  const StatusOr<PivotCalibration> c = CalibratePivot(t.poses);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_LT((c->tcp_in_flange - kGtTcp).norm(), 1e-6);
+  EXPECT_LT((c->fixed_point_in_base - kGtFixed).norm(), 1e-6);
+  EXPECT_LT(c->max_mm, 1e-6);
+}
+
+TEST(PivotCalibration, RecoversTheTcpWithinThreeSigmaDespiteThirtyPercentOutliers) {
+  const int trials = 100, n = 20;
+  int within = 0, all_outliers_rejected = 0;
+  double sum_sq = 0.0, sum_trace = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const TouchUps t = MakeTouchUps(n, 0.3, 0.3, 100 + trial);
+    PivotCalibrationOptions options;
+    options.seed = trial;
+    const StatusOr<PivotCalibration> c = CalibratePivot(t.poses, options);
+    ASSERT_TRUE(c.ok()) << c.status().ToString();
+    const Eigen::Vector3d err = c->tcp_in_flange - kGtTcp;
+    const double m2 = err.dot(c->tcp_covariance_mm2.ldlt().solve(err));
+    within += m2 <= 14.156;  // chi-square(3) at 99.73 %: "within 3 sigma" in 3-D
+    sum_sq += err.squaredNorm();
+    sum_trace += c->tcp_covariance_mm2.trace();
+    bool rejected_all = true;
+    for (int i = 0; i < n; ++i)
+      if (t.outlier[i])
+        rejected_all = rejected_all && std::count(c->rejected_poses.begin(),
+                                                  c->rejected_poses.end(), t.poses[i].id) == 1;
+    all_outliers_rejected += rejected_all;
+    if (trial == 0) {
+      EXPECT_EQ(c->rejected_poses.size(), 6u);
+      EXPECT_EQ(c->poses_used.size(), 14u);
+      EXPECT_GT(c->rms_mm, 0.3);  // 3-D residual norm ~ sqrt(3) x 0.3 minus the fit's share
+      EXPECT_LT(c->rms_mm, 0.8);
+    }
+  }
+  std::printf(
+      "pivot: %d/%d within 3 sigma, outliers all rejected in %d, RMS error %.3f mm, "
+      "reported %.3f mm\n",
+      within, trials, all_outliers_rejected, std::sqrt(sum_sq / trials),
+      std::sqrt(sum_trace / trials));
+  EXPECT_GE(within, 96);
+  EXPECT_GE(all_outliers_rejected, 95);
+  // The residual-based sigma is honest (within 20 % of the empirical spread over 100 trials).
+  EXPECT_NEAR(std::sqrt(sum_trace / sum_sq), 1.0, 0.2);
+}
+
+TEST(PivotCalibration, RefusesDegenerateTouchUps) {
+  {  // static: the same pose four times
+    std::vector<TouchUpPose> poses(5, {"p", Rigid3::Translation(Eigen::Vector3d(1, 2, 3))});
+    const Status s = CalibratePivot(poses).status();
+    EXPECT_EQ(s.code(), StatusCode::kDegenerate);
+    EXPECT_THAT(s.message(), HasSubstr("static data"));
+  }
+  {  // all orientations about one axis (the tool axis spun): Pe_z is unobservable
+    std::vector<TouchUpPose> poses;
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Quaterniond q = QuaternionFromRotationVector(Eigen::Vector3d(0, 0, 0.4 * i));
+      poses.push_back({std::to_string(i), Rigid3(q, kGtFixed - q * kGtTcp)});
+    }
+    const Status s = CalibratePivot(poses).status();
+    EXPECT_EQ(s.code(), StatusCode::kDegenerate);
+    EXPECT_THAT(s.message(), HasSubstr("add a tilt about the tool's X axis"));
+  }
+  {  // too few
+    const TouchUps t = MakeTouchUps(3, 0.3, 0.0, 5);
+    const Status s = CalibratePivot(t.poses).status();
+    EXPECT_EQ(s.code(), StatusCode::kDegenerate);
+    EXPECT_THAT(s.message(), HasSubstr("too few poses: have 3, need 4"));
+  }
+}
+
+TEST(PivotCalibration, WarnsOnSmallOrientationSpread) {
+  const TouchUps t = MakeTouchUps(8, 0.05, 0.0, 9, 4.0);
+  const StatusOr<PivotCalibration> c = CalibratePivot(t.poses);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  ASSERT_FALSE(c->warnings.empty());
+  EXPECT_THAT(c->warnings.back(), HasSubstr("tilt further"));
+}
+
+}  // namespace
+}  // namespace tcpcal
