@@ -7,7 +7,7 @@
 #   scripts/check-report.sh REPORT.html [SCREENSHOT.png]
 #
 # Environment: CHROMIUM (default: chromium on PATH), REPORT_WINDOW_SIZE (screenshot size,
-# default 1200,2600). Exit status: 0 rendered, 1 a check failed, 2 bad arguments or no Chromium.
+# default 1200,3300). Exit status: 0 rendered, 1 a check failed, 2 bad arguments or no Chromium.
 set -euo pipefail
 
 if [[ $# -lt 1 || $# -gt 2 ]]; then
@@ -17,7 +17,7 @@ fi
 report=$1
 screenshot=${2:-}
 chromium=${CHROMIUM:-$(command -v chromium || true)}
-window=${REPORT_WINDOW_SIZE:-1200,2600}
+window=${REPORT_WINDOW_SIZE:-1200,3300}
 if [[ -z "$chromium" || ! -x "$chromium" ]]; then
   echo "check-report: chromium not found (apt-get install -y chromium, or set CHROMIUM)" >&2
   exit 2

@@ -124,7 +124,7 @@ p.note { color: var(--muted); font-size: 12.5px; margin: 6px 0; }
 .axis.radius { background: #eaf2fb; border-color: #b9d3ee; }
 .facts { margin: 12px 0 0; color: var(--muted); }
 .facts b { color: var(--ink); }
-table { border-collapse: collapse; width: 100%; margin: 6px 0; font-size: 13px; }
+table { border-collapse: collapse; width: 100%; margin: 6px 0; font-size: 12.5px; }
 th, td { padding: 5px 8px; border-bottom: 1px solid var(--line); text-align: left;
   vertical-align: top; }
 th { background: var(--panel); font-weight: 600; }
@@ -475,11 +475,11 @@ std::string RenderCalibrationReportHtml(const CalibrationReport& report) {
   if (report.estimates.size() > 1) {
     o << "<h2>Method comparison</h2><table>";
     std::vector<std::string> head = {
-        "method",  "X (mm)",      "Y (mm)", "Z (mm)",           "&#963;X",      "&#963;Y",
-        "&#963;Z", "95 % radius", "RMS",    "reproj. RMS (px)", "3-D RMS (mm)", "used / rejected"};
+        "method",           "X (mm)", "Y (mm)",           "Z (mm)",       "&#963; X, Y, Z (mm)",
+        "95 % radius (mm)", "RMS",    "reproj. RMS (px)", "3-D RMS (mm)", "used / rej."};
     if (report.gt_tcp_in_flange) {
-      head.push_back("|error| vs truth (mm)");
-      head.push_back("max |error| / &#963;");
+      head.push_back("|error| (mm)");
+      head.push_back("max |err|/&#963;");
     }
     std::vector<bool> numeric(head.size(), true);
     numeric[0] = false;
@@ -489,7 +489,9 @@ std::string RenderCalibrationReportHtml(const CalibrationReport& report) {
       const std::vector<PoseFit> efits = i == 0 ? fits : ComputePoseFits(report, e);
       std::vector<std::string> row = {E(TcpMethodName(e.method)) + (i == 0 ? " (result)" : "")};
       for (int k = 0; k < 3; ++k) row.push_back(F(e.tcp_in_flange(k), 4));
-      for (int k = 0; k < 3; ++k) row.push_back(F(e.tcp_sigma_mm(k), 4));
+      row.push_back("<span>" + F(e.tcp_sigma_mm.x(), 4) + "</span>, <span>" +
+                    F(e.tcp_sigma_mm.y(), 4) + "</span>, <span>" + F(e.tcp_sigma_mm.z(), 4) +
+                    "</span>");
       row.push_back(F(e.tcp_95_radius_mm, 4));
       row.push_back(F(e.rms, 4) + " " + E(e.residual_unit));
       row.push_back(F(ReprojectionRms(efits), 4));
