@@ -1,0 +1,1 @@
+tcpcal_layer(dataset DEPS tcpcal_calib tcpcal_sim tcpcal_vision tcpcal_robot LIBS nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -1,0 +1,108 @@
+#include "tcpcal/report/dataset_calibration.h"
+
+#include <sstream>
+
+#include "tcpcal/util/check.h"
+
+namespace tcpcal {
+namespace {
+
+StatusOr<TcpEstimate> Solve(TcpMethod method, const StereoRig& rig,
+                            const std::vector<PixelSample>& samples,
+                            const DatasetCalibrationOptions& options) {
+  switch (method) {
+    case TcpMethod::kPaper:
+      return EstimateTcpPaper(rig, samples, options.noise, options.paper);
+    case TcpMethod::kLinear:
+      return EstimateTcpLinear(rig, samples, options.noise, options.linear);
+    case TcpMethod::kMaximumLikelihood:
+      return EstimateTcpMaximumLikelihood(rig, samples, options.noise, options.ml);
+  }
+  TCPCAL_CHECK_MSG(false, "unknown method");
+  return InvalidArgument("unknown method");
+}
+
+std::optional<Eigen::Vector2d> CorrectedCenter(const CameraDetection& d) {
+  if (!d.found || d.center_px == d.raw_center_px) return std::nullopt;
+  return d.center_px;
+}
+
+ReportTargetView TargetView(const CameraDetection& d) {
+  ReportTargetView view;
+  if (!d.found) {
+    view.failure = d.message;
+    return view;
+  }
+  view.crop = d.crop;
+  view.crop_origin_px = Eigen::Vector2i(d.crop_origin.x, d.crop_origin.y);
+  view.target = d.target;
+  view.corrected_center_px = CorrectedCenter(d);
+  return view;
+}
+
+}  // namespace
+
+void DatasetCalibrationOptions::Check() const {
+  TCPCAL_CHECK(!methods.empty());
+  dataset.Check();
+  noise.Check();
+  ml.Check();
+  paper.Check();
+  linear.Check();
+}
+
+const TcpEstimate& DatasetCalibration::Result() const {
+  TCPCAL_CHECK(ok());
+  return results.front().estimate.value();
+}
+
+StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
+                                              const DatasetCalibrationOptions& options) {
+  options.Check();
+  DatasetCalibration out;
+  out.dataset = LoadImageDataset(dir, options.dataset);
+  const std::vector<PixelSample> samples = out.dataset.Samples();
+  for (TcpMethod method : options.methods) {
+    out.results.push_back({method, Solve(method, out.dataset.rig, samples, options)});
+  }
+  const Status& first = out.results.front().estimate.status();
+  if (!first.ok()) {
+    std::ostringstream os;
+    os << TcpMethodName(options.methods.front()) << ": " << first.message() << " ("
+       << samples.size() << " of " << out.dataset.poses.size() << " poses usable";
+    const std::vector<std::string> skipped = out.dataset.SkippedPoses();
+    for (const std::string& s : skipped) os << "; skipped " << s;
+    os << ")";
+    return Status(first.code(), os.str());
+  }
+  return out;
+}
+
+CalibrationReport MakeCalibrationReport(const DatasetCalibration& calibration) {
+  CalibrationReport report;
+  report.dataset = calibration.dataset.dir.string();
+  report.rig = calibration.dataset.rig;
+  for (const DatasetPose& p : calibration.dataset.poses) {
+    ReportPose rp;
+    rp.id = p.pose.id;
+    rp.kind = p.pose.kind;
+    rp.base_from_flange = p.pose.base_from_flange;
+    rp.left = TargetView(p.left);
+    rp.right = TargetView(p.right);
+    rp.skip_reason = p.skip_reason;
+    report.poses.push_back(std::move(rp));
+  }
+  for (const MethodResult& r : calibration.results) {
+    if (r.estimate.ok()) {
+      report.estimates.push_back(*r.estimate);
+    } else {
+      report.warnings.push_back(std::string(TcpMethodName(r.method)) +
+                                " gave no result: " + r.estimate.status().message());
+    }
+  }
+  report.warnings.insert(report.warnings.end(), calibration.dataset.notes.begin(),
+                         calibration.dataset.notes.end());
+  return report;
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,64 @@
+// `tcpcal calibrate DIR` as a library call: read a dataset folder of images
+// (dataset/image_dataset.h), detect and correct every target, solve with one or several
+// methods, and assemble what the CLI prints, tool.json and the HTML report need. The CLI adds
+// only argument parsing, printing and file writing.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tcpcal/calib/linear_method.h"
+#include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/calib/paper_method.h"
+#include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/dataset/image_dataset.h"
+#include "tcpcal/report/calibration_report.h"
+#include "tcpcal/util/status.h"
+
+namespace tcpcal {
+
+struct DatasetCalibrationOptions {
+  ImageDatasetOptions dataset;
+  // The methods to run; the first is the result (tool data, quality gate). `--compare` runs
+  // ml, paper and linear.
+  std::vector<TcpMethod> methods = {TcpMethod::kMaximumLikelihood};
+  // Noise model: sigma_px is used for centres without their own covariance (the detector's
+  // covariance is used otherwise); the robot's repeatability enters every method.
+  NoiseModel noise;
+  MaximumLikelihoodOptions ml;
+  PaperMethodOptions paper;
+  LinearMethodOptions linear;
+  void Check() const;
+};
+
+struct MethodResult {
+  TcpMethod method = TcpMethod::kMaximumLikelihood;
+  // The estimate, or why the method could not give one (e.g. the paper's method without pure
+  // translations).
+  StatusOr<TcpEstimate> estimate = Status(StatusCode::kNotFound, "not run");
+};
+
+struct DatasetCalibration {
+  ImageDataset dataset;
+  std::vector<MethodResult> results;  // in options.methods order
+
+  // The first method's estimate (CHECKs it succeeded).
+  const TcpEstimate& Result() const;
+  bool ok() const { return !results.empty() && results.front().estimate.ok(); }
+};
+
+// Loads and solves. Throws InputError for bad input files (dataset/image_dataset.h). Fails
+// (kDegenerate, kNotFound, ...) with the solver's message, naming the fix, when fewer usable
+// poses remain than the first method needs or its design is degenerate: the status message
+// then also lists the skipped poses. Other methods' failures stay in their MethodResult.
+StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
+                                              const DatasetCalibrationOptions& options);
+
+// The report input for a calibration: every pose with its crops and detections, the
+// successful estimates (the first method first), the rig; the caller adds tool data, the
+// quality gate, truth, versions and settings.
+CalibrationReport MakeCalibrationReport(const DatasetCalibration& calibration);
+
+}  // namespace tcpcal
