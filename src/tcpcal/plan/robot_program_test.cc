@@ -47,7 +47,8 @@ struct Visit {
   Rigid3 base_from_flange;
 };
 struct ReadBack {
-  Rigid3 first_move;               // the move before any capture (the start)
+  int moves = 0;                   // moves read so far
+  Rigid3 first_move;               // the first move (to the start)
   Rigid3 last_move;                // the move after the last capture (back to the start)
   std::vector<Visit> captures;     // the pose moved to before each capture call
   std::vector<int> capture_index;  // the index argument of each capture call
