@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -132,6 +133,8 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     std::cerr << "tcpcal: " << path << ": " << message << "\n";
     return false;
   };
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fail("cannot read image (no such file)");
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_GRAYSCALE);
