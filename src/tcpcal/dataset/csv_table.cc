@@ -1,0 +1,140 @@
+#include "tcpcal/dataset/csv_table.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+#include "tcpcal/util/atomic_file.h"
+#include "tcpcal/util/check.h"
+#include "tcpcal/util/input_error.h"
+
+namespace tcpcal {
+namespace {
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string Trim(std::string_view s) {
+  const auto not_space = [](unsigned char c) { return !std::isspace(c); };
+  const auto b = std::find_if(s.begin(), s.end(), not_space);
+  const auto e = std::find_if(s.rbegin(), s.rend(), not_space).base();
+  return b < e ? std::string(b, e) : std::string();
+}
+
+std::vector<std::string> SplitCells(std::string_view line) {
+  std::vector<std::string> cells;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    cells.push_back(
+        Trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+}  // namespace
+
+CsvTable CsvTable::Parse(std::string_view contents, const std::string& file) {
+  CsvTable table;
+  table.file_ = file;
+  int line_number = 0;
+  bool have_header = false;
+  size_t pos = 0;
+  while (pos <= contents.size()) {
+    const size_t nl = contents.find('\n', pos);
+    std::string_view line =
+        contents.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+    pos = nl == std::string_view::npos ? contents.size() + 1 : nl + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    std::vector<std::string> cells = SplitCells(line);
+    if (!have_header) {
+      for (size_t c = 0; c < cells.size(); ++c) {
+        if (cells[c].empty())
+          ThrowInputError(file, line_number, "", "empty column name in the header");
+        for (size_t d = 0; d < c; ++d)
+          if (Lower(cells[d]) == Lower(cells[c]))
+            ThrowInputError(file, line_number, cells[c], "duplicate column");
+      }
+      table.header_ = std::move(cells);
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != table.header_.size())
+      ThrowInputError(file, line_number, "",
+                      "has " + std::to_string(cells.size()) + " cells, the header has " +
+                          std::to_string(table.header_.size()) + " (" + Join(table.header_) + ")");
+    table.rows_.push_back({line_number, std::move(cells)});
+  }
+  if (!have_header) ThrowInputError(file, 0, "", "empty file: expected a header row");
+  return table;
+}
+
+CsvTable CsvTable::Read(const std::filesystem::path& path) {
+  return Parse(ReadFileToString(path), path.string());
+}
+
+int CsvTable::FindColumn(std::string_view name) const {
+  const std::string lower = Lower(name);
+  for (size_t c = 0; c < header_.size(); ++c)
+    if (Lower(header_[c]) == lower) return static_cast<int>(c);
+  return -1;
+}
+
+int CsvTable::RequireColumn(std::string_view name) const {
+  const int c = FindColumn(name);
+  if (c < 0)
+    ThrowInputError(file_, 1, "",
+                    "missing column '" + std::string(name) + "' (columns: " + Join(header_) + ")");
+  return c;
+}
+
+void CsvTable::RejectUnknownColumns(const std::vector<std::string>& allowed) const {
+  for (const std::string& h : header_) {
+    bool ok = false;
+    for (const std::string& a : allowed) ok = ok || Lower(a) == Lower(h);
+    if (!ok) ThrowInputError(file_, 1, h, "unknown column (expected " + Join(allowed) + ")");
+  }
+}
+
+const std::string& CsvTable::Cell(const CsvRow& row, int column) const {
+  TCPCAL_CHECK(column >= 0 && column < static_cast<int>(row.cells.size()));
+  return row.cells[column];
+}
+
+double CsvTable::Number(const CsvRow& row, int column) const {
+  const std::string& cell = Cell(row, column);
+  double value = 0.0;
+  const char* begin = cell.data();
+  const char* end = cell.data() + cell.size();
+  if (!cell.empty() && *begin == '+') ++begin;
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (cell.empty() || ec != std::errc() || ptr != end)
+    ThrowInputError(file_, row.line, header_[column], "not a number '" + cell + "'");
+  if (!std::isfinite(value))
+    ThrowInputError(file_, row.line, header_[column], "not finite '" + cell + "'");
+  return value;
+}
+
+const std::string& CsvTable::Id(const CsvRow& row, int column) const {
+  const std::string& cell = Cell(row, column);
+  if (cell.empty()) ThrowInputError(file_, row.line, header_[column], "empty id");
+  return cell;
+}
+
+}  // namespace tcpcal
