@@ -2,6 +2,8 @@
 // measurements, either pixels in both cameras (--observations, with --rig/--preset) or 3-D
 // points in the sensor frame (--points). The solving and printing is one function,
 // SolveAndPrint, so that the images form (a dataset folder, later) only has to build the samples.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +14,7 @@
 #include "subcommand.h"
 #include "tcpcal/calib/tcp_calibration.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/geometry/so3.h"
@@ -22,7 +25,10 @@ namespace {
 
 struct CalibrateOptionsCli {
   std::string preset, rig_path, extrinsics_path;
-  std::string poses_path, pose_format = "abb";
+  std::string dataset_dir;              // positional: a dataset folder of images (docs/formats.md)
+  std::string poses_path, pose_format;  // empty: abb, or dataset.json's for a folder
+  std::string marker;                   // disk | sphere, overrides dataset.json
+  double marker_diameter_mm = 0.0;      // 0: dataset.json's
   std::string observations_path, points_path;
   std::string method = "ml";
   double sigma_px = NoiseModel{}.sigma_px;
@@ -115,11 +121,46 @@ int SolveAndPrint(const CalibrationRequest& request, const CalibrateOptionsCli& 
   return 0;
 }
 
+// The images form: detect and correct every target of the folder, then solve as from files.
+CalibrationRequest RequestFromDataset(const CalibrateOptionsCli& cli) {
+  ImageDatasetOptions options;
+  if (!cli.pose_format.empty()) options.pose_format = cli.pose_format;
+  if (!cli.marker.empty()) {
+    if (cli.marker != "disk" && cli.marker != "sphere")
+      throw InputError("--marker: expected disk or sphere, got '" + cli.marker + "'");
+    options.marker_type = cli.marker == "disk" ? MarkerType::kDisk : MarkerType::kSphere;
+  }
+  if (cli.marker_diameter_mm != 0.0) {
+    CheckPositive("--marker-diameter-mm", cli.marker_diameter_mm, false);
+    options.marker_diameter_mm = cli.marker_diameter_mm;
+  }
+  if (isatty(STDERR_FILENO)) {
+    options.progress = [](int done, int total) {
+      std::fprintf(stderr, "\rdetecting targets: %d/%d poses", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+  }
+  const ImageDataset ds = LoadImageDataset(cli.dataset_dir, options);
+  CalibrationRequest request;
+  request.rig = ds.rig;
+  request.pixels = ds.Samples();
+  for (const std::string& n : ds.notes) request.notes.push_back(n);
+  for (const std::string& s : ds.SkippedPoses()) request.notes.push_back("skipped " + s);
+  return request;
+}
+
 int RunCalibrate(const CalibrateOptionsCli& cli) {
   CheckPositive("--sigma-px", cli.sigma_px, false);
   CheckPositive("--point-sigma-mm", cli.point_sigma_mm, false);
   CheckPositive("--robot-sigma-mm", cli.robot_sigma_mm, true);
   CheckPositive("--robot-sigma-deg", cli.robot_sigma_deg, true);
+  if (!cli.dataset_dir.empty()) {
+    if (!cli.poses_path.empty() || !cli.observations_path.empty() || !cli.points_path.empty())
+      throw InputError(
+          "calibrate: give either a dataset folder DIR or --poses with --observations/--points, "
+          "not both");
+    return SolveAndPrint(RequestFromDataset(cli), cli);
+  }
   if (cli.poses_path.empty())
     throw InputError(
         "calibrate: --poses FILE is required (with --observations FILE and --rig "
@@ -130,7 +171,8 @@ int RunCalibrate(const CalibrateOptionsCli& cli) {
     throw InputError(
         "calibrate: give exactly one of --observations FILE (pixels, needs --rig or "
         "--preset) and --points FILE (3-D points in the sensor frame)");
-  const PoseFileFormat format = ParsePoseFileFormat(cli.pose_format, "--pose-format");
+  const PoseFileFormat format =
+      ParsePoseFileFormat(cli.pose_format.empty() ? "abb" : cli.pose_format, "--pose-format");
   const std::vector<RobotPose> poses = ReadPoseFile(cli.poses_path, format);
   CalibrationRequest request;
   std::vector<std::string> skipped;
@@ -160,6 +202,12 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
   preset->excludes(rig);
   cmd->add_option("--extrinsics", o->extrinsics_path, "extrinsics file (R T) of the two-file form")
       ->needs(rig);
+  cmd->add_option("dir", o->dataset_dir,
+                  "dataset folder of images: rig.yaml, poses.csv, left/<id>.png, right/<id>.png, "
+                  "dataset.json (docs/formats.md)");
+  cmd->add_option("--marker", o->marker, "target type for a dataset folder: disk or sphere");
+  cmd->add_option("--marker-diameter-mm", o->marker_diameter_mm,
+                  "target diameter for a dataset folder, mm (default: dataset.json's)");
   cmd->add_option("--poses", o->poses_path, "poses.csv: id,x_mm,y_mm,z_mm,q1,q2,q3,q4[,kind]");
   cmd->add_option("--pose-format", o->pose_format, "pose file format: abb, kuka, fanuc, ...")
       ->capture_default_str();
