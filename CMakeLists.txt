@@ -17,6 +17,9 @@ option(TCPCAL_BUILD_BENCH "Build the benchmarks" ON)
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
 set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
 if(TCPCAL_SANITIZE)
+  # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++'s <regex> when the
+  # sanitizers instrument it at -O1; the Release build keeps the warning as an error.
+  list(APPEND TCPCAL_WARNINGS -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
