@@ -1,12 +1,23 @@
-# Google Benchmark micro-benchmarks: every <name>_bench.cc here is one executable <name>_bench
-# linking every layer (speed claims live here, never in timed tests). Run them from a Release
-# build: cmake -DTCPCAL_BUILD_BENCH=ON, then e.g. build/bench/render_bench.
+# Benchmarks (speed and accuracy claims live here, never in timed tests). Run them from a
+# Release build: cmake -DTCPCAL_BUILD_BENCH=ON; BENCHMARKS.md has the commands and results.
+#  - every <name>_bench.cc is one Google Benchmark executable <name>_bench (speed);
+#  - accuracy and centre_accuracy are plain programs printing markdown tables (accuracy
+#    against ground truth and the Cramer-Rao bound; they measure errors, not time).
+# All link every layer.
 find_package(benchmark REQUIRED)
-file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 get_property(layer_targets GLOBAL PROPERTY TCPCAL_LAYER_TARGETS)
+
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 foreach(src IN LISTS bench_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${TCPCAL_WARNINGS})
   target_link_libraries(${name} PRIVATE ${layer_targets} benchmark::benchmark)
+endforeach()
+
+find_package(Threads REQUIRED)
+foreach(name IN ITEMS accuracy centre_accuracy)
+  add_executable(${name} ${name}.cc)
+  target_compile_options(${name} PRIVATE ${TCPCAL_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${layer_targets} Threads::Threads)
 endforeach()

@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
-# What `make bench` runs: the quick versions of every benchmark (BENCHMARKS.md says what each
-# table means and which command produced it).
+# What `make bench` runs: the quick versions of every benchmark, a few minutes on 2 cores
+# (BENCHMARKS.md says what each table means and which full command produced it). The quick
+# accuracy tables use 4 trials per setting: they show the pipeline runs end to end, not figures
+# to quote.
 set -euo pipefail
 build=${1:-build}
+echo "== $build/bench/accuracy --quick --threads 2"
+"$build"/bench/accuracy --quick --threads 2
+echo "== $build/bench/centre_accuracy --quick"
+"$build"/bench/centre_accuracy --quick
 for b in "$build"/bench/*_bench; do
   echo "== $b"
-  "$b" --benchmark_min_time=0.5
+  "$b" --benchmark_min_time=0.3
 done

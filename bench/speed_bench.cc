@@ -1,0 +1,229 @@
+// Speed of the measurement pipeline (issue F.3), one core per benchmark:
+//  - target detection in one 1280x1024 image of the default simulated dataset (pose t01, left
+//    camera: 6 mm disk, blur 0.7 px, 2 DN), full frame and with an ROI hint around where the
+//    target is expected, beside OpenCV's SimpleBlobDetector and cv::fitEllipse on the Otsu
+//    contour over the full frame (the centre_accuracy program compares their accuracy);
+//  - triangulation of one stereo pair (linear and optimal);
+//  - the `ml` solve on pixel samples (calib/synthetic_scene.h: copies of the paper's 6 + 6
+//    design, 0.05 px centre noise, 0.02 mm robot noise) for 12 to 10,000 poses, with and
+//    without outlier rejection: the cost must grow linearly;
+//  - end to end: CalibrateDataset (report/dataset_calibration.h) on the default 12-pair
+//    dataset, written once by WriteDataset into a temporary folder: PNG decoding, detection,
+//    bias correction and the `ml` solve.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/calib/synthetic_scene.h"
+#include "tcpcal/camera/triangulation.h"
+#include "tcpcal/report/dataset_calibration.h"
+#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/check.h"
+#include "tcpcal/vision/target_detector.h"
+
+namespace tcpcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The default simulated dataset, rendered once.
+const SimulatedDataset& DefaultDataset() {
+  static const SimulatedDataset* dataset = [] {
+    StatusOr<SimulatedDataset> ds = Simulate(SimulationOptions{});
+    TCPCAL_CHECK_MSG(ds.ok(), ds.status().ToString());
+    return new SimulatedDataset(std::move(ds).value());
+  }();
+  return *dataset;
+}
+
+void BM_DetectFullFrame(benchmark::State& state) {
+  const SimulatedDataset& ds = DefaultDataset();
+  const SimulatedPose& pose = ds.poses.front();
+  const TargetDetectorOptions options;
+  for (auto _ : state) {
+    auto target = DetectCircularTarget(pose.left_image, &ds.cell.rig.left, options);
+    if (!target.ok()) state.SkipWithError(target.status().ToString().c_str());
+    benchmark::DoNotOptimize(target);
+  }
+}
+BENCHMARK(BM_DetectFullFrame)->Unit(benchmark::kMillisecond);
+
+// The ROI a caller with a prediction (the previous pose, the planned trajectory) would give:
+// 128 px square around the expected centre, about four target diameters.
+void BM_DetectRoi(benchmark::State& state) {
+  const SimulatedDataset& ds = DefaultDataset();
+  const SimulatedPose& pose = ds.poses.front();
+  TargetDetectorOptions options;
+  options.expected_center_px = pose.gt_uv_left;
+  options.roi = cv::Rect(static_cast<int>(pose.gt_uv_left.x()) - 64,
+                         static_cast<int>(pose.gt_uv_left.y()) - 64, 128, 128);
+  for (auto _ : state) {
+    auto target = DetectCircularTarget(pose.left_image, &ds.cell.rig.left, options);
+    if (!target.ok()) state.SkipWithError(target.status().ToString().c_str());
+    benchmark::DoNotOptimize(target);
+  }
+}
+BENCHMARK(BM_DetectRoi)->Unit(benchmark::kMillisecond);
+
+// The same parameters as bench/centre_accuracy.cc.
+void BM_OpenCvSimpleBlobDetector(benchmark::State& state) {
+  const cv::Mat& image = DefaultDataset().poses.front().left_image;
+  cv::SimpleBlobDetector::Params params;
+  params.blobColor = 255;
+  params.minThreshold = 20;
+  params.maxThreshold = 220;
+  params.thresholdStep = 10;
+  params.minArea = 20;
+  params.maxArea = 1e6;
+  params.filterByCircularity = false;
+  params.filterByInertia = false;
+  params.filterByConvexity = false;
+  cv::Ptr<cv::SimpleBlobDetector> detector = cv::SimpleBlobDetector::create(params);
+  for (auto _ : state) {
+    std::vector<cv::KeyPoint> keypoints;
+    detector->detect(image, keypoints);
+    if (keypoints.empty()) state.SkipWithError("no blob");
+    benchmark::DoNotOptimize(keypoints);
+  }
+}
+BENCHMARK(BM_OpenCvSimpleBlobDetector)->Unit(benchmark::kMillisecond);
+
+void BM_OpenCvFitEllipseOtsu(benchmark::State& state) {
+  const cv::Mat& image = DefaultDataset().poses.front().left_image;
+  for (auto _ : state) {
+    cv::Mat binary;
+    cv::threshold(image, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    size_t largest = 0;
+    for (size_t i = 1; i < contours.size(); ++i) {
+      if (contours[i].size() > contours[largest].size()) largest = i;
+    }
+    if (contours.empty() || contours[largest].size() < 5) {
+      state.SkipWithError("no contour");
+      break;
+    }
+    cv::RotatedRect e = cv::fitEllipse(contours[largest]);
+    benchmark::DoNotOptimize(e);
+  }
+}
+BENCHMARK(BM_OpenCvFitEllipseOtsu)->Unit(benchmark::kMillisecond);
+
+void BM_Triangulate(benchmark::State& state) {
+  const SimulatedDataset& ds = DefaultDataset();
+  const SimulatedPose& pose = ds.poses.front();
+  const bool optimal = state.range(0) != 0;
+  for (auto _ : state) {
+    auto t = optimal ? TriangulateOptimal(ds.cell.rig, pose.gt_uv_left, pose.gt_uv_right)
+                     : TriangulateLinear(ds.cell.rig, pose.gt_uv_left, pose.gt_uv_right);
+    if (!t.ok()) state.SkipWithError(t.status().ToString().c_str());
+    benchmark::DoNotOptimize(t);
+  }
+}
+BENCHMARK(BM_Triangulate)->ArgName("optimal")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// n poses: copies of the paper's design whose tilt angle cycles through 15..35 deg, so that
+// copies are not identical; each pose gets its own noise draw.
+struct MlProblem {
+  StereoRig rig;
+  NoiseModel noise;
+  std::vector<PixelSample> pixels;
+};
+
+MlProblem MakeMlProblem(int num_poses) {
+  MlProblem p;
+  StatusOr<StereoRig> rig = StereoRigPreset("paper-2015");
+  TCPCAL_CHECK(rig.ok());
+  p.rig = *rig;
+  TcpDesign design;
+  for (int copy = 0; static_cast<int>(design.base_from_flange.size()) < num_poses; ++copy) {
+    PaperDesignOptions o;
+    o.tilt_deg = 15.0 + 5.0 * (copy % 5);
+    const TcpDesign d = PaperDesign(o);
+    design.base_from_flange.insert(design.base_from_flange.end(), d.base_from_flange.begin(),
+                                   d.base_from_flange.end());
+    design.kinds.insert(design.kinds.end(), d.kinds.begin(), d.kinds.end());
+  }
+  design.base_from_flange.resize(num_poses);
+  design.kinds.resize(num_poses);
+  SyntheticSceneOptions scene;
+  scene.noise.sigma_px = 0.05;
+  scene.noise.robot_sigma_mm = 0.02;
+  scene.noise.robot_sigma_deg = 0.002;
+  p.noise = scene.noise;
+  p.pixels = SimulateTcpScene(design, scene, &p.rig).pixels;
+  return p;
+}
+
+void BM_MlSolve(benchmark::State& state) {
+  const MlProblem problem = MakeMlProblem(static_cast<int>(state.range(0)));
+  MaximumLikelihoodOptions options;
+  options.reject_outliers = state.range(1) != 0;
+  int rejected = 0;
+  for (auto _ : state) {
+    auto estimate =
+        EstimateTcpMaximumLikelihood(problem.rig, problem.pixels, problem.noise, options);
+    if (!estimate.ok()) {
+      state.SkipWithError(estimate.status().ToString().c_str());
+      break;
+    }
+    rejected = static_cast<int>(estimate->rejected_poses.size());
+    benchmark::DoNotOptimize(estimate);
+  }
+  state.counters["rejected"] = rejected;
+  state.counters["s_per_pose"] = benchmark::Counter(
+      static_cast<double>(state.range(0)),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_MlSolve)
+    ->ArgNames({"poses", "reject"})
+    ->ArgsProduct({{12, 100, 1000, 10000}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+
+// The folder of the default dataset, written once (removed by main).
+fs::path DatasetDir() {
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("tcpcal_speed_bench_" + std::to_string(::getpid()));
+    WriteDataset(DefaultDataset(), d);
+    return d;
+  }();
+  return dir;
+}
+bool dataset_written = false;
+
+void BM_CalibrateDataset(benchmark::State& state) {
+  const fs::path dir = DatasetDir();
+  dataset_written = true;
+  DatasetCalibrationOptions options;  // ml, the detector's covariances, default robot noise
+  options.noise.robot_sigma_mm = 0.02;
+  options.noise.robot_sigma_deg = 0.002;
+  for (auto _ : state) {
+    StatusOr<DatasetCalibration> c = CalibrateDataset(dir, options);
+    if (!c.ok()) {
+      state.SkipWithError(c.status().ToString().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(c);
+  }
+}
+BENCHMARK(BM_CalibrateDataset)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace tcpcal
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (tcpcal::dataset_written) std::filesystem::remove_all(tcpcal::DatasetDir());
+  return 0;
+}
