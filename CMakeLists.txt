@@ -21,6 +21,12 @@ if(TCPCAL_SANITIZE)
   # sanitizers instrument it at -O1; the Release build keeps the warning as an error.
   list(APPEND TCPCAL_WARNINGS -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Eigen switches to its own offset ("handmade") aligned allocation when it sees
+  # __SANITIZE_ADDRESS__, but the Ceres library Debian ships was compiled without it and frees
+  # Eigen buffers with plain free(): one Eigen template instantiated both ways (ODR) makes ASan
+  # report a bad free inside ceres::Covariance. Tell our code what is true of glibc on x86-64
+  # (and of ASan's allocator): malloc is already 16-byte aligned.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -46,6 +52,14 @@ foreach(layer IN LISTS TCPCAL_LAYERS)
 endforeach()
 
 add_subdirectory(tools/tcpcal)
+# The report's rendering check needs Debian's chromium (scripts/install-deps.sh); label chromium.
+if(TCPCAL_BUILD_TESTS AND TARGET tcpcal_report)
+  add_subdirectory(src/tcpcal/report/chromium)
+endif()
+# Benchmarks are configured but not part of `all`: `make test` does not pay for them, and
+# `make bench` builds the `benchmarks` target (every executable of bench/).
 if(TCPCAL_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
+  get_property(bench_targets DIRECTORY bench PROPERTY BUILDSYSTEM_TARGETS)
+  add_custom_target(benchmarks DEPENDS ${bench_targets})
 endif()

@@ -21,6 +21,7 @@ test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure --no-tests=error -j $(JOBS)
 
 bench: build
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target benchmarks
 	@bash scripts/bench.sh $(BUILD_DIR)
 
 format:

@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config clang-format
   libeigen3-dev libopencv-dev libceres-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  chromium
 )
 
 missing=()

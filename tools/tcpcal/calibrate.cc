@@ -1,14 +1,23 @@
 // tcpcal calibrate: the TCP (and sensor_from_base) from robot poses and target-centre
-// measurements, either pixels in both cameras (--observations, with --rig/--preset) or 3-D
-// points in the sensor frame (--points). The solving and printing is one function,
-// SolveAndPrint, so that the images form (a dataset folder, later) only has to build the samples.
+// measurements. Three input forms, one solve-and-output path (Finish):
+//   DIR                          a dataset folder of images (report/dataset_calibration.h)
+//   --poses --observations       pixels in both cameras, with --rig or --preset
+//   --poses --points             3-D points in the sensor frame
+// Outputs: a summary (or --json), tool.json (--out), the HTML report (--report, pixel forms),
+// and the exit code: 0 ok, 1 the --max-sigma-mm gate failed (outputs still written, marked
+// failed), 2 bad input or a design that cannot determine the TCP.
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <string>
 
 #include "subcommand.h"
@@ -18,32 +27,48 @@
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/report/dataset_calibration.h"
+#include "tcpcal/report/tool_data.h"
+#include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tool_data_flags.h"
 
 namespace tcpcal::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct CalibrateOptionsCli {
   std::string preset, rig_path, extrinsics_path;
   std::string dataset_dir;              // positional: a dataset folder of images (docs/formats.md)
   std::string poses_path, pose_format;  // empty: abb, or dataset.json's for a folder
+  std::string robot;                    // for --pose-format joints: irb2400
   std::string marker;                   // disk | sphere, overrides dataset.json
   double marker_diameter_mm = 0.0;      // 0: dataset.json's
+  bool no_bias_correction = false;
   std::string observations_path, points_path;
   std::string method = "ml";
+  bool compare = false;
   double sigma_px = NoiseModel{}.sigma_px;
   double point_sigma_mm = NoiseModel{}.point_sigma_mm;
   double robot_sigma_mm = 0.02;
   double robot_sigma_deg = 0.002;
+  double max_sigma_mm = 0.0;  // 0: no quality gate
+  std::string out_path, report_path;
+  ToolDataFlags tool;
   bool json = false;
 };
 
-// What the solvers consume, however it was obtained (files now, images later).
-struct CalibrationRequest {
-  std::optional<StereoRig> rig;     // with pixels
-  std::vector<PixelSample> pixels;  // either these...
-  std::vector<PointSample> points;  // ...or these
-  std::vector<std::string> notes;   // skipped poses etc., printed as warnings
+// What the solvers gave, however the measurements were obtained.
+struct CalibrationRun {
+  std::optional<StereoRig> rig;              // pixel forms
+  std::vector<PixelSample> pixels;           // --observations
+  std::vector<std::string> notes;            // skipped poses etc., printed as warnings
+  std::vector<MethodResult> results;         // the chosen method first
+  std::optional<DatasetCalibration> images;  // DIR form
+  std::string source;                        // the folder or the measurement file
+  std::vector<std::pair<std::string, std::string>> skipped;  // id, reason
 };
 
 std::string Fixed(double x, int decimals) {
@@ -52,64 +77,254 @@ std::string Fixed(double x, int decimals) {
   return buf;
 }
 
+std::string Vec(const Eigen::Vector3d& v, int decimals) {
+  return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
+         Fixed(v.z(), decimals) + "]";
+}
+
 void CheckPositive(const std::string& flag, double value, bool allow_zero) {
   if (!std::isfinite(value) || value < 0.0 || (!allow_zero && value == 0.0))
     throw InputError(flag + ": must be a " + (allow_zero ? "non-negative" : "positive") +
                      " number, got " + std::to_string(value));
 }
 
-int SolveAndPrint(const CalibrationRequest& request, const CalibrateOptionsCli& cli) {
-  TcpCalibrationOptions options;
+// An output file's folder must exist before minutes of detection are spent.
+void CheckWritable(const std::string& flag, const std::string& path) {
+  if (path.empty()) return;
+  const fs::path parent = fs::absolute(path).parent_path();
+  if (!fs::is_directory(parent))
+    throw InputError(flag + ": " + path + ": folder " + parent.string() + " does not exist");
+  if (fs::is_directory(path)) throw InputError(flag + ": " + path + " is a folder, not a file");
+}
+
+const SerialChain* RobotByName(const std::string& name) {
+  if (name.empty()) return nullptr;
+  if (name != "irb2400") throw InputError("--robot: expected irb2400, got '" + name + "'");
+  static const SerialChain robot = Irb2400();
+  return &robot;
+}
+
+// The chosen method first; with --compare the other two follow.
+std::vector<TcpMethod> Methods(const CalibrateOptionsCli& cli) {
   const std::optional<TcpMethod> method = ParseTcpMethod(cli.method);
   if (!method) throw InputError("--method: expected ml, linear or paper, got '" + cli.method + "'");
-  options.method = *method;
-  options.noise.sigma_px = cli.sigma_px;
-  options.noise.point_sigma_mm = cli.point_sigma_mm;
-  options.noise.robot_sigma_mm = cli.robot_sigma_mm;
-  options.noise.robot_sigma_deg = cli.robot_sigma_deg;
-  const StatusOr<TcpEstimate> result = request.rig.has_value()
-                                           ? CalibrateTcp(*request.rig, request.pixels, options)
-                                           : CalibrateTcp(request.points, options);
-  if (!result.ok()) {
-    const bool refused = result.status().code() == StatusCode::kDegenerate ||
-                         result.status().code() == StatusCode::kInvalidArgument;
-    std::cerr << "tcpcal: calibration " << (refused ? "refused" : "failed") << ": "
-              << result.status().ToString() << "\n";
-    // A design that cannot determine the TCP is bad input (exit 2); anything else a failed run.
-    return refused ? 2 : 1;
+  std::vector<TcpMethod> methods = {*method};
+  if (cli.compare) {
+    for (TcpMethod m : {TcpMethod::kMaximumLikelihood, TcpMethod::kPaper, TcpMethod::kLinear})
+      if (m != *method) methods.push_back(m);
   }
-  const TcpEstimate& e = *result;
-  std::vector<std::string> warnings = request.notes;
-  warnings.insert(warnings.end(), e.warnings.begin(), e.warnings.end());
+  return methods;
+}
+
+NoiseModel Noise(const CalibrateOptionsCli& cli) {
+  NoiseModel noise;
+  noise.sigma_px = cli.sigma_px;
+  noise.point_sigma_mm = cli.point_sigma_mm;
+  noise.robot_sigma_mm = cli.robot_sigma_mm;
+  noise.robot_sigma_deg = cli.robot_sigma_deg;
+  return noise;
+}
+
+// ---- the three input forms --------------------------------------------------------------
+
+CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
+  DatasetCalibrationOptions options;
+  if (!cli.pose_format.empty()) options.dataset.pose_format = cli.pose_format;
+  if (!cli.marker.empty()) {
+    if (cli.marker != "disk" && cli.marker != "sphere")
+      throw InputError("--marker: expected disk or sphere, got '" + cli.marker + "'");
+    options.dataset.marker_type = cli.marker == "disk" ? MarkerType::kDisk : MarkerType::kSphere;
+  }
+  if (cli.marker_diameter_mm != 0.0) {
+    CheckPositive("--marker-diameter-mm", cli.marker_diameter_mm, false);
+    options.dataset.marker_diameter_mm = cli.marker_diameter_mm;
+  }
+  options.dataset.correct_bias = !cli.no_bias_correction;
+  options.dataset.robot = RobotByName(cli.robot);
+  if (isatty(STDERR_FILENO)) {
+    options.dataset.progress = [](int done, int total) {
+      constexpr int kWidth = 30;
+      const int filled = total > 0 ? done * kWidth / total : kWidth;
+      std::fprintf(stderr, "\rdetecting targets [%s%s] %d/%d poses",
+                   std::string(filled, '#').c_str(), std::string(kWidth - filled, '.').c_str(),
+                   done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+  }
+  options.methods = Methods(cli);
+  options.noise = Noise(cli);
+  StatusOr<DatasetCalibration> calibration = CalibrateDataset(cli.dataset_dir, options);
+  CalibrationRun run;
+  run.source = cli.dataset_dir;
+  if (!calibration.ok()) {
+    run.results.push_back({options.methods.front(), calibration.status()});
+    return run;
+  }
+  run.rig = calibration->dataset.rig;
+  run.results = calibration->results;
+  for (const std::string& n : calibration->dataset.notes) run.notes.push_back(n);
+  for (const DatasetPose& p : calibration->dataset.poses) {
+    if (!p.used()) {
+      run.skipped.emplace_back(p.pose.id, p.skip_reason);
+      run.notes.push_back("skipped " + p.pose.id + ": " + p.skip_reason);
+    }
+  }
+  run.images = std::move(*calibration);
+  return run;
+}
+
+CalibrationRun RunOnFiles(const CalibrateOptionsCli& cli) {
+  if (cli.poses_path.empty())
+    throw InputError(
+        "calibrate: give a dataset folder DIR, or --poses FILE with --observations FILE (and "
+        "--rig FILE or --preset NAME) or with --points FILE");
+  const bool have_obs = !cli.observations_path.empty();
+  const bool have_points = !cli.points_path.empty();
+  if (have_obs == have_points)
+    throw InputError(
+        "calibrate: give exactly one of --observations FILE (pixels, needs --rig or "
+        "--preset) and --points FILE (3-D points in the sensor frame)");
+  if (have_points && !cli.report_path.empty())
+    throw InputError(
+        "--report: the report shows pixel residuals and needs images or --observations, not "
+        "--points");
+  const PoseFileFormat format =
+      ParsePoseFileFormat(cli.pose_format.empty() ? "abb" : cli.pose_format, "--pose-format");
+  PoseFileOptions pose_options;
+  pose_options.robot = RobotByName(cli.robot);
+  const std::vector<RobotPose> poses = ReadPoseFile(cli.poses_path, format, pose_options);
+  CalibrationRun run;
+  std::vector<std::string> skipped;
+  std::vector<PointSample> points;
+  if (have_obs) {
+    if (cli.preset.empty() && cli.rig_path.empty())
+      throw InputError(
+          "calibrate: --observations needs the stereo rig: --rig FILE or --preset NAME");
+    run.rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
+    run.pixels = JoinByPoseId(poses, ReadObservationsCsv(cli.observations_path),
+                              cli.observations_path, &skipped);
+    run.source = cli.observations_path;
+  } else {
+    points = JoinByPoseId(poses, ReadPointsCsv(cli.points_path), cli.points_path, &skipped);
+    run.source = cli.points_path;
+  }
+  for (const std::string& id : skipped) {
+    run.skipped.emplace_back(id, "no measurement");
+    run.notes.push_back("pose " + id + " has no measurement and was skipped");
+  }
+  TcpCalibrationOptions options;
+  options.noise = Noise(cli);
+  for (TcpMethod method : Methods(cli)) {
+    options.method = method;
+    run.results.push_back({method, have_obs ? CalibrateTcp(*run.rig, run.pixels, options)
+                                            : CalibrateTcp(points, options)});
+  }
+  return run;
+}
+
+// ---- outputs ----------------------------------------------------------------------------
+
+nlohmann::ordered_json EstimateJson(const TcpEstimate& e) {
   const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
   const Eigen::Vector3d& t = e.sensor_from_base.translation;
-  if (cli.json) {
-    nlohmann::json j;
-    j["method"] = TcpMethodName(e.method);
-    j["tcp_mm"] = {e.tcp_in_flange.x(), e.tcp_in_flange.y(), e.tcp_in_flange.z()};
-    j["tcp_sigma_mm"] = {e.tcp_sigma_mm.x(), e.tcp_sigma_mm.y(), e.tcp_sigma_mm.z()};
-    j["tcp_95_radius_mm"] = e.tcp_95_radius_mm;
-    j["sensor_from_base"] = {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                             {"translation_mm", {t.x(), t.y(), t.z()}}};
-    j[e.residual_unit == "px" ? "rms_px" : "rms_mm"] = e.rms;
-    j["poses_used"] = e.poses_used.size();
-    j["rejected_poses"] = e.rejected_poses;
-    j["warnings"] = warnings;
-    std::cout << j.dump(2) << "\n";
-    return 0;
+  nlohmann::ordered_json j;
+  j["method"] = TcpMethodName(e.method);
+  j["tcp_mm"] = {e.tcp_in_flange.x(), e.tcp_in_flange.y(), e.tcp_in_flange.z()};
+  j["tcp_sigma_mm"] = {e.tcp_sigma_mm.x(), e.tcp_sigma_mm.y(), e.tcp_sigma_mm.z()};
+  j["tcp_95_radius_mm"] = e.tcp_95_radius_mm;
+  j["sensor_from_base"] = {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                           {"translation_mm", {t.x(), t.y(), t.z()}}};
+  j[e.residual_unit == "px" ? "rms_px" : "rms_mm"] = e.rms;
+  j["poses_used"] = e.poses_used.size();
+  j["rejected_poses"] = e.rejected_poses;
+  return j;
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// The quality gate: every per-axis TCP sigma within the limit.
+std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpEstimate& e) {
+  if (cli.max_sigma_mm <= 0.0) return std::nullopt;
+  int axis = 0;
+  const double largest = e.tcp_sigma_mm.maxCoeff(&axis);
+  QualityGateResult gate;
+  gate.passed = largest <= cli.max_sigma_mm;
+  gate.criterion = "max TCP sigma <= " + Fixed(cli.max_sigma_mm, 4) + " mm";
+  gate.detail = "largest sigma " + Fixed(largest, 4) + " mm (" + std::string(1, "xyz"[axis]) + ")";
+  return gate;
+}
+
+nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& e,
+                                  const std::vector<std::string>& warnings,
+                                  const std::optional<QualityGateResult>& gate,
+                                  const ToolData& tool_data) {
+  nlohmann::ordered_json j = EstimateJson(e);
+  j["warnings"] = warnings;
+  j["status"] = gate && !gate->passed ? "failed" : "ok";
+  if (gate) {
+    j["quality_gate"] = {
+        {"passed", gate->passed}, {"criterion", gate->criterion}, {"detail", gate->detail}};
   }
-  const Eigen::Vector3d& p = e.tcp_in_flange;
-  std::cout << "method " << TcpMethodName(e.method) << "\n"
-            << "tcp_mm (flange frame):      [" << Fixed(p.x(), 4) << ", " << Fixed(p.y(), 4) << ", "
-            << Fixed(p.z(), 4) << "]\n"
-            << "tcp_sigma_mm:               [" << Fixed(e.tcp_sigma_mm.x(), 4) << ", "
-            << Fixed(e.tcp_sigma_mm.y(), 4) << ", " << Fixed(e.tcp_sigma_mm.z(), 4) << "]\n"
+  j["flange_from_tool"] = {{"translation_mm", j["tcp_mm"]}, {"rotation_wxyz", {1, 0, 0, 0}}};
+  j["tool_data"] = ToolDataJson(tool_data);
+  nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
+  for (const auto& [id, reason] : run.skipped) skipped.push_back({{"id", id}, {"reason", reason}});
+  j["skipped_poses"] = skipped;
+  if (run.results.size() > 1) {
+    nlohmann::ordered_json compare = nlohmann::ordered_json::array();
+    for (const MethodResult& r : run.results) {
+      if (r.estimate.ok()) {
+        compare.push_back(EstimateJson(*r.estimate));
+      } else {
+        compare.push_back(
+            {{"method", TcpMethodName(r.method)}, {"error", r.estimate.status().message()}});
+      }
+    }
+    j["compare"] = compare;
+  }
+  j["input"] = run.source;
+  j["created_utc"] = UtcNow();
+  j["tcpcal_version"] = TCPCAL_VERSION;
+  return j;
+}
+
+void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
+                  const std::vector<std::string>& warnings,
+                  const std::optional<QualityGateResult>& gate, const ToolData& tool_data) {
+  const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
+  const Eigen::Vector3d& t = e.sensor_from_base.translation;
+  if (run.results.size() > 1) {
+    std::cout << "method   tcp_mm (flange frame)              sigma_mm                    "
+                 "95% radius  rms      poses\n";
+    for (const MethodResult& r : run.results) {
+      std::printf("%-8s ", TcpMethodName(r.method));
+      if (!r.estimate.ok()) {
+        std::printf("no result: %s\n", r.estimate.status().message().c_str());
+        continue;
+      }
+      const TcpEstimate& m = *r.estimate;
+      std::printf("%-34s %-27s %-11s %s %-4s %zu\n", Vec(m.tcp_in_flange, 4).c_str(),
+                  Vec(m.tcp_sigma_mm, 4).c_str(), Fixed(m.tcp_95_radius_mm, 4).c_str(),
+                  Fixed(m.rms, 4).c_str(), m.residual_unit.c_str(), m.poses_used.size());
+    }
+    std::cout << "\nresult (" << TcpMethodName(e.method) << "):\n";
+  } else {
+    std::cout << "method " << TcpMethodName(e.method) << "\n";
+  }
+  std::cout << "tcp_mm (flange frame):      " << Vec(e.tcp_in_flange, 4) << "\n"
+            << "tcp_sigma_mm:               " << Vec(e.tcp_sigma_mm, 4) << "\n"
             << "tcp_95_radius_mm:           " << Fixed(e.tcp_95_radius_mm, 4)
             << "  (sphere holding 95 % of the 3-D error)\n"
             << "sensor_from_base q_wxyz:    [" << Fixed(q.w(), 6) << ", " << Fixed(q.x(), 6) << ", "
             << Fixed(q.y(), 6) << ", " << Fixed(q.z(), 6) << "]\n"
-            << "sensor_from_base t_mm:      [" << Fixed(t.x(), 3) << ", " << Fixed(t.y(), 3) << ", "
-            << Fixed(t.z(), 3) << "]\n"
+            << "sensor_from_base t_mm:      " << Vec(t, 3) << "\n"
             << "rms_" << e.residual_unit << ":                     " << Fixed(e.rms, 4) << " over "
             << e.poses_used.size() << " poses\n";
   if (!e.rejected_poses.empty()) {
@@ -118,35 +333,99 @@ int SolveAndPrint(const CalibrationRequest& request, const CalibrateOptionsCli& 
     std::cout << "\n";
   }
   for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
-  return 0;
+  std::cout << "\ntool data:\n" << ToolDataText(tool_data);
+  if (gate) {
+    std::cout << "\nquality gate " << (gate->passed ? "PASSED" : "FAILED") << ": "
+              << gate->criterion << "; " << gate->detail << "\n";
+  }
 }
 
-// The images form: detect and correct every target of the folder, then solve as from files.
-CalibrationRequest RequestFromDataset(const CalibrateOptionsCli& cli) {
-  ImageDatasetOptions options;
-  if (!cli.pose_format.empty()) options.pose_format = cli.pose_format;
-  if (!cli.marker.empty()) {
-    if (cli.marker != "disk" && cli.marker != "sphere")
-      throw InputError("--marker: expected disk or sphere, got '" + cli.marker + "'");
-    options.marker_type = cli.marker == "disk" ? MarkerType::kDisk : MarkerType::kSphere;
+CalibrationReport BuildReport(const CalibrationRun& run, const CalibrateOptionsCli& cli,
+                              const std::vector<std::string>& warnings,
+                              const std::optional<QualityGateResult>& gate,
+                              const ToolData& tool_data) {
+  CalibrationReport report = run.images ? MakeCalibrationReport(*run.images)
+                                        : MakeCalibrationReport(*run.rig, run.pixels, run.results);
+  report.title = "TCP calibration — " + fs::path(run.source).filename().string();
+  report.dataset = run.source;
+  report.quality_gate = gate;
+  for (const auto& [controller, text] : ToolDataSnippets(tool_data))
+    report.tool_data.push_back({controller, text});
+  // The dataset's own notes are already in the report; add the rest once.
+  for (const std::string& w : warnings) {
+    if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end())
+      report.warnings.push_back(w);
   }
-  if (cli.marker_diameter_mm != 0.0) {
-    CheckPositive("--marker-diameter-mm", cli.marker_diameter_mm, false);
-    options.marker_diameter_mm = cli.marker_diameter_mm;
+  report.versions = {{"tcpcal", TCPCAL_VERSION}, {"OpenCV", cv::getVersionString()}};
+  report.timestamps = {{"calibrated", UtcNow()}};
+  report.settings = {{"--method", cli.method + (cli.compare ? " (--compare)" : "")},
+                     {"noise", "sigma_px " + Fixed(cli.sigma_px, 3) + " (detector covariance " +
+                                   "where available), robot " + Fixed(cli.robot_sigma_mm, 3) +
+                                   " mm / " + Fixed(cli.robot_sigma_deg, 4) + " deg"}};
+  if (run.images) {
+    report.settings.push_back({"centres", cli.no_bias_correction
+                                              ? "raw ellipse centres (--no-bias-correction)"
+                                              : "perspective-bias corrected"});
   }
-  if (isatty(STDERR_FILENO)) {
-    options.progress = [](int done, int total) {
-      std::fprintf(stderr, "\rdetecting targets: %d/%d poses", done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
+  if (cli.max_sigma_mm > 0.0) {
+    report.settings.push_back({"--max-sigma-mm", Fixed(cli.max_sigma_mm, 4)});
   }
-  const ImageDataset ds = LoadImageDataset(cli.dataset_dir, options);
-  CalibrationRequest request;
-  request.rig = ds.rig;
-  request.pixels = ds.Samples();
-  for (const std::string& n : ds.notes) request.notes.push_back(n);
-  for (const std::string& s : ds.SkippedPoses()) request.notes.push_back("skipped " + s);
-  return request;
+  for (const std::string& path : {cli.poses_path, cli.observations_path, cli.rig_path}) {
+    if (path.empty() || !fs::exists(path)) continue;
+    report.inputs.push_back({path, std::to_string(fs::file_size(path)) + " bytes"});
+  }
+  return report;
+}
+
+// Solves, prints and writes; the exit code.
+int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  const MethodResult& first = run.results.front();
+  if (!first.estimate.ok()) {
+    const StatusCode code = first.estimate.status().code();
+    const bool refused = code == StatusCode::kDegenerate || code == StatusCode::kInvalidArgument;
+    std::cerr << "tcpcal: calibration " << (refused ? "refused" : "failed") << ": "
+              << first.estimate.status().ToString() << "\n";
+    // A design or dataset that cannot determine the TCP is bad input (exit 2); anything else
+    // is a failed run.
+    return refused ? 2 : 1;
+  }
+  const TcpEstimate& e = *first.estimate;
+  std::vector<std::string> warnings = run.notes;
+  warnings.insert(warnings.end(), e.warnings.begin(), e.warnings.end());
+  for (size_t i = 1; i < run.results.size(); ++i) {
+    if (!run.results[i].estimate.ok())
+      warnings.push_back(std::string(TcpMethodName(run.results[i].method)) +
+                         " gave no result: " + run.results[i].estimate.status().message());
+  }
+  const ToolDataFlags defaults;
+  if (cli.tool.abb_tooldata.empty() && cli.tool.mass_kg == defaults.mass_kg &&
+      cli.tool.cog_mm == defaults.cog_mm)
+    warnings.push_back(
+        "the ABB tooldata's load (1 kg at the flange) is a placeholder: pass the tool's current "
+        "tooldata with --abb-tooldata to keep its load, or give --mass-kg and --cog-mm");
+  const std::optional<QualityGateResult> gate = Gate(cli, e);
+  const ToolData tool_data =
+      FormatToolData(Rigid3::Translation(e.tcp_in_flange), ToToolDataOptions(cli.tool));
+  const nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  if (cli.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    PrintSummary(run, e, warnings, gate, tool_data);
+  }
+  if (!cli.out_path.empty()) {
+    WriteFileAtomically(cli.out_path, j.dump(2) + "\n");
+    if (!cli.json) std::cout << "wrote " << cli.out_path << "\n";
+  }
+  if (!cli.report_path.empty()) {
+    WriteCalibrationReport(cli.report_path, BuildReport(run, cli, warnings, gate, tool_data));
+    if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";
+  }
+  if (gate && !gate->passed) {
+    std::cerr << "tcpcal: quality gate failed: " << gate->criterion << "; " << gate->detail
+              << " (results written, marked failed)\n";
+    return 1;
+  }
+  return 0;
 }
 
 int RunCalibrate(const CalibrateOptionsCli& cli) {
@@ -154,71 +433,63 @@ int RunCalibrate(const CalibrateOptionsCli& cli) {
   CheckPositive("--point-sigma-mm", cli.point_sigma_mm, false);
   CheckPositive("--robot-sigma-mm", cli.robot_sigma_mm, true);
   CheckPositive("--robot-sigma-deg", cli.robot_sigma_deg, true);
+  CheckPositive("--max-sigma-mm", cli.max_sigma_mm, true);
+  CheckWritable("--out", cli.out_path);
+  CheckWritable("--report", cli.report_path);
+  // Tool-data flags are checked before the solve too: a typo must not cost a calibration run.
+  FormatToolData(Rigid3(), ToToolDataOptions(cli.tool));
   if (!cli.dataset_dir.empty()) {
     if (!cli.poses_path.empty() || !cli.observations_path.empty() || !cli.points_path.empty())
       throw InputError(
           "calibrate: give either a dataset folder DIR or --poses with --observations/--points, "
           "not both");
-    return SolveAndPrint(RequestFromDataset(cli), cli);
+    return Finish(RunOnDataset(cli), cli);
   }
-  if (cli.poses_path.empty())
+  if (!cli.marker.empty() || cli.marker_diameter_mm != 0.0 || cli.no_bias_correction)
     throw InputError(
-        "calibrate: --poses FILE is required (with --observations FILE and --rig "
-        "FILE or --preset NAME, or with --points FILE)");
-  const bool have_obs = !cli.observations_path.empty();
-  const bool have_points = !cli.points_path.empty();
-  if (have_obs == have_points)
-    throw InputError(
-        "calibrate: give exactly one of --observations FILE (pixels, needs --rig or "
-        "--preset) and --points FILE (3-D points in the sensor frame)");
-  const PoseFileFormat format =
-      ParsePoseFileFormat(cli.pose_format.empty() ? "abb" : cli.pose_format, "--pose-format");
-  const std::vector<RobotPose> poses = ReadPoseFile(cli.poses_path, format);
-  CalibrationRequest request;
-  std::vector<std::string> skipped;
-  if (have_obs) {
-    if (cli.preset.empty() && cli.rig_path.empty())
-      throw InputError(
-          "calibrate: --observations needs the stereo rig: --rig FILE or --preset NAME");
-    request.rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
-    request.pixels = JoinByPoseId(poses, ReadObservationsCsv(cli.observations_path),
-                                  cli.observations_path, &skipped);
-  } else {
-    request.points = JoinByPoseId(poses, ReadPointsCsv(cli.points_path), cli.points_path, &skipped);
-  }
-  for (const std::string& id : skipped)
-    request.notes.push_back("pose " + id + " has no measurement and was skipped");
-  return SolveAndPrint(request, cli);
+        "--marker/--marker-diameter-mm/--no-bias-correction: apply to a dataset folder of images "
+        "only (--observations are centres already)");
+  return Finish(RunOnFiles(cli), cli);
 }
 
 void RegisterCalibrate(CLI::App& app, RunFn& run) {
   auto o = std::make_shared<CalibrateOptionsCli>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
-      "Calibrate the TCP (and sensor_from_base) from robot poses and target-centre "
-      "measurements (pixels or 3-D points)");
+      "Calibrate the TCP (and sensor_from_base) from a dataset folder of images, or from robot "
+      "poses and target-centre measurements (pixels or 3-D points)");
+  cmd->add_option("dir", o->dataset_dir,
+                  "dataset folder of images: rig.yaml, poses.csv, left/<id>.png, right/<id>.png, "
+                  "dataset.json (docs/formats.md)");
   auto* preset = cmd->add_option("--preset", o->preset, "built-in rig: paper-2015");
   auto* rig = cmd->add_option("--rig", o->rig_path, "OpenCV stereo YAML (M1 D1 M2 D2 R T)");
   preset->excludes(rig);
   cmd->add_option("--extrinsics", o->extrinsics_path, "extrinsics file (R T) of the two-file form")
       ->needs(rig);
-  cmd->add_option("dir", o->dataset_dir,
-                  "dataset folder of images: rig.yaml, poses.csv, left/<id>.png, right/<id>.png, "
-                  "dataset.json (docs/formats.md)");
-  cmd->add_option("--marker", o->marker, "target type for a dataset folder: disk or sphere");
-  cmd->add_option("--marker-diameter-mm", o->marker_diameter_mm,
-                  "target diameter for a dataset folder, mm (default: dataset.json's)");
   cmd->add_option("--poses", o->poses_path, "poses.csv: id,x_mm,y_mm,z_mm,q1,q2,q3,q4[,kind]");
-  cmd->add_option("--pose-format", o->pose_format, "pose file format: abb, kuka, fanuc, ...")
-      ->capture_default_str();
+  cmd->add_option("--pose-format", o->pose_format,
+                  "pose file format (default abb, or dataset.json's): abb, kuka, fanuc, yaskawa, "
+                  "ur, joints, abb-text, kuka-text, fanuc-text, yaskawa-text, ur-text");
+  cmd->add_option("--robot", o->robot,
+                  "robot model for --pose-format joints (the controller's joint values): irb2400");
   cmd->add_option("--observations", o->observations_path,
                   "observations.csv: id,u_left,v_left,u_right,v_right (px)");
   cmd->add_option("--points", o->points_path,
                   "points.csv: id,x_mm,y_mm,z_mm in the sensor frame (instead of --observations)");
+  cmd->add_option("--marker", o->marker, "target type for a dataset folder: disk or sphere");
+  cmd->add_option("--marker-diameter-mm", o->marker_diameter_mm,
+                  "target diameter for a dataset folder, mm (default: dataset.json's)");
+  cmd->add_flag("--no-bias-correction", o->no_bias_correction,
+                "use the raw ellipse centres (for comparison; biased at tilted poses)");
   cmd->add_option("--method", o->method, "ml (maximum likelihood), linear or paper")
       ->check(CLI::IsMember({"ml", "linear", "paper"}))
       ->capture_default_str();
-  cmd->add_option("--sigma-px", o->sigma_px, "target-centre noise, 1 sigma per coordinate, px")
+  cmd->add_flag("--compare", o->compare,
+                "also run the other two methods and show them side by side (the result stays "
+                "--method's)");
+  cmd->add_option("--sigma-px", o->sigma_px,
+                  "target-centre noise, 1 sigma per coordinate, px (images: the detector's own "
+                  "covariance is used)")
       ->capture_default_str();
   cmd->add_option("--point-sigma-mm", o->point_sigma_mm,
                   "3-D point noise for --points, 1 sigma per axis, mm")
@@ -229,6 +500,12 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
   cmd->add_option("--robot-sigma-deg", o->robot_sigma_deg,
                   "robot orientation noise, 1 sigma per base axis, deg")
       ->capture_default_str();
+  cmd->add_option("--max-sigma-mm", o->max_sigma_mm,
+                  "quality gate: exit 1 (results written, marked failed) when any TCP sigma "
+                  "exceeds this, mm");
+  cmd->add_option("--out", o->out_path, "write tool.json: the result, tool data and status");
+  cmd->add_option("--report", o->report_path, "write the HTML report (docs/report.md)");
+  AddToolDataFlags(cmd, o->tool);
   cmd->add_flag("--json", o->json, "print JSON (keys in docs/cli.md)");
   cmd->callback([o, &run] { run = [o] { return RunCalibrate(*o); }; });
 }

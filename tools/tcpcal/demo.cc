@@ -15,6 +15,7 @@
 #include "tcpcal/sim/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/util/input_error.h"
+#include "tool_data_flags.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -100,11 +101,8 @@ int RunDemo(const DemoOptions& o) {
   CalibrationReport report = MakeCalibrationReport(*calibration);
   report.title = "TCP calibration — tcpcal demo (simulated paper-2015 cell)";
   report.gt_tcp_in_flange = gt_tcp;
-  report.tool_data = {{"ABB", tool_data.abb},
-                      {"KUKA", tool_data.kuka},
-                      {"Fanuc", tool_data.fanuc},
-                      {"Yaskawa", tool_data.yaskawa},
-                      {"UR", tool_data.ur}};
+  for (const auto& [controller, text] : ToolDataSnippets(tool_data))
+    report.tool_data.push_back({controller, text});
   report.versions = {{"tcpcal", TCPCAL_VERSION}};
   const fs::path report_path = dir / "report.html";
   WriteCalibrationReport(report_path, report);

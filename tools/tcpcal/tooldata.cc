@@ -10,6 +10,7 @@
 #include "tcpcal/geometry/vendor_pose.h"
 #include "tcpcal/report/tool_data.h"
 #include "tcpcal/util/input_error.h"
+#include "tool_data_flags.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -18,14 +19,7 @@ struct ToolDataCliOptions {
   std::vector<double> tcp_mm;
   std::string tool;
   std::string tool_format = "abb";
-  std::string abb_tooldata;
-  std::string abb_name = "tcpcal_tool";
-  double mass_kg = 1.0;
-  std::vector<double> cog_mm = {0.0, 0.0, 0.0};
-  int kuka_tool = 1;
-  bool kuka_x_forward = false;
-  int fanuc_utool = 1;
-  int yaskawa_tool = 0;
+  ToolDataFlags flags;
   bool json = false;
 };
 
@@ -45,25 +39,7 @@ int RunToolData(const ToolDataCliOptions& o) {
     }
     flange_from_tool = Rigid3::Translation(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
   }
-  if (o.kuka_tool < 1 || o.kuka_tool > 16) throw InputError("--kuka-tool: must be in 1..16");
-  if (o.fanuc_utool < 1 || o.fanuc_utool > 10) throw InputError("--fanuc-utool: must be in 1..10");
-  if (o.yaskawa_tool < 0 || o.yaskawa_tool > 63) {
-    throw InputError("--yaskawa-tool: must be in 0..63");
-  }
-  if (!std::isfinite(o.mass_kg)) throw InputError("--mass-kg: must be finite");
-  for (double v : o.cog_mm) {
-    if (!std::isfinite(v)) throw InputError("--cog-mm: must be finite");
-  }
-  ToolDataOptions options;
-  options.abb_name = o.abb_name;
-  options.abb_existing_tooldata = o.abb_tooldata;
-  options.abb_mass_kg = o.mass_kg;
-  options.abb_cog_mm = Eigen::Vector3d(o.cog_mm[0], o.cog_mm[1], o.cog_mm[2]);
-  options.kuka_tool_number = o.kuka_tool;
-  options.kuka_tool_along_x = o.kuka_x_forward;
-  options.fanuc_utool_number = o.fanuc_utool;
-  options.yaskawa_tool_number = o.yaskawa_tool;
-  const ToolData data = FormatToolData(flange_from_tool, options);
+  const ToolData data = FormatToolData(flange_from_tool, ToToolDataOptions(o.flags));
   if (o.json) {
     std::cout << ToolDataJson(data).dump(2) << "\n";
   } else {
@@ -86,20 +62,7 @@ void RegisterToolData(CLI::App& app, RunFn& run) {
                   "'[[0.12,0.25,165.53],[1,0,0,0]]'");
   cmd->add_option("--tool-format", o->tool_format, "abb, kuka, fanuc, yaskawa or ur")
       ->capture_default_str();
-  cmd->add_option("--abb-tooldata", o->abb_tooldata,
-                  "existing ABB tooldata: only its tframe is replaced, the load is kept");
-  cmd->add_option("--abb-name", o->abb_name, "name of a new ABB tooldata")->capture_default_str();
-  cmd->add_option("--mass-kg", o->mass_kg, "tool mass for a new ABB tooldata, kg (> 0)")
-      ->capture_default_str();
-  cmd->add_option("--cog-mm", o->cog_mm, "tool centre of gravity X,Y,Z in the flange, mm")
-      ->expected(3)
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--kuka-tool", o->kuka_tool, "KUKA TOOL_DATA number")->capture_default_str();
-  cmd->add_flag("--kuka-x-forward", o->kuka_x_forward,
-                "write the KUKA frame with +X along the tool's z axis (KUKA's tool direction)");
-  cmd->add_option("--fanuc-utool", o->fanuc_utool, "Fanuc UTOOL number")->capture_default_str();
-  cmd->add_option("--yaskawa-tool", o->yaskawa_tool, "Yaskawa tool number")->capture_default_str();
+  AddToolDataFlags(cmd, o->flags);
   cmd->add_flag("--json", o->json, "print the JSON object tool.json holds");
   cmd->callback([o, &run] { run = [o] { return RunToolData(*o); }; });
 }

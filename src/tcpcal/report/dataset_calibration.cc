@@ -27,6 +27,17 @@ std::optional<Eigen::Vector2d> CorrectedCenter(const CameraDetection& d) {
   return d.center_px;
 }
 
+void AddEstimates(const std::vector<MethodResult>& results, CalibrationReport* report) {
+  for (const MethodResult& r : results) {
+    if (r.estimate.ok()) {
+      report->estimates.push_back(*r.estimate);
+    } else {
+      report->warnings.push_back(std::string(TcpMethodName(r.method)) +
+                                 " gave no result: " + r.estimate.status().message());
+    }
+  }
+}
+
 ReportTargetView TargetView(const CameraDetection& d) {
   ReportTargetView view;
   if (!d.found) {
@@ -92,16 +103,27 @@ CalibrationReport MakeCalibrationReport(const DatasetCalibration& calibration) {
     rp.skip_reason = p.skip_reason;
     report.poses.push_back(std::move(rp));
   }
-  for (const MethodResult& r : calibration.results) {
-    if (r.estimate.ok()) {
-      report.estimates.push_back(*r.estimate);
-    } else {
-      report.warnings.push_back(std::string(TcpMethodName(r.method)) +
-                                " gave no result: " + r.estimate.status().message());
-    }
-  }
+  AddEstimates(calibration.results, &report);
   report.warnings.insert(report.warnings.end(), calibration.dataset.notes.begin(),
                          calibration.dataset.notes.end());
+  return report;
+}
+
+CalibrationReport MakeCalibrationReport(const StereoRig& rig,
+                                        const std::vector<PixelSample>& samples,
+                                        const std::vector<MethodResult>& results) {
+  CalibrationReport report;
+  report.rig = rig;
+  for (const PixelSample& s : samples) {
+    ReportPose rp;
+    rp.id = s.id;
+    rp.kind = s.kind;
+    rp.base_from_flange = s.base_from_flange;
+    rp.left.corrected_center_px = s.uv_left;
+    rp.right.corrected_center_px = s.uv_right;
+    report.poses.push_back(std::move(rp));
+  }
+  AddEstimates(results, &report);
   return report;
 }
 

@@ -61,4 +61,10 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
 // quality gate, truth, versions and settings.
 CalibrationReport MakeCalibrationReport(const DatasetCalibration& calibration);
 
+// The same for measured centres without images (`calibrate --observations`): every sample is a
+// used pose with its pixels as the measured centres and no crops.
+CalibrationReport MakeCalibrationReport(const StereoRig& rig,
+                                        const std::vector<PixelSample>& samples,
+                                        const std::vector<MethodResult>& results);
+
 }  // namespace tcpcal

@@ -1,10 +1,7 @@
 # The report's rendering check in headless Chromium (Debian's `chromium`), ctest label
-# `chromium`. Not part of the report layer's globbed unit test: it needs a browser and takes
-# ~20 s. Wire it from the top-level CMakeLists.txt after the layers:
-#   if(TCPCAL_BUILD_TESTS AND TARGET tcpcal_report)
-#     add_subdirectory(src/tcpcal/report/chromium)
-#   endif()
-# Run: ctest -L chromium. It FAILS (never skips) when chromium is not installed.
+# `chromium`, added by the top-level CMakeLists.txt. Not part of the report layer's globbed unit
+# test: it needs a browser. Run: ctest -L chromium. It FAILS (never skips) when chromium is not
+# installed.
 add_executable(report_chromium_test report_chromium_test.cc)
 target_compile_options(report_chromium_test PRIVATE ${TCPCAL_WARNINGS})
 target_compile_definitions(report_chromium_test PRIVATE
