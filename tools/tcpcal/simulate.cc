@@ -36,6 +36,8 @@ struct SimulateOptions {
   std::vector<double> nominal_tcp_mm = {0.0, 0.0, 165.0};
   std::vector<double> tcp_mm = {kPaperTcpInFlangeMm.x(), kPaperTcpInFlangeMm.y(),
                                 kPaperTcpInFlangeMm.z()};
+  std::vector<double> bump_mm = {0.0, 0.0, 0.0};
+  double bump_deg = 0.0;
   std::string marker = "disk";
   double marker_diameter_mm = 0.0;  // 0: 6 mm for a disk, 10 mm for a sphere
   double margin_px = 20.0;
@@ -78,12 +80,17 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
           "--max-facing-deg", "must be in (0, 90] deg", o.max_facing_deg);
   RequireFinite3(o.nominal_tcp_mm, "--nominal-tcp-mm");
   RequireFinite3(o.tcp_mm, "--tcp-mm");
+  RequireFinite3(o.bump_mm, "--bump-mm");
+  Require(std::isfinite(o.bump_deg) && std::abs(o.bump_deg) < 180, "--bump-deg",
+          "must be in (-180, 180) deg", o.bump_deg);
 
   SimulationOptions s;
   s.seed = o.seed;
   s.cell.rig_preset = o.preset;
   s.cell.gt_flange_from_tool =
       Rigid3::Translation(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
+  s.bump_translation_mm = Eigen::Vector3d(o.bump_mm[0], o.bump_mm[1], o.bump_mm[2]);
+  s.bump_rotation_x_rad = o.bump_deg * kDegToRad;
   Marker& marker = s.cell.markers.at(0);
   if (o.marker == "disk") {
     marker.type = MarkerType::kDisk;
@@ -184,6 +191,15 @@ void RegisterSimulate(CLI::App& app, RunFn& run) {
       ->capture_default_str();
   cmd->add_option("--tcp-mm", o->tcp_mm, "the true TCP, x y z in the flange frame, mm")
       ->expected(3)
+      ->capture_default_str();
+  cmd->add_option("--bump-mm", o->bump_mm,
+                  "a collision after the reference calibration: move the true TCP by x,y,z in "
+                  "the flange frame, mm; the sensor stays where the unbumped tool put it")
+      ->expected(3)
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--bump-deg", o->bump_deg,
+                  "with the bump, turn the true tool frame about its own x axis, deg")
       ->capture_default_str();
   cmd->add_option("--marker", o->marker, "target on the tool tip: disk or sphere")
       ->capture_default_str();

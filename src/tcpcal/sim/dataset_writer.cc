@@ -175,6 +175,12 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
   truth["sensor_from_base"] = Transform(cell.gt_sensor_from_base);
   truth["nominal_flange_from_tool"] = Transform(o.trajectory.nominal_flange_from_tool);
   truth["markers"] = Markers(cell.markers);
+  if (!o.bump_translation_mm.isZero() || o.bump_rotation_x_rad != 0.0) {
+    // Only bumped datasets carry the key, so earlier truth files stay byte-identical.
+    truth["bump"] = {{"translation_mm", Vector(o.bump_translation_mm)},
+                     {"rotation_x_deg", o.bump_rotation_x_rad * kRadToDeg},
+                     {"reference_flange_from_tool", Transform(o.cell.gt_flange_from_tool)}};
+  }
 
   ordered_json robot;
   robot["model"] = cell.nominal_robot.name();

@@ -1,6 +1,9 @@
 #include "tcpcal/sim/simulation.h"
 
+#include <cmath>
 #include <random>
+
+#include "tcpcal/util/check.h"
 
 namespace tcpcal {
 
@@ -17,12 +20,24 @@ void SimulationOptions::Check() const {
   kinematic_error_sizes.Check();
   repeatability.Check();
   render.Check();
+  TCPCAL_CHECK(bump_translation_mm.allFinite());
+  TCPCAL_CHECK(std::isfinite(bump_rotation_x_rad));
+}
+
+Rigid3 BumpedFlangeFromTool(const SimulationOptions& options) {
+  const Rigid3& reference = options.cell.gt_flange_from_tool;
+  const Eigen::Quaterniond turn(
+      Eigen::AngleAxisd(options.bump_rotation_x_rad, Eigen::Vector3d::UnitX()));
+  return Rigid3((reference.rotation * turn).normalized(),
+                reference.translation + options.bump_translation_mm);
 }
 
 StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
   options.Check();
   StatusOr<Cell> cell = MakeCell(options.cell);
   if (!cell.ok()) return cell.status();
+  // After MakeCell: the sensor was placed for the reference tool and stays where it is.
+  cell->gt_flange_from_tool = BumpedFlangeFromTool(options);
   StatusOr<std::vector<TrajectoryPose>> trajectory = PlanTrajectory(*cell, options.trajectory);
   if (!trajectory.ok()) return trajectory.status();
 

@@ -51,6 +51,14 @@ struct SimulationOptions {
   bool render_images = true;
   // Image formation (levels, super-sampling, blur sigma, read noise, shot noise).
   RenderOptions render = DefaultSimulationRenderOptions();
+  // A "bump" (a collision after the reference calibration, issue G): the true tool becomes
+  //   gt_flange_from_tool = Rigid3(R_ref * Rx(bump_rotation_x_rad), t_ref + bump_translation_mm)
+  // where (R_ref, t_ref) = cell.gt_flange_from_tool: the TCP moves by bump_translation_mm in
+  // the flange frame and the tool frame turns about its own x axis. The cell, and so
+  // gt_sensor_from_base, is built from the UNBUMPED tool, so a reference dataset and a bumped
+  // one made from the same options share the sensor and base, as after a real collision.
+  Eigen::Vector3d bump_translation_mm = Eigen::Vector3d::Zero();
+  double bump_rotation_x_rad = 0.0;
 
   // CHECKs every nested Check().
   void Check() const;
@@ -76,11 +84,16 @@ struct SimulatedPose {
 
 struct SimulatedDataset {
   SimulationOptions options;
+  // cell.gt_flange_from_tool is the tool as simulated (bumped, if a bump is set);
+  // options.cell.gt_flange_from_tool is the one before the bump.
   Cell cell;
   // The robot's true errors (all zero when kinematic_errors is false).
   KinematicErrors gt_kinematic_errors;
   std::vector<SimulatedPose> poses;
 };
+
+// options.cell.gt_flange_from_tool with the bump applied (identity bump: unchanged).
+Rigid3 BumpedFlangeFromTool(const SimulationOptions& options);
 
 // Builds the cell, plans the trajectory and simulates every pose (file comment). Fails, with
 // the pose and the reason, when the cell cannot be built (unknown rig preset, start joints out

@@ -124,6 +124,33 @@ TEST(Simulation, SameSeedSameDatasetOtherSeedOtherNoise) {
   }
 }
 
+// A bump changes only the tool: same sensor and base, same commanded and reported poses,
+// the TCP moved by the offset and the tool turned about its x axis.
+TEST(Simulation, BumpMovesTheToolButNotTheSensor) {
+  SimulationOptions options = NoImages();
+  const StatusOr<SimulatedDataset> reference = Simulate(options);
+  options.bump_translation_mm = Eigen::Vector3d(0.8, 0.0, 0.0);
+  options.bump_rotation_x_rad = 0.5 * kDeg;
+  const StatusOr<SimulatedDataset> bumped = Simulate(options);
+  ASSERT_TRUE(reference.ok() && bumped.ok());
+  EXPECT_EQ(bumped->cell.gt_sensor_from_base.translation,
+            reference->cell.gt_sensor_from_base.translation);
+  EXPECT_TRUE(bumped->cell.gt_flange_from_tool.translation.isApprox(
+      kPaperTcpInFlangeMm + Eigen::Vector3d(0.8, 0.0, 0.0), 1e-15));
+  const Eigen::AngleAxisd turn(reference->cell.gt_flange_from_tool.rotation.inverse() *
+                               bumped->cell.gt_flange_from_tool.rotation);
+  EXPECT_NEAR(turn.angle(), 0.5 * kDeg, 1e-12);
+  EXPECT_NEAR(std::abs(turn.axis().x()), 1.0, 1e-9);
+  ASSERT_EQ(bumped->poses.size(), reference->poses.size());
+  for (size_t i = 0; i < bumped->poses.size(); ++i) {
+    const SimulatedPose& a = reference->poses[i];
+    const SimulatedPose& b = bumped->poses[i];
+    EXPECT_EQ(a.base_from_flange.translation, b.base_from_flange.translation);
+    // The TCP in the sensor moved by the offset turned into the sensor frame: 0.8 mm.
+    EXPECT_NEAR((b.gt_tcp_in_sensor - a.gt_tcp_in_sensor).norm(), 0.8, 1e-9) << a.id;
+  }
+}
+
 TEST(Simulation, BadTiltFailsNamingThePose) {
   SimulationOptions options = NoImages();
   options.trajectory.tilt_rad = 70.0 * kDeg;
