@@ -6,6 +6,11 @@
 // Outputs: a summary (or --json), tool.json (--out), the HTML report (--report, pixel forms),
 // and the exit code: 0 ok, 1 the --max-sigma-mm gate failed (outputs still written, marked
 // failed), 2 bad input or a design that cannot determine the TCP.
+// With --cell FILE (issue G.4): when FILE does not exist, a full calibration that also writes
+// it (dataset/cell_file.h); when it exists, a re-calibration of the tool with the stored
+// sensor_from_base held fixed (RecalibrateTcp: orientation poses suffice), refused (exit 2)
+// when the residuals show that the sensor or the robot base has moved, and the tool in FILE
+// updated on success.
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,11 +23,14 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
+#include <optional>
 #include <string>
 
 #include "subcommand.h"
+#include "tcpcal/calib/recalibration.h"
 #include "tcpcal/calib/tcp_calibration.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
@@ -58,7 +66,20 @@ struct CalibrateOptionsCli {
   std::string out_path, report_path;
   ToolDataFlags tool;
   bool json = false;
+  std::string cell_path;  // --cell: written when missing, re-calibrated against when present
+  std::string tool_name = "tool";
+  std::optional<CellFile> cell;  // read from cell_path when it exists
 };
+
+// A re-calibration is refused when the residuals' chi2 per degree of freedom, over every pose
+// of a solve without outlier rejection (so that rejection cannot hide a moved cell), exceeds
+// this. A right noise model gives chi2/dof ~ 1 (for 3-4 poses, > 3 with probability < 1 %);
+// real detectors' covariances are often optimistic by a factor of 2-3 in variance, and 10
+// leaves room for that. Measured on simulated paper-2015 datasets of 4 tilts (25 deg) against a
+// 12-pose cell, with the sensor moved relative to the base along the tool axis: 0.17 mm gives
+// 3.7 (accepted; the TCP absorbs part of such a shift and came out 0.06 mm off), 0.47 mm gives
+// 26.7 and 0.97 mm 116 (refused); an unmoved sensor 0.7-1.4.
+constexpr double kMovedCellChi2PerDof = 10.0;
 
 // What the solvers gave, however the measurements were obtained.
 struct CalibrationRun {
@@ -69,6 +90,9 @@ struct CalibrationRun {
   std::optional<DatasetCalibration> images;  // DIR form
   std::string source;                        // the folder or the measurement file
   std::vector<std::pair<std::string, std::string>> skipped;  // id, reason
+  // Re-calibration only: the same solve without outlier rejection, whose residuals test
+  // whether the cell has moved (RefuseMovedCell).
+  std::optional<StatusOr<TcpEstimate>> cell_consistency;
 };
 
 std::string Fixed(double x, int decimals) {
@@ -127,6 +151,50 @@ NoiseModel Noise(const CalibrateOptionsCli& cli) {
 
 // ---- the three input forms --------------------------------------------------------------
 
+// The rig of a re-calibration must be the one the cell's sensor_from_base was solved with.
+void NoteRigChange(const StereoRig& rig, const CellFile& cell, std::vector<std::string>* notes) {
+  if (!cell.rig) return;
+  const bool same = rig.left.GetParams() == cell.rig->left.GetParams() &&
+                    rig.right.GetParams() == cell.rig->right.GetParams() &&
+                    (rig.right_from_left.translation - cell.rig->right_from_left.translation)
+                            .cwiseAbs()
+                            .maxCoeff() < 1e-9;
+  if (!same)
+    notes->push_back("the stereo rig differs from the one stored in the cell file (" +
+                     cell.rig->name +
+                     "): if the sensor was re-calibrated, its frame may have "
+                     "moved; run a full calibration with a new cell file");
+}
+
+MaximumLikelihoodOptions NoRejection() {
+  MaximumLikelihoodOptions options;
+  options.reject_outliers = false;
+  return options;
+}
+
+StatusOr<DatasetCalibration> RecalibrateDataset(const std::string& dir,
+                                                const DatasetCalibrationOptions& options,
+                                                const CellFile& cell,
+                                                std::optional<StatusOr<TcpEstimate>>* consistency) {
+  DatasetCalibration out;
+  out.dataset = LoadImageDataset(dir, options.dataset);
+  NoteRigChange(out.dataset.rig, cell, &out.dataset.notes);
+  const std::vector<PixelSample> samples = out.dataset.Samples();
+  out.results.push_back({TcpMethod::kMaximumLikelihood,
+                         RecalibrateTcp(out.dataset.rig, samples, cell.Known(), options.noise)});
+  *consistency =
+      RecalibrateTcp(out.dataset.rig, samples, cell.Known(), options.noise, NoRejection());
+  const Status& first = out.results.front().estimate.status();
+  if (!first.ok()) {
+    std::string message = "re-calibration: " + first.message() + " (" +
+                          std::to_string(samples.size()) + " of " +
+                          std::to_string(out.dataset.poses.size()) + " poses usable";
+    for (const std::string& skip : out.dataset.SkippedPoses()) message += "; skipped " + skip;
+    return Status(first.code(), message + ")");
+  }
+  return out;
+}
+
 CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
   DatasetCalibrationOptions options;
   if (!cli.pose_format.empty()) options.dataset.pose_format = cli.pose_format;
@@ -153,8 +221,10 @@ CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
   }
   options.methods = Methods(cli);
   options.noise = Noise(cli);
-  StatusOr<DatasetCalibration> calibration = CalibrateDataset(cli.dataset_dir, options);
   CalibrationRun run;
+  StatusOr<DatasetCalibration> calibration =
+      cli.cell ? RecalibrateDataset(cli.dataset_dir, options, *cli.cell, &run.cell_consistency)
+               : CalibrateDataset(cli.dataset_dir, options);
   run.source = cli.dataset_dir;
   if (!calibration.ok()) {
     run.results.push_back({options.methods.front(), calibration.status()});
@@ -197,10 +267,16 @@ CalibrationRun RunOnFiles(const CalibrateOptionsCli& cli) {
   std::vector<std::string> skipped;
   std::vector<PointSample> points;
   if (have_obs) {
-    if (cli.preset.empty() && cli.rig_path.empty())
+    const bool cell_rig = cli.cell && cli.cell->rig;
+    if (cli.preset.empty() && cli.rig_path.empty() && !cell_rig)
       throw InputError(
           "calibrate: --observations needs the stereo rig: --rig FILE or --preset NAME");
-    run.rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
+    if (cli.preset.empty() && cli.rig_path.empty()) {
+      run.rig = *cli.cell->rig;
+    } else {
+      run.rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
+      if (cli.cell) NoteRigChange(*run.rig, *cli.cell, &run.notes);
+    }
     run.pixels = JoinByPoseId(poses, ReadObservationsCsv(cli.observations_path),
                               cli.observations_path, &skipped);
     run.source = cli.observations_path;
@@ -214,6 +290,19 @@ CalibrationRun RunOnFiles(const CalibrateOptionsCli& cli) {
   }
   TcpCalibrationOptions options;
   options.noise = Noise(cli);
+  if (cli.cell) {
+    for (const MaximumLikelihoodOptions& ml : {MaximumLikelihoodOptions(), NoRejection()}) {
+      StatusOr<TcpEstimate> e =
+          have_obs ? RecalibrateTcp(*run.rig, run.pixels, cli.cell->Known(), options.noise, ml)
+                   : RecalibrateTcp(points, cli.cell->Known(), options.noise, ml);
+      if (ml.reject_outliers) {
+        run.results.push_back({TcpMethod::kMaximumLikelihood, std::move(e)});
+      } else {
+        run.cell_consistency = std::move(e);
+      }
+    }
+    return run;
+  }
   for (TcpMethod method : Methods(cli)) {
     options.method = method;
     run.results.push_back({method, have_obs ? CalibrateTcp(*run.rig, run.pixels, options)
@@ -428,6 +517,60 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   return 0;
 }
 
+// The residuals of a re-calibration with the cell held fixed: far beyond their noise when the
+// sensor or the base has moved (kMovedCellChi2PerDof). Exit 2 with the reason, or 0.
+int RefuseMovedCell(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  const std::string fix =
+      "Run a full calibration (translations and orientations) with a new cell file: move " +
+      cli.cell_path + " aside and run calibrate --cell again";
+  if (!run.cell_consistency->ok()) {
+    std::cerr << "tcpcal: re-calibration refused: with the sensor and base of " << cli.cell_path
+              << " (" << cli.cell->created_utc << ") the poses admit no TCP ("
+              << run.cell_consistency->status().message()
+              << "): the sensor or the robot base has probably moved. " << fix << "\n";
+    return 2;
+  }
+  const TcpEstimate& e = **run.cell_consistency;
+  const int dim = e.residual_unit == "px" ? 4 : 3;
+  double chi2 = 0.0;
+  for (const PoseResidual& r : e.residuals) chi2 += r.chi2;
+  const int dof = dim * static_cast<int>(e.residuals.size()) - 3;
+  if (dof <= 0) return 0;
+  const double per_dof = chi2 / dof;
+  if (per_dof <= kMovedCellChi2PerDof) {
+    if (!cli.json)
+      std::cout << "cell unchanged: residual chi2/dof " << Fixed(per_dof, 2) << " (limit "
+                << Fixed(kMovedCellChi2PerDof, 0) << ")\n";
+    return 0;
+  }
+  std::cerr << "tcpcal: re-calibration refused: the residuals are " << Fixed(std::sqrt(per_dof), 1)
+            << " times their expected size (chi2/dof = " << Fixed(per_dof, 1) << " over "
+            << e.residuals.size() << " poses, limit " << Fixed(kMovedCellChi2PerDof, 0)
+            << "): the sensor or the robot base has moved since " << cli.cell_path << " was made ("
+            << cli.cell->created_utc << "). " << fix << "\n";
+  return 2;
+}
+
+// Writes a new cell file after a full calibration, or the re-calibrated tool into the old one.
+void UpdateCellFile(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  const TcpEstimate& e = *run.results.front().estimate;
+  if (!cli.cell) {
+    WriteCellFile(MakeCellFile(e, run.rig, cli.tool_name, run.source, UtcNow()), cli.cell_path);
+    if (!cli.json) std::cout << "wrote " << cli.cell_path << " (cell and tool)\n";
+    return;
+  }
+  CellFile cell = *cli.cell;
+  cell.tool.name = cli.tool_name;
+  cell.tool.flange_from_tool = Rigid3::Translation(e.tcp_in_flange);
+  cell.tool.tcp_covariance_mm2 = e.tcp_covariance_mm2;
+  cell.tool.cell_tcp_covariance.setZero();
+  cell.tool.method = "recalibration";
+  cell.tool.calibrated_utc = UtcNow();
+  cell.tool.input = run.source;
+  WriteCellFile(cell, cli.cell_path);
+  if (!cli.json) std::cout << "updated the tool in " << cli.cell_path << "\n";
+}
+
 int RunCalibrate(const CalibrateOptionsCli& cli) {
   CheckPositive("--sigma-px", cli.sigma_px, false);
   CheckPositive("--point-sigma-mm", cli.point_sigma_mm, false);
@@ -438,18 +581,40 @@ int RunCalibrate(const CalibrateOptionsCli& cli) {
   CheckWritable("--report", cli.report_path);
   // Tool-data flags are checked before the solve too: a typo must not cost a calibration run.
   FormatToolData(Rigid3(), ToToolDataOptions(cli.tool));
+  CalibrateOptionsCli with_cell = cli;
+  if (!cli.cell_path.empty()) {
+    CheckWritable("--cell", cli.cell_path);
+    if (cli.tool_name.empty()) throw InputError("--tool-name: must not be empty");
+    if (fs::exists(cli.cell_path)) {
+      with_cell.cell = ReadCellFile(cli.cell_path);
+      if (cli.method != "ml" || cli.compare)
+        throw InputError(
+            "--method/--compare: a re-calibration against a cell file is ml with the cell held "
+            "fixed; move " +
+            cli.cell_path + " aside for a full calibration");
+    }
+  }
+  CalibrationRun run;
   if (!cli.dataset_dir.empty()) {
     if (!cli.poses_path.empty() || !cli.observations_path.empty() || !cli.points_path.empty())
       throw InputError(
           "calibrate: give either a dataset folder DIR or --poses with --observations/--points, "
           "not both");
-    return Finish(RunOnDataset(cli), cli);
+    run = RunOnDataset(with_cell);
+  } else {
+    if (!cli.marker.empty() || cli.marker_diameter_mm != 0.0 || cli.no_bias_correction)
+      throw InputError(
+          "--marker/--marker-diameter-mm/--no-bias-correction: apply to a dataset folder of "
+          "images only (--observations are centres already)");
+    run = RunOnFiles(with_cell);
   }
-  if (!cli.marker.empty() || cli.marker_diameter_mm != 0.0 || cli.no_bias_correction)
-    throw InputError(
-        "--marker/--marker-diameter-mm/--no-bias-correction: apply to a dataset folder of images "
-        "only (--observations are centres already)");
-  return Finish(RunOnFiles(cli), cli);
+  if (with_cell.cell && run.cell_consistency) {
+    const int refused = RefuseMovedCell(run, with_cell);
+    if (refused != 0) return refused;
+  }
+  const int code = Finish(run, with_cell);
+  if (!cli.cell_path.empty() && code == 0) UpdateCellFile(run, with_cell);
+  return code;
 }
 
 void RegisterCalibrate(CLI::App& app, RunFn& run) {
@@ -506,6 +671,12 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
   cmd->add_option("--out", o->out_path, "write tool.json: the result, tool data and status");
   cmd->add_option("--report", o->report_path, "write the HTML report (docs/report.md)");
   AddToolDataFlags(cmd, o->tool);
+  cmd->add_option("--cell", o->cell_path,
+                  "cell.json: written by a full calibration when missing; when present, "
+                  "re-calibrate the tool with its sensor_from_base fixed (orientation poses "
+                  "suffice), refused when the sensor or base has moved (docs/formats.md)");
+  cmd->add_option("--tool-name", o->tool_name, "the tool's name in cell.json")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print JSON (keys in docs/cli.md)");
   cmd->callback([o, &run] { run = [o] { return RunCalibrate(*o); }; });
 }
