@@ -16,6 +16,9 @@
 //                   threshold steps), shape filters off so that tilted disks pass;
 //   fitEllipse      cv::fitEllipse on the largest external contour of the Otsu-thresholded
 //                   image.
+// Two more columns explain the rest: the perspective bias in theory (DiskBiasPx: the exact
+// image ellipse's centre minus the projected centre), which every raw estimate shares, and our
+// raw centre minus (projection + that bias), the detector's own error on the ellipse centre.
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -45,7 +48,18 @@ constexpr double kDiskDiameterMm = 6.0;
 // left camera some azimuths would show the right camera an edge-on disk.
 constexpr double kMaxRightFacingDeg = 75.0;
 
-enum Method { kOursRaw, kOursCorrected, kBlobDetector, kFitEllipse, kNumMethods };
+enum Method {
+  kOursRaw,
+  kOursCorrected,
+  kBlobDetector,
+  kFitEllipse,
+  // Not methods: the theoretical perspective bias (DiskBiasPx, the centre of the exact image
+  // ellipse minus the projected centre), and our raw centre against that ellipse centre (the
+  // detector's own error, bias removed).
+  kTheoryBias,
+  kOursRawMinusBias,
+  kNumMethods
+};
 
 std::optional<Eigen::Vector2d> BlobDetectorCentre(const cv::Mat& image,
                                                   const Eigen::Vector2d& near_px) {
@@ -98,7 +112,7 @@ Rigid3 DiskPose(const Eigen::Vector3d& p_in_camera, const Eigen::Vector3d& norma
 
 struct Errors {
   std::vector<double> squared[kNumMethods];
-  int failed[kNumMethods] = {0, 0, 0, 0};
+  int failed[kNumMethods] = {};
 };
 
 Errors RunSetting(const StereoRig& rig, const Eigen::Vector3d& centre_in_sensor, double tilt_deg,
@@ -141,7 +155,12 @@ Errors RunSetting(const StereoRig& rig, const Eigen::Vector3d& centre_in_sensor,
         ++out.failed[m];
       }
     };
+    const StatusOr<Eigen::Vector2d> bias = DiskBiasPx(rig.left, p, normal, 0.5 * kDiskDiameterMm);
+    if (bias.ok()) out.squared[kTheoryBias].push_back(bias->squaredNorm());
     auto l = DetectCircularTarget(left, &rig.left, detector);
+    if (l.ok() && bias.ok()) {
+      out.squared[kOursRawMinusBias].push_back((l->center_px - *truth - *bias).squaredNorm());
+    }
     auto r = DetectCircularTarget(right, &rig.right, detector);
     record(kOursRaw, l.ok() ? std::optional<Eigen::Vector2d>(l->center_px) : std::nullopt);
     std::optional<Eigen::Vector2d> corrected;
@@ -220,8 +239,9 @@ int Main(int argc, char** argv) {
             << " mm, blur 0.7 px; 2-D RMS error (px) of the left camera's centre against the "
                "exact projection of the disk centre; failures in brackets.\n\n"
             << "| tilt | read noise | ours raw | ours corrected | SimpleBlobDetector | "
-               "fitEllipse (Otsu) | raw / corrected | SimpleBlobDetector / corrected |\n"
-            << "|---|---|---|---|---|---|---|---|\n";
+               "fitEllipse (Otsu) | perspective bias (theory) | ours raw - bias | raw / "
+               "corrected | SimpleBlobDetector / corrected |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::uint64_t setting_seed = seed;
   for (double tilt : {0.0, 30.0, 50.0}) {
     for (double dn : {1.0, 2.0, 4.0}) {
