@@ -554,7 +554,8 @@ void PrintContact(const Flags& flags) {
   std::cout << "\n### Contact (pivot) method, the paper's Table 2\n\n"
             << "6 touch-ups tilted 30 deg about axes 60 deg apart around the tool axis; " << runs
             << " runs per row; repeatability metric as Table 1 over groups of 10 runs "
-               "(the paper's Table 2 errors, 0.87-2.32 mm, are its least-squares residuals).\n\n"
+               "(the paper's Table 2 'Error' column, 0.87-2.32 mm, is the calibration error its "
+               "least squares reports, comparable to the residual RMS here).\n\n"
             << "| alignment error (3-D RMS) | ok | TCP RMS err mm | mean bias mm (x, y, z) | "
                "reported sigma mm | mean residual RMS mm | repeatability mm^2 |\n"
             << "|---|---|---|---|---|---|---|\n";
