@@ -199,4 +199,35 @@ TEST_F(AfterCollision, MalformedCellFileNamesTheKey) {
   EXPECT_EQ(missing.exit_code, 2) << Describe(missing);
 }
 
+// Every calibrate --cell and check appends to the history beside the cell file; history lists
+// them, filtered by tool.
+TEST_F(AfterCollision, HistoryRecordsEveryCheckAndRecalibration) {
+  const fs::path cell = CellCopy("history");
+  const fs::path db = cell.parent_path() / "tcpcal-history.sqlite";
+  EXPECT_EQ(Tcpcal("check " + Unbumped().string() + " --cell " + cell.string()).exit_code, 0);
+  EXPECT_EQ(Tcpcal("check " + Bumped().string() + " --cell " + cell.string()).exit_code, 1);
+  EXPECT_EQ(Tcpcal("calibrate " + Bumped().string() + " --cell " + cell.string()).exit_code, 0);
+  EXPECT_EQ(Tcpcal("calibrate " + MovedSensor().string() + " --cell " + cell.string()).exit_code,
+            2);
+  ASSERT_TRUE(fs::exists(db));
+  const Result r = Tcpcal("history --cell " + cell.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const nlohmann::json records = nlohmann::json::parse(r.out);
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records[0].at("status"), "pass");
+  EXPECT_EQ(records[1].at("status"), "fail");
+  EXPECT_EQ(records[2].at("command"), "recalibrate");
+  EXPECT_EQ(records[2].at("status"), "ok");
+  EXPECT_EQ(records[3].at("status"), "refused");
+  EXPECT_EQ(records[1].at("input_digest"), records[2].at("input_digest"));  // same dataset
+  EXPECT_NE(records[0].at("input_digest"), records[1].at("input_digest"));
+  for (const nlohmann::json& record : records) EXPECT_EQ(record.at("tool"), "torch-1");
+  EXPECT_NEAR(records[1].at("deviation_mm")[0].get<double>(), 0.8, 0.1);
+  const Result other = Tcpcal("history --history " + db.string() + " --tool nobody");
+  EXPECT_EQ(other.exit_code, 0) << Describe(other);
+  EXPECT_NE(other.out.find("0 records of tool nobody"), std::string::npos) << other.out;
+  const Result none = Tcpcal("history --history " + (cell.parent_path() / "none.sqlite").string());
+  EXPECT_EQ(none.exit_code, 2) << Describe(none);
+}
+
 }  // namespace

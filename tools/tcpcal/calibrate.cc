@@ -26,11 +26,13 @@
 #include <optional>
 #include <string>
 
+#include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/calib/recalibration.h"
 #include "tcpcal/calib/tcp_calibration.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/dataset/cell_file.h"
+#include "tcpcal/dataset/history.h"
 #include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
@@ -66,8 +68,9 @@ struct CalibrateOptionsCli {
   std::string out_path, report_path;
   ToolDataFlags tool;
   bool json = false;
-  std::string cell_path;  // --cell: written when missing, re-calibrated against when present
-  std::string tool_name = "tool";
+  std::string cell_path;         // --cell: written when missing, re-calibrated against when present
+  std::string tool_name;         // empty: the cell file's tool, or "tool" for a new cell
+  std::string history_path;      // --history; default beside the cell file
   std::optional<CellFile> cell;  // read from cell_path when it exists
 };
 
@@ -571,6 +574,35 @@ void UpdateCellFile(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   if (!cli.json) std::cout << "updated the tool in " << cli.cell_path << "\n";
 }
 
+// One history record per run (history.h): a full calibration, or a re-calibration with its
+// deviation from the tool stored before. A refused re-calibration records the fit without
+// rejection that showed the moved cell.
+void AppendHistory(const CalibrationRun& run, const CalibrateOptionsCli& cli,
+                   const std::string& status) {
+  const std::string path = HistoryPath(cli.history_path, cli.cell_path);
+  if (path.empty()) return;
+  const StatusOr<TcpEstimate>& result =
+      status == "refused" ? *run.cell_consistency : run.results.front().estimate;
+  if (!result.ok()) return;
+  const TcpEstimate& e = *result;
+  HistoryRecord r;
+  r.time_utc = UtcTimestamp();
+  r.command = cli.cell ? "recalibrate" : "calibrate";
+  r.tool = cli.tool_name;
+  r.method = cli.cell ? "recalibration" : TcpMethodName(e.method);
+  r.tcp_mm = e.tcp_in_flange;
+  r.tcp_sigma_mm = e.tcp_sigma_mm;
+  if (cli.cell) r.deviation_mm = e.tcp_in_flange - cli.cell->tool.flange_from_tool.translation;
+  r.status = status;
+  r.input = fs::absolute(run.source).string();
+  r.input_digest = InputDigest(!cli.dataset_dir.empty()
+                                   ? DatasetDigestFiles(cli.dataset_dir)
+                                   : std::vector<fs::path>{cli.poses_path, cli.observations_path,
+                                                           cli.points_path, cli.rig_path});
+  const HistoryRecord written = HistoryDb(path).Append(r);
+  if (!cli.json) std::cout << "history: record " << written.id << " in " << path << "\n";
+}
+
 int RunCalibrate(const CalibrateOptionsCli& cli) {
   CheckPositive("--sigma-px", cli.sigma_px, false);
   CheckPositive("--point-sigma-mm", cli.point_sigma_mm, false);
@@ -581,10 +613,10 @@ int RunCalibrate(const CalibrateOptionsCli& cli) {
   CheckWritable("--report", cli.report_path);
   // Tool-data flags are checked before the solve too: a typo must not cost a calibration run.
   FormatToolData(Rigid3(), ToToolDataOptions(cli.tool));
+  CheckWritable("--history", HistoryPath(cli.history_path, cli.cell_path));
   CalibrateOptionsCli with_cell = cli;
   if (!cli.cell_path.empty()) {
     CheckWritable("--cell", cli.cell_path);
-    if (cli.tool_name.empty()) throw InputError("--tool-name: must not be empty");
     if (fs::exists(cli.cell_path)) {
       with_cell.cell = ReadCellFile(cli.cell_path);
       if (cli.method != "ml" || cli.compare)
@@ -594,6 +626,8 @@ int RunCalibrate(const CalibrateOptionsCli& cli) {
             cli.cell_path + " aside for a full calibration");
     }
   }
+  if (with_cell.tool_name.empty())
+    with_cell.tool_name = with_cell.cell ? with_cell.cell->tool.name : "tool";
   CalibrationRun run;
   if (!cli.dataset_dir.empty()) {
     if (!cli.poses_path.empty() || !cli.observations_path.empty() || !cli.points_path.empty())
@@ -610,10 +644,14 @@ int RunCalibrate(const CalibrateOptionsCli& cli) {
   }
   if (with_cell.cell && run.cell_consistency) {
     const int refused = RefuseMovedCell(run, with_cell);
-    if (refused != 0) return refused;
+    if (refused != 0) {
+      AppendHistory(run, with_cell, "refused");
+      return refused;
+    }
   }
   const int code = Finish(run, with_cell);
   if (!cli.cell_path.empty() && code == 0) UpdateCellFile(run, with_cell);
+  if (code <= 1) AppendHistory(run, with_cell, code == 0 ? "ok" : "failed");
   return code;
 }
 
@@ -675,8 +713,12 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
                   "cell.json: written by a full calibration when missing; when present, "
                   "re-calibrate the tool with its sensor_from_base fixed (orientation poses "
                   "suffice), refused when the sensor or base has moved (docs/formats.md)");
-  cmd->add_option("--tool-name", o->tool_name, "the tool's name in cell.json")
-      ->capture_default_str();
+  cmd->add_option("--tool-name", o->tool_name,
+                  "the tool's name in cell.json and the history (default: the cell file's, or "
+                  "\"tool\")");
+  cmd->add_option("--history", o->history_path,
+                  "append a record to this SQLite history (default with --cell: "
+                  "tcpcal-history.sqlite beside the cell file)");
   cmd->add_flag("--json", o->json, "print JSON (keys in docs/cli.md)");
   cmd->callback([o, &run] { run = [o] { return RunCalibrate(*o); }; });
 }

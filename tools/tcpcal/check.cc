@@ -12,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/calib/recalibration.h"
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/dataset/cell_file.h"
+#include "tcpcal/dataset/history.h"
 #include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
@@ -36,6 +38,7 @@ struct CheckOptionsCli {
   double point_sigma_mm = NoiseModel{}.point_sigma_mm;
   double robot_sigma_mm = 0.02;
   double robot_sigma_deg = 0.002;
+  std::string history_path;  // --history; default beside the cell file
   ToolDataFlags tool;
   bool json = false;
 };
@@ -158,6 +161,27 @@ int RunCheck(const CheckOptionsCli& cli) {
   if (!d.warning.empty()) notes.push_back(d.warning);
   const ToolData tool_data = FormatToolData(Rigid3::Translation(d.current_tcp_mm), tool_options);
 
+  HistoryRecord record;
+  record.time_utc = UtcTimestamp();
+  record.command = "check";
+  record.tool = cell.tool.name;
+  record.method = "check";
+  record.tcp_mm = d.current_tcp_mm;
+  record.tcp_sigma_mm = d.sigma_mm;
+  record.deviation_mm = d.deviation_mm;
+  record.tolerance_mm = cli.tolerance_mm;
+  record.status = d.passed ? "pass" : "fail";
+  const std::string input = !cli.dataset_dir.empty()   ? cli.dataset_dir
+                            : !cli.points_path.empty() ? cli.points_path
+                                                       : cli.observations_path;
+  record.input = std::filesystem::absolute(input).string();
+  record.input_digest = InputDigest(
+      !cli.dataset_dir.empty() ? DatasetDigestFiles(cli.dataset_dir)
+                               : std::vector<std::filesystem::path>{
+                                     cli.poses_path, cli.observations_path, cli.points_path});
+  const std::string history = HistoryPath(cli.history_path, cli.cell_path);
+  const HistoryRecord written = HistoryDb(history).Append(record);
+
   if (cli.json) {
     nlohmann::ordered_json j;
     j["status"] = d.passed ? "pass" : "fail";
@@ -186,6 +210,8 @@ int RunCheck(const CheckOptionsCli& cli) {
     j["poses"] = per_pose;
     if (!d.passed) j["tool_data"] = ToolDataJson(tool_data);
     j["warnings"] = notes;
+    j["history"] = history;
+    j["history_record"] = written.id;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "check of tool '" << cell.tool.name << "' against " << cli.cell_path
@@ -206,6 +232,7 @@ int RunCheck(const CheckOptionsCli& cli) {
               << " mm; FAIL needs |deviation| > tolerance and p < " << Sci(cli.significance)
               << "\n";
     for (const std::string& n : notes) std::cout << "warning: " << n << "\n";
+    std::cout << "history: record " << written.id << " in " << history << "\n";
     std::cout << (d.passed ? "PASS: " : "FAIL: ") << d.verdict << "\n";
     if (!d.passed)
       std::cout << "\ncorrected tool data (re-calibrate with calibrate --cell for the full "
@@ -243,6 +270,9 @@ void RegisterCheck(CLI::App& app, RunFn& run) {
       ->capture_default_str();
   cmd->add_option("--robot-sigma-deg", o->robot_sigma_deg, "robot orientation noise, deg")
       ->capture_default_str();
+  cmd->add_option("--history", o->history_path,
+                  "append the result to this SQLite history (default: tcpcal-history.sqlite "
+                  "beside the cell file)");
   AddToolDataFlags(cmd, o->tool);
   cmd->add_flag("--json", o->json, "print JSON (keys in docs/cli.md)");
   cmd->callback([o, &run] { run = [o] { return RunCheck(*o); }; });
