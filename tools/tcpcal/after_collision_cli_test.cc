@@ -226,6 +226,10 @@ TEST_F(AfterCollision, HistoryRecordsEveryCheckAndRecalibration) {
   const Result other = Tcpcal("history --history " + db.string() + " --tool nobody");
   EXPECT_EQ(other.exit_code, 0) << Describe(other);
   EXPECT_NE(other.out.find("0 records of tool nobody"), std::string::npos) << other.out;
+  const fs::path report = cell.parent_path() / "history.html";
+  const Result html = Tcpcal("history --cell " + cell.string() + " --report " + report.string());
+  EXPECT_EQ(html.exit_code, 0) << Describe(html);
+  EXPECT_NE(ReadAll(report).find("<svg"), std::string::npos);
   const Result none = Tcpcal("history --history " + (cell.parent_path() / "none.sqlite").string());
   EXPECT_EQ(none.exit_code, 2) << Describe(none);
 }

@@ -1,5 +1,6 @@
 // tcpcal history: the records that calibrate --cell and check appended to the SQLite history
 // (dataset/history.h), oldest first, as a table or --json.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/history.h"
+#include "tcpcal/report/history_report.h"
+#include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 
 namespace tcpcal::cli {
@@ -19,6 +22,8 @@ struct HistoryOptionsCli {
   std::string history_path;
   std::string cell_path;
   std::string tool;
+  std::string report_path;
+  double tolerance_mm = HistoryReportOptions{}.tolerance_mm;
   bool json = false;
 };
 
@@ -36,7 +41,17 @@ int RunHistory(const HistoryOptionsCli& cli) {
   // Listing must not create a database where none was.
   if (!std::filesystem::exists(path))
     throw InputError(path + ": no history database (calibrate --cell and check write one)");
+  if (!std::isfinite(cli.tolerance_mm) || cli.tolerance_mm < 0)
+    throw InputError("--tolerance-mm: must be >= 0, got " + std::to_string(cli.tolerance_mm));
   const std::vector<HistoryRecord> records = HistoryDb(path).List(cli.tool);
+  if (!cli.report_path.empty()) {
+    HistoryReportOptions options;
+    options.tolerance_mm = cli.tolerance_mm;
+    options.source = path;
+    if (!cli.tool.empty()) options.title += " of " + cli.tool;
+    WriteFileAtomically(cli.report_path, HistoryReportHtml(records, options));
+    if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";
+  }
   if (cli.json) {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
     for (const HistoryRecord& r : records) {
@@ -82,6 +97,12 @@ void RegisterHistory(CLI::App& app, RunFn& run) {
                   "current folder)");
   cmd->add_option("--cell", o->cell_path, "cell.json whose history to list");
   cmd->add_option("--tool", o->tool, "only this tool's records");
+  cmd->add_option("--report", o->report_path,
+                  "write an HTML drift report: each TCP component over time with sigma bars and "
+                  "tolerance bands");
+  cmd->add_option("--tolerance-mm", o->tolerance_mm,
+                  "band half-width for records without their own tolerance (calibrations), mm")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the records as a JSON array");
   cmd->callback([o, &run] { run = [o] { return RunHistory(*o); }; });
 }
