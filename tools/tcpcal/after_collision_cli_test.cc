@@ -199,6 +199,23 @@ TEST_F(AfterCollision, MalformedCellFileNamesTheKey) {
   EXPECT_EQ(missing.exit_code, 2) << Describe(missing);
 }
 
+// One pose suffices, and measured centres work like images: the first row of the bumped
+// dataset's (noise-free) observations.csv with the cell's own rig.
+TEST_F(AfterCollision, OnePoseFromObservationsDetectsTheBump) {
+  const fs::path cell = CellCopy("one_pose");
+  const std::string observations = ReadAll(Bumped() / "observations.csv");
+  const size_t second_row = observations.find('\n', observations.find('\n') + 1);
+  const fs::path one = cell.parent_path() / "one.csv";
+  std::ofstream(one, std::ios::binary) << observations.substr(0, second_row + 1);
+  const Result r =
+      Tcpcal("check --poses " + (Bumped() / "poses.csv").string() + " --observations " +
+             one.string() + " --cell " + cell.string() + " --json");
+  ASSERT_EQ(r.exit_code, 1) << Describe(r);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("poses").size(), 1u);
+  EXPECT_NEAR(j.at("deviation_norm_mm").get<double>(), 0.8, 0.1);
+}
+
 // Every calibrate --cell and check appends to the history beside the cell file; history lists
 // them, filtered by tool.
 TEST_F(AfterCollision, HistoryRecordsEveryCheckAndRecalibration) {
