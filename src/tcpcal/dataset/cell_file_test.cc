@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "tcpcal/calib/maximum_likelihood.h"
 #include "tcpcal/calib/synthetic_scene.h"
+#include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/input_error.h"
 
@@ -117,6 +119,58 @@ TEST(CellFile, MalformedFilesNameTheKey) {
       InputError);
   EXPECT_THROW(ParseCellJson("{not json", "cell.json"), InputError);
   EXPECT_THROW(ReadCellFile("/nonexistent/cell.json"), InputError);
+}
+
+// After a re-calibration cell.json keeps no cell-TCP cross covariance while the TCP's covariance
+// holds the cell's part, so a later check counts the cell twice: conservative. Measured here:
+// 100 seeded trials (3-D points: 12-pose full calibration, re-calibration from 3 tilts, check
+// from 3 other tilts, unchanged tool) give at most 1 % false alarms and a mean chi2 below 3
+// (measured 1.3: the deviation's variance is overstated about 2.4-fold, so small shifts are found
+// later).
+TEST(CellFile, CheckAfterARecalibrationIsConservative) {
+  NoiseModel noise;
+  noise.point_sigma_mm = 0.02;
+  noise.robot_sigma_mm = 0.02;
+  noise.robot_sigma_deg = 0.002;
+  const TcpDesign design = PaperDesign();
+  const int trials = 100;
+  int false_alarms = 0;
+  double sum_m2 = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticSceneOptions o;
+    o.noise = noise;
+    o.seed = 5000 + 3 * t;
+    const SyntheticScene full = SimulateTcpScene(design, o, nullptr);
+    ++o.seed;
+    const SyntheticScene again = SimulateTcpScene(design, o, nullptr);
+    ++o.seed;
+    const SyntheticScene later = SimulateTcpScene(design, o, nullptr);
+    const StatusOr<TcpEstimate> e = EstimateTcpMaximumLikelihood(full.points, noise);
+    ASSERT_TRUE(e.ok());
+    CellFile cell = MakeCellFile(*e, std::nullopt, "t", "full", "");
+    const std::vector<PointSample> recal_points(again.points.begin() + 6, again.points.begin() + 9);
+    const StatusOr<TcpEstimate> recal = RecalibrateTcp(recal_points, cell.Known(), noise);
+    ASSERT_TRUE(recal.ok());
+    // What calibrate --cell writes after a re-calibration.
+    cell.tool.flange_from_tool = Rigid3::Translation(recal->tcp_in_flange);
+    cell.tool.tcp_covariance_mm2 = recal->tcp_covariance_mm2;
+    cell.tool.cell_tcp_covariance.setZero();
+    std::vector<TcpCheck> checks;
+    std::vector<Rigid3> poses;
+    for (int i = 9; i < 12; ++i) {
+      const StatusOr<TcpCheck> c = CheckTcp(later.points[i], cell.Estimate(), noise);
+      ASSERT_TRUE(c.ok());
+      checks.push_back(*c);
+      poses.push_back(later.points[i].base_from_flange);
+    }
+    const TcpDeviation d = CombineTcpChecks(checks, poses, cell.Estimate(), {});
+    false_alarms += !d.passed;
+    sum_m2 += d.mahalanobis * d.mahalanobis;
+  }
+  std::printf("after a re-calibration: false alarms %d/%d, mean chi2 %.2f (3 if exact)\n",
+              false_alarms, trials, sum_m2 / trials);
+  EXPECT_LE(false_alarms, trials / 100);
+  EXPECT_LT(sum_m2 / trials, 3.0 + 0.5);
 }
 
 }  // namespace
