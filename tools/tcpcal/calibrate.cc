@@ -28,8 +28,10 @@
 
 #include "history_flags.h"
 #include "subcommand.h"
+#include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/recalibration.h"
 #include "tcpcal/calib/tcp_calibration.h"
+#include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
@@ -96,6 +98,9 @@ struct CalibrationRun {
   // Re-calibration only: the same solve without outlier rejection, whose residuals test
   // whether the cell has moved (RefuseMovedCell).
   std::optional<StatusOr<TcpEstimate>> cell_consistency;
+  // Re-calibration only: the measurements as points, for the cell-TCP cross covariance that
+  // cell.json keeps (RecalibrationCellTcpCovariance).
+  std::vector<PointSample> recalibration_points;
 };
 
 std::string Fixed(double x, int decimals) {
@@ -175,18 +180,26 @@ MaximumLikelihoodOptions NoRejection() {
   return options;
 }
 
+// Pixel samples as points for RecalibrationCellTcpCovariance (the same to first order); none
+// when a sample does not triangulate (the cross covariance is then left at zero: conservative).
+std::vector<PointSample> AsPoints(const StereoRig& rig, const std::vector<PixelSample>& pixels,
+                                  const NoiseModel& noise) {
+  StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
+  return points.ok() ? std::move(points).value() : std::vector<PointSample>{};
+}
+
 StatusOr<DatasetCalibration> RecalibrateDataset(const std::string& dir,
                                                 const DatasetCalibrationOptions& options,
-                                                const CellFile& cell,
-                                                std::optional<StatusOr<TcpEstimate>>* consistency) {
+                                                const CellFile& cell, CalibrationRun* run) {
   DatasetCalibration out;
   out.dataset = LoadImageDataset(dir, options.dataset);
   NoteRigChange(out.dataset.rig, cell, &out.dataset.notes);
   const std::vector<PixelSample> samples = out.dataset.Samples();
   out.results.push_back({TcpMethod::kMaximumLikelihood,
                          RecalibrateTcp(out.dataset.rig, samples, cell.Known(), options.noise)});
-  *consistency =
+  run->cell_consistency =
       RecalibrateTcp(out.dataset.rig, samples, cell.Known(), options.noise, NoRejection());
+  run->recalibration_points = AsPoints(out.dataset.rig, samples, options.noise);
   const Status& first = out.results.front().estimate.status();
   if (!first.ok()) {
     std::string message = "re-calibration: " + first.message() + " (" +
@@ -226,7 +239,7 @@ CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
   options.noise = Noise(cli);
   CalibrationRun run;
   StatusOr<DatasetCalibration> calibration =
-      cli.cell ? RecalibrateDataset(cli.dataset_dir, options, *cli.cell, &run.cell_consistency)
+      cli.cell ? RecalibrateDataset(cli.dataset_dir, options, *cli.cell, &run)
                : CalibrateDataset(cli.dataset_dir, options);
   run.source = cli.dataset_dir;
   if (!calibration.ok()) {
@@ -304,6 +317,7 @@ CalibrationRun RunOnFiles(const CalibrateOptionsCli& cli) {
         run.cell_consistency = std::move(e);
       }
     }
+    run.recalibration_points = have_obs ? AsPoints(*run.rig, run.pixels, options.noise) : points;
     return run;
   }
   for (TcpMethod method : Methods(cli)) {
@@ -566,7 +580,18 @@ void UpdateCellFile(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   cell.tool.name = cli.tool_name;
   cell.tool.flange_from_tool = Rigid3::Translation(e.tcp_in_flange);
   cell.tool.tcp_covariance_mm2 = e.tcp_covariance_mm2;
+  // The cross covariance over the poses the re-calibration used, so that a later check counts
+  // the cell's uncertainty once.
+  std::vector<PointSample> used;
+  for (const PointSample& p : run.recalibration_points) {
+    if (std::find(e.poses_used.begin(), e.poses_used.end(), p.id) != e.poses_used.end())
+      used.push_back(p);
+  }
   cell.tool.cell_tcp_covariance.setZero();
+  if (!used.empty()) {
+    cell.tool.cell_tcp_covariance = RecalibrationCellTcpCovariance(
+        used, cell.sensor_from_base, e.tcp_in_flange, cell.sensor_from_base_covariance, Noise(cli));
+  }
   cell.tool.method = "recalibration";
   cell.tool.calibrated_utc = UtcNow();
   cell.tool.input = run.source;

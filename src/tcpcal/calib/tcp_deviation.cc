@@ -7,6 +7,7 @@
 
 #include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
+#include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/util/check.h"
 
 namespace tcpcal {
@@ -109,6 +110,28 @@ TcpDeviation CombineTcpChecks(const std::vector<TcpCheck>& checks,
   const Eigen::Vector3d change = covariance * (h.transpose() * c_ldlt.solve(d));
   return Decide(reference.tcp_in_flange + change, reference.tcp_in_flange,
                 0.5 * (covariance + covariance.transpose()), options);
+}
+
+Eigen::Matrix<double, 6, 3> RecalibrationCellTcpCovariance(const std::vector<PointSample>& points,
+                                                           const Rigid3& sensor_from_base,
+                                                           const Eigen::Vector3d& tcp_in_flange,
+                                                           const Matrix6d& cell_covariance,
+                                                           const NoiseModel& noise) {
+  TCPCAL_CHECK(!points.empty());
+  const CellAndTcp at{sensor_from_base, tcp_in_flange};
+  Eigen::Matrix3d hwh = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 6> hwg = Eigen::Matrix<double, 3, 6>::Zero();
+  for (const PointSample& sample : points) {
+    MeasurementJacobians<3> j;
+    PointMeasurementJacobians(sample.base_from_flange, at, &j);
+    const Eigen::Matrix3d w =
+        PointSampleCovariance(sample, sensor_from_base, tcp_in_flange, noise).inverse();
+    const Eigen::Matrix3d h = j.d_params.middleCols<3>(kTcpIndex);
+    hwh += h.transpose() * w * h;
+    hwg += h.transpose() * w * j.d_params.leftCols<6>();
+  }
+  const Eigen::Matrix<double, 3, 6> a = -hwh.inverse() * hwg;
+  return cell_covariance * a.transpose();
 }
 
 }  // namespace tcpcal

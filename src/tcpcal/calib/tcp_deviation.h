@@ -70,4 +70,18 @@ TcpDeviation CombineTcpChecks(const std::vector<TcpCheck>& checks,
                               const std::vector<Rigid3>& base_from_flange,
                               const TcpEstimate& reference, const TcpDeviationOptions& options);
 
+// The covariance of sensor_from_base with the TCP of a re-calibration (RecalibrateTcp) that held
+// the cell fixed at its estimate with covariance Sigma_c, so that a later check against the
+// re-calibrated tool counts the cell's uncertainty once. To first order the re-calibrated TCP's
+// error is A dc + n with A = -(sum H_i^T W_i H_i)^-1 sum H_i^T W_i G_i (H_i = df_i/dPe,
+// G_i = df_i/d(dtheta, T0) at the estimate, W_i = the sample's total covariance^-1), so
+// Cov(dc, dPe) = Sigma_c A^T (6x3, rows dtheta rad then T0 mm). `points`: the poses the
+// re-calibration used (pixel samples: TriangulatePixelSamples first, which is the same to first
+// order).
+Eigen::Matrix<double, 6, 3> RecalibrationCellTcpCovariance(const std::vector<PointSample>& points,
+                                                           const Rigid3& sensor_from_base,
+                                                           const Eigen::Vector3d& tcp_in_flange,
+                                                           const Matrix6d& cell_covariance,
+                                                           const NoiseModel& noise);
+
 }  // namespace tcpcal

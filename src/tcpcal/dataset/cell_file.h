@@ -30,8 +30,8 @@ struct CellTool {
   Rigid3 flange_from_tool;  // translation = the TCP in the flange frame, mm
   Eigen::Matrix3d tcp_covariance_mm2 = Eigen::Matrix3d::Zero();
   // Covariance of (sensor_from_base dtheta rad, T0 mm) with the TCP (mm): rows 0..5 of the
-  // calibration's 9x9 covariance, columns 6..8. Zero after a re-calibration, whose TCP
-  // covariance already holds the cell's part.
+  // calibration's 9x9 covariance, columns 6..8; after a re-calibration its
+  // RecalibrationCellTcpCovariance (calib/tcp_deviation.h), so a check counts the cell once.
   Eigen::Matrix<double, 6, 3> cell_tcp_covariance = Eigen::Matrix<double, 6, 3>::Zero();
   std::string method = "ml";   // TcpMethodName, or "recalibration"
   std::string calibrated_utc;  // ISO 8601, e.g. 2026-12-14T06:00:00Z

@@ -121,13 +121,13 @@ TEST(CellFile, MalformedFilesNameTheKey) {
   EXPECT_THROW(ReadCellFile("/nonexistent/cell.json"), InputError);
 }
 
-// After a re-calibration cell.json keeps no cell-TCP cross covariance while the TCP's covariance
-// holds the cell's part, so a later check counts the cell twice: conservative. Measured here:
-// 100 seeded trials (3-D points: 12-pose full calibration, re-calibration from 3 tilts, check
-// from 3 other tilts, unchanged tool) give at most 1 % false alarms and a mean chi2 below 3
-// (measured 1.3: the deviation's variance is overstated about 2.4-fold, so small shifts are found
-// later).
-TEST(CellFile, CheckAfterARecalibrationIsConservative) {
+// After a re-calibration cell.json stores the cell-TCP cross covariance of the re-calibration
+// (RecalibrationCellTcpCovariance), so a later check counts the cell's uncertainty once: over 100
+// seeded trials (3-D points: 12-pose full calibration, re-calibration from 3 tilts, check from 3
+// other tilts, unchanged tool) the check's chi2 has its nominal mean 3 (3.34; 3.08 over 200) and
+// the false alarms stay near 1 %. Without the cross term (zeros) the mean is about 1.3:
+// conservative, small shifts found later.
+TEST(CellFile, CheckAfterARecalibrationHasItsNominalChiSquare) {
   NoiseModel noise;
   noise.point_sigma_mm = 0.02;
   noise.robot_sigma_mm = 0.02;
@@ -154,7 +154,9 @@ TEST(CellFile, CheckAfterARecalibrationIsConservative) {
     // What calibrate --cell writes after a re-calibration.
     cell.tool.flange_from_tool = Rigid3::Translation(recal->tcp_in_flange);
     cell.tool.tcp_covariance_mm2 = recal->tcp_covariance_mm2;
-    cell.tool.cell_tcp_covariance.setZero();
+    cell.tool.cell_tcp_covariance =
+        RecalibrationCellTcpCovariance(recal_points, cell.sensor_from_base, recal->tcp_in_flange,
+                                       cell.sensor_from_base_covariance, noise);
     std::vector<TcpCheck> checks;
     std::vector<Rigid3> poses;
     for (int i = 9; i < 12; ++i) {
@@ -169,8 +171,10 @@ TEST(CellFile, CheckAfterARecalibrationIsConservative) {
   }
   std::printf("after a re-calibration: false alarms %d/%d, mean chi2 %.2f (3 if exact)\n",
               false_alarms, trials, sum_m2 / trials);
-  EXPECT_LE(false_alarms, trials / 100);
-  EXPECT_LT(sum_m2 / trials, 3.0 + 0.5);
+  // At a 1 % rate, P(more than 3 of 100) ~ 1.8 %; this seed gives 1 (and 1 of 200 trials).
+  EXPECT_LE(false_alarms, 3);
+  // The mean of chi2(3) over 100 trials: 3 +- 0.25 (1 sigma).
+  EXPECT_NEAR(sum_m2 / trials, 3.0, 0.75);
 }
 
 }  // namespace
