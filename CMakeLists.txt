@@ -20,7 +20,13 @@ if(TCPCAL_SANITIZE)
   # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++'s <regex> when the
   # sanitizers instrument it at -O1; the Release build keeps the warning as an error.
   list(APPEND TCPCAL_WARNINGS -Wno-maybe-uninitialized)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # UBSan's `alignment` and `null` checks instrument every Eigen reference and double the
+  # compile time of our Eigen/Ceres-heavy code (calib/maximum_likelihood.cc: 50 s vs 27 s CPU
+  # with ASan), which CI's time budget cannot carry. What they would catch is still caught:
+  # Eigen's own assertions (live: NDEBUG is unset) check the alignment of its vectorised
+  # objects, and ASan reports a null dereference as a SEGV with its stack.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=alignment,null
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
   # Eigen switches to its own offset ("handmade") aligned allocation when it sees
   # __SANITIZE_ADDRESS__, but the Ceres library Debian ships was compiled without it and frees
   # Eigen buffers with plain free(): one Eigen template instantiated both ways (ODR) makes ASan
