@@ -206,6 +206,20 @@ class MlSolver {
   const MaximumLikelihoodOptions& options_;
 };
 
+// A design that became unobservable only after outlier rejection: say so, since many
+// rejections point to a systematic error rather than to bad poses.
+Status AfterRejections(const Status& status, const std::vector<std::string>& rejected) {
+  if (rejected.empty()) return status;
+  std::string ids;
+  for (const std::string& id : rejected) ids += (ids.empty() ? "" : ", ") + id;
+  return Status(status.code(),
+                status.message() + " (after rejecting " + std::to_string(rejected.size()) +
+                    " poses as outliers: " + ids +
+                    "; that many rejections usually mean a systematic error, e.g. uncorrected "
+                    "centres, a wrong marker diameter or rig, or a noise model set too low, "
+                    "rather than bad poses)");
+}
+
 template <class Sample>
 std::vector<Rigid3> UsedPoses(const std::vector<Sample>& samples, const std::vector<bool>& used) {
   std::vector<Rigid3> poses;
@@ -265,6 +279,13 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
     const double across = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
     if (across < 5.0 * std::sqrt(noise_var / n) + 1e-9)
       return Degenerate(DescribeCollinearMotion(init_points));
+    if (across < options.min_point_spread_mm)
+      return Degenerate(
+          "the target moves only " + FormatG(across, 2) +
+          " mm (RMS across the second axis of its motion) over the poses, so the rotation of "
+          "sensor_from_base is not determined: the tilts turn about the tool tip itself. Add "
+          "pure translations (e.g. +-15 mm along base X, Y and Z, as the paper does), or tilt "
+          "about a point away from the tip");
   }
   StatusOr<CellAndTcp> init = Initialise(init_points, options);
   if (!init.ok()) return init.status();
@@ -345,9 +366,9 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   const StatusOr<ObservabilityReport> obs =
       AnalyzeObservability(UsedPoses(samples, used), current.sensor_from_base,
                            current.tcp_in_flange, known, options.observability);
-  if (!obs.ok()) return obs.status();
+  if (!obs.ok()) return AfterRejections(obs.status(), rejected);
   const StatusOr<Matrix9d> cov = solver.CovarianceAt(used, current);
-  if (!cov.ok()) return cov.status();
+  if (!cov.ok()) return AfterRejections(cov.status(), rejected);
 
   TcpEstimate estimate;
   estimate.method = TcpMethod::kMaximumLikelihood;
@@ -398,6 +419,7 @@ void MaximumLikelihoodOptions::Check() const {
   TCPCAL_CHECK(huber_threshold > 0.0);
   TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 0.5);
   TCPCAL_CHECK(min_poses >= 5 && min_poses_known_cell >= 1);
+  TCPCAL_CHECK(min_point_spread_mm >= 0.0);
   TCPCAL_CHECK(max_reweightings >= 1 && max_iterations >= 1);
   TCPCAL_CHECK(!known_sensor_from_base_covariance.has_value() ||
                known_sensor_from_base.has_value());

@@ -40,6 +40,14 @@ struct MaximumLikelihoodOptions {
   // unknown (9 parameters, and what the linear initialisation needs), 2 with it known.
   int min_poses = 5;
   int min_poses_known_cell = 2;
+  // With sensor_from_base unknown, its rotation is learnt from how the target moves in the
+  // sensor frame: over an RMS spread s (across the second axis of the motion) with point noise
+  // sigma it is known to about sigma / s rad. Tilts that turn about the tool tip itself move the
+  // target by only |Pe - pivot| (a fraction of a millimetre with a good nominal TCP), which
+  // leaves the solve wandering along a near-null direction; below this spread (mm) the design
+  // is refused with the fix (add pure translations) instead. The paper's +-15 mm moves give
+  // about 6 mm.
+  double min_point_spread_mm = 1.0;
   // Solve, recompute Sigma_i at the estimate, solve again: at most this many solves per stage.
   int max_reweightings = 4;
   int max_iterations = 100;  // Ceres iterations per solve

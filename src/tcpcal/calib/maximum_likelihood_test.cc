@@ -358,6 +358,20 @@ TEST(MaximumLikelihood, DegenerateDesignsAreRefusedWithTheFix) {
     EXPECT_THAT(s.message(), HasSubstr("collinear"));
     EXPECT_THAT(s.message(), HasSubstr("add a move along base Y"));
   }
+  {  // tilts only, pivoting about a point 0.25 mm from the true TCP: the target barely moves
+    PaperDesignOptions o;
+    o.num_translations = 0;
+    o.num_tilts = 12;
+    o.nominal_tcp_in_flange =
+        SyntheticSceneOptions().gt_tcp_in_flange + Eigen::Vector3d(0.15, 0.1, 0.17);
+    const Status s = ml_status(PaperDesign(o));
+    EXPECT_EQ(s.code(), StatusCode::kDegenerate) << s.ToString();
+    EXPECT_THAT(s.message(), HasSubstr("the target moves only"));
+    EXPECT_THAT(s.message(), HasSubstr("Add pure translations"));
+    // The same tilts about a pivot 30 mm up the tool move the target enough.
+    o.nominal_tcp_in_flange = SyntheticSceneOptions().gt_tcp_in_flange - Eigen::Vector3d(0, 0, 30);
+    EXPECT_TRUE(ml_status(PaperDesign(o)).ok()) << ml_status(PaperDesign(o)).ToString();
+  }
   {  // static data
     TcpDesign design;
     for (int i = 0; i < 12; ++i) {
