@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 
+#include "cli_format.h"
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/calib/measurement_model.h"
@@ -102,23 +103,6 @@ struct CalibrationRun {
   // cell.json keeps (RecalibrationCellTcpCovariance).
   std::vector<PointSample> recalibration_points;
 };
-
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
-}
-
-std::string Vec(const Eigen::Vector3d& v, int decimals) {
-  return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
-         Fixed(v.z(), decimals) + "]";
-}
-
-void CheckPositive(const std::string& flag, double value, bool allow_zero) {
-  if (!std::isfinite(value) || value < 0.0 || (!allow_zero && value == 0.0))
-    throw InputError(flag + ": must be a " + (allow_zero ? "non-negative" : "positive") +
-                     " number, got " + std::to_string(value));
-}
 
 // An output file's folder must exist before minutes of detection are spent.
 void CheckWritable(const std::string& flag, const std::string& path) {

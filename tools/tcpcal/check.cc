@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_format.h"
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/calib/recalibration.h"
@@ -42,17 +43,6 @@ struct CheckOptionsCli {
   ToolDataFlags tool;
   bool json = false;
 };
-
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
-}
-
-std::string Vec(const Eigen::Vector3d& v, int decimals) {
-  return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
-         Fixed(v.z(), decimals) + "]";
-}
 
 std::string Sci(double x) {
   char buf[32];

@@ -15,55 +15,13 @@
 #include <sstream>
 #include <string>
 
+#include "cli_test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void WriteAll(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-fs::path ScratchDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(TCPCAL_BINARY_DIR) / "cli_test_scratch" / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs `tcpcal ARGS` (ARGS already shell-quoted where needed).
-Result Tcpcal(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir = ScratchDir("run" + std::to_string(counter++));
-  const std::string command = std::string(TCPCAL_CLI) + " " + args + " >" + (dir / "out").string() +
-                              " 2>" + (dir / "err").string();
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadAll(dir / "out");
-  r.err = ReadAll(dir / "err");
-  fs::remove_all(dir);
-  return r;
-}
-
-std::string Describe(const Result& r) {
-  return "exit " + std::to_string(r.exit_code) + "\n--- stdout\n" + r.out + "\n--- stderr\n" +
-         r.err;
-}
+using namespace tcpcal::cli::testing;  // NOLINT: the shared harness
 
 // The shared dataset: simulated once per build into a unique folder and renamed into place,
 // so that tests running in parallel never see it half-written.

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_format.h"
 #include "subcommand.h"
 #include "tcpcal/calib/pivot_calibration.h"
 #include "tcpcal/dataset/pose_file.h"
@@ -23,17 +24,6 @@ struct ContactOptionsCli {
   bool no_ransac = false;
   bool json = false;
 };
-
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
-}
-
-std::string Vec(const Eigen::Vector3d& v, int decimals) {
-  return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
-         Fixed(v.z(), decimals) + "]";
-}
 
 int RunContact(const ContactOptionsCli& cli) {
   if (!(std::isfinite(cli.inlier_threshold_mm) && cli.inlier_threshold_mm > 0.0))
