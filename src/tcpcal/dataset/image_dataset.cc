@@ -1,12 +1,15 @@
 #include "tcpcal/dataset/image_dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <sstream>
 
+#include "tcpcal/camera/triangulation.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
@@ -27,14 +30,55 @@ constexpr double kMinCenterSigmaPx = 0.01;
 struct DatasetJson {
   std::string pose_format = "abb";
   std::string poses_file = "poses.csv";
-  Marker marker;
+  std::vector<Marker> targets = {Marker{}};
   bool has_marker = false;
+  std::vector<std::string> notes;
 };
 
 MarkerType ParseMarkerType(const std::string& name, const std::string& where) {
   if (name == "disk") return MarkerType::kDisk;
   if (name == "sphere") return MarkerType::kSphere;
   throw InputError(where + ": unknown marker type '" + name + "' (expected disk or sphere)");
+}
+
+Eigen::Vector3d Vector3(const json& value, const std::string& where) {
+  if (!value.is_array() || value.size() != 3) throw InputError(where + ": expected 3 numbers");
+  const auto c = value.get<std::vector<double>>();
+  const Eigen::Vector3d v(c[0], c[1], c[2]);
+  if (!v.allFinite()) throw InputError(where + ": expected finite numbers");
+  return v;
+}
+
+const json& RequiredKey(const json& object, const std::string& key, const std::string& where) {
+  if (!object.contains(key)) throw InputError(where + ": missing key " + key);
+  return object.at(key);
+}
+
+// One entry of `targets` (new_format) or of the legacy `markers`. where = "FILE: key targets[i]".
+Marker ParseTarget(const json& m, bool new_format, const std::string& where) {
+  if (!m.is_object()) throw InputError(where + ": expected an object");
+  Marker marker;
+  if (new_format) {
+    marker.id = RequiredKey(m, "id", where).get<std::string>();
+    if (marker.id.empty()) throw InputError(where + ".id: must not be empty");
+  }
+  marker.type = ParseMarkerType(RequiredKey(m, "type", where).get<std::string>(), where + ".type");
+  marker.diameter_mm = RequiredKey(m, "diameter_mm", where).get<double>();
+  if (!(marker.diameter_mm > 0.0) || !std::isfinite(marker.diameter_mm)) {
+    throw InputError(where + ".diameter_mm: must be positive, got " +
+                     std::to_string(marker.diameter_mm));
+  }
+  const std::string position_key = new_format ? "position_in_tool_mm" : "center_in_tool_mm";
+  if (new_format || m.contains(position_key)) {
+    marker.center_in_tool =
+        Vector3(RequiredKey(m, position_key, where), where + "." + position_key);
+  }
+  if (m.contains("normal_in_tool")) {
+    const Eigen::Vector3d n = Vector3(m.at("normal_in_tool"), where + ".normal_in_tool");
+    if (n.norm() < 1e-9) throw InputError(where + ".normal_in_tool: must not be zero");
+    marker.normal_in_tool = n.normalized();
+  }
+  return marker;
 }
 
 DatasetJson ReadDatasetJson(const fs::path& path) {
@@ -51,26 +95,42 @@ DatasetJson ReadDatasetJson(const fs::path& path) {
   try {
     if (j.contains("pose_format")) out.pose_format = j.at("pose_format").get<std::string>();
     if (j.contains("poses")) out.poses_file = j.at("poses").get<std::string>();
-    if (j.contains("markers")) {
+    if (j.contains("targets") && j.contains("markers")) {
+      throw InputError(file + ": keys targets and markers: give one (markers is the older name)");
+    }
+    if (j.contains("targets")) {
+      const json& targets = j.at("targets");
+      if (!targets.is_array() || targets.empty()) {
+        throw InputError(file + ": key targets: expected a non-empty array");
+      }
+      out.targets.clear();
+      for (size_t i = 0; i < targets.size(); ++i) {
+        const std::string where = file + ": key targets[" + std::to_string(i) + "]";
+        Marker marker = ParseTarget(targets[i], /*new_format=*/true, where);
+        for (const Marker& previous : out.targets) {
+          if (previous.id == marker.id) {
+            throw InputError(where + ".id: duplicate id '" + marker.id + "'");
+          }
+        }
+        out.targets.push_back(std::move(marker));
+      }
+      out.has_marker = true;
+    } else if (j.contains("markers")) {
+      // The older key: its first marker is the TCP target, as before `targets` existed.
       const json& markers = j.at("markers");
       if (!markers.is_array() || markers.empty()) {
         throw InputError(file + ": key markers: expected a non-empty array");
       }
-      const json& m = markers.at(0);
-      out.marker.type = ParseMarkerType(m.at("type").get<std::string>(), file + ": key markers");
-      out.marker.diameter_mm = m.at("diameter_mm").get<double>();
-      if (m.contains("center_in_tool_mm")) {
-        const auto c = m.at("center_in_tool_mm").get<std::vector<double>>();
-        if (c.size() != 3) throw InputError(file + ": key center_in_tool_mm: expected 3 numbers");
-        out.marker.center_in_tool = Eigen::Vector3d(c[0], c[1], c[2]);
+      out.targets = {ParseTarget(markers.at(0), /*new_format=*/false, file + ": key markers[0]")};
+      if (markers.size() > 1) {
+        out.notes.push_back("dataset.json: key markers: only the first of " +
+                            std::to_string(markers.size()) +
+                            " markers is used (declare several targets with the key targets)");
       }
       out.has_marker = true;
     }
   } catch (const json::exception& e) {
     throw InputError(file + ": " + e.what());
-  }
-  if (out.has_marker && !(out.marker.diameter_mm > 0.0)) {
-    throw InputError(file + ": key markers: diameter_mm must be positive");
   }
   return out;
 }
@@ -106,24 +166,20 @@ Eigen::Matrix2d DistortionJacobianPx(const Camera& camera, const Eigen::Vector2d
   return f * dxd_dxn * f.inverse();
 }
 
-CameraDetection Detect(const cv::Mat& image, const Camera& camera,
-                       const ImageDatasetOptions& options, const std::string& name) {
+// A found target as a CameraDetection: covariance in image pixels, the crop for the report.
+CameraDetection FromTarget(const CircularTarget& target, const cv::Mat& image, const Camera& camera,
+                           const ImageDatasetOptions& options) {
   CameraDetection d;
-  auto target = DetectCircularTarget(image, &camera, options.detector);
-  if (!target.ok()) {
-    d.message = name + ": " + target.status().message();
-    return d;
-  }
   d.found = true;
-  d.target = *target;
-  d.raw_center_px = target->center_px;
-  d.center_px = target->center_px;
-  const Eigen::Matrix2d j = DistortionJacobianPx(camera, target->ellipse.center);
-  d.covariance_px2 = j * target->center_covariance_px2 * j.transpose();
+  d.target = target;
+  d.raw_center_px = target.center_px;
+  d.center_px = target.center_px;
+  const Eigen::Matrix2d j = DistortionJacobianPx(camera, target.ellipse.center);
+  d.covariance_px2 = j * target.center_covariance_px2 * j.transpose();
   d.covariance_px2 += Eigen::Matrix2d::Identity() * kMinCenterSigmaPx * kMinCenterSigmaPx;
-  const double r = target->ellipse.semi_major + options.crop_margin_px;
-  const cv::Rect box(static_cast<int>(std::floor(target->center_px.x() - r)),
-                     static_cast<int>(std::floor(target->center_px.y() - r)),
+  const double r = target.ellipse.semi_major + options.crop_margin_px;
+  const cv::Rect box(static_cast<int>(std::floor(target.center_px.x() - r)),
+                     static_cast<int>(std::floor(target.center_px.y() - r)),
                      static_cast<int>(std::ceil(2 * r)) + 1,
                      static_cast<int>(std::ceil(2 * r)) + 1);
   const cv::Rect clipped = box & cv::Rect(0, 0, image.cols, image.rows);
@@ -132,38 +188,231 @@ CameraDetection Detect(const cv::Mat& image, const Camera& camera,
   return d;
 }
 
-// Replaces both cameras' centres by the images of the marker's true centre.
-void CorrectBias(const StereoRig& rig, const Marker& marker, DatasetPose* pose) {
-  const Eigen::Matrix3d ql = NormalizedConic(pose->left.target.conic, rig.left);
-  const Eigen::Matrix3d qr = NormalizedConic(pose->right.target.conic, rig.right);
+CameraDetection Detect(const cv::Mat& image, const Camera& camera,
+                       const ImageDatasetOptions& options, const std::string& name) {
+  auto target = DetectCircularTarget(image, &camera, options.detector);
+  if (!target.ok()) {
+    CameraDetection d;
+    d.message = name + ": " + target.status().message();
+    return d;
+  }
+  return FromTarget(*target, image, camera, options);
+}
+
+// Replaces both cameras' centres of one target by the images of its true centre; for a disk
+// also sets its tilt and its normal in the sensor frame. A failure goes to skip_reason.
+void CorrectBias(const StereoRig& rig, const Marker& marker, TargetDetection* t) {
+  const Eigen::Matrix3d ql = NormalizedConic(t->left.target.conic, rig.left);
+  const Eigen::Matrix3d qr = NormalizedConic(t->right.target.conic, rig.right);
   const double radius_mm = 0.5 * marker.diameter_mm;
   if (marker.type == MarkerType::kSphere) {
     auto l = SphereCentreFromConic(ql, radius_mm);
     auto r = SphereCentreFromConic(qr, radius_mm);
     if (!l.ok() || !r.ok()) {
-      pose->skip_reason =
+      t->skip_reason =
           "sphere centre correction failed: " + (l.ok() ? r.status() : l.status()).message();
       return;
     }
-    pose->left.center_px = PixelFromNormalized(rig.left, l->center_xn);
-    pose->right.center_px = PixelFromNormalized(rig.right, r->center_xn);
-    pose->tilt_deg = std::numeric_limits<double>::quiet_NaN();
+    t->left.center_px = PixelFromNormalized(rig.left, l->center_xn);
+    t->right.center_px = PixelFromNormalized(rig.right, r->center_xn);
+    t->tilt_deg = std::numeric_limits<double>::quiet_NaN();
     return;
   }
   auto l = DiskPosesFromConic(ql, radius_mm);
   auto r = DiskPosesFromConic(qr, radius_mm);
   if (!l.ok() || !r.ok()) {
-    pose->skip_reason =
+    t->skip_reason =
         "disk centre correction failed: " + (l.ok() ? r.status() : l.status()).message();
     return;
   }
   const StereoDiskChoice choice = ChooseDiskPosesByStereo(*l, *r, rig.right_from_left);
   const DiskPoseCandidate& cl = (*l)[choice.left];
   const DiskPoseCandidate& cr = (*r)[choice.right];
-  pose->left.center_px = PixelFromNormalized(rig.left, cl.center_xn);
-  pose->right.center_px = PixelFromNormalized(rig.right, cr.center_xn);
+  t->left.center_px = PixelFromNormalized(rig.left, cl.center_xn);
+  t->right.center_px = PixelFromNormalized(rig.right, cr.center_xn);
   const double c = std::clamp(cl.normal_in_cam.dot(-cl.center_dir_in_cam), -1.0, 1.0);
-  pose->tilt_deg = std::acos(std::abs(c)) * kRadToDeg;
+  t->tilt_deg = std::acos(std::abs(c)) * kRadToDeg;
+  // Both normals point towards their camera; the cameras are on the same side of the disk,
+  // so in one frame they agree up to noise, and their mean halves the variance.
+  const Eigen::Vector3d right_normal_in_sensor =
+      rig.right_from_left.rotation.inverse() * cr.normal_in_cam;
+  t->normal_in_sensor = (cl.normal_in_cam + right_normal_in_sensor).normalized();
+}
+
+// Several targets: the diameter a named target must have for its triangulated distance to
+// agree with its left ellipse (the conic's distance scales with the assumed radius).
+void CheckAcrossCameras(const StereoRig& rig, const Marker& marker,
+                        const ImageDatasetOptions& options, TargetDetection* t) {
+  auto point = TriangulateLinear(rig, t->left.center_px, t->right.center_px);
+  if (!point.ok()) {
+    t->skip_reason =
+        "target " + marker.id + ": left and right do not triangulate: " + point.status().message();
+    return;
+  }
+  const Eigen::Matrix3d ql = NormalizedConic(t->left.target.conic, rig.left);
+  const double radius_mm = 0.5 * marker.diameter_mm;
+  std::optional<Eigen::Vector3d> center_in_cam;
+  if (marker.type == MarkerType::kSphere) {
+    auto sphere = SphereCentreFromConic(ql, radius_mm);
+    if (sphere.ok()) center_in_cam = sphere->center_in_cam;
+  } else {
+    auto disk = DiskPosesFromConic(ql, radius_mm);
+    if (disk.ok()) {
+      // Both candidates have the same distance to first order; take the one nearer the point.
+      const auto& a = (*disk)[0].center_in_cam;
+      const auto& b = (*disk)[1].center_in_cam;
+      center_in_cam =
+          ((*a - point->p_in_sensor).norm() <= (*b - point->p_in_sensor).norm()) ? a : b;
+    }
+  }
+  if (!center_in_cam || !(center_in_cam->norm() > 0.0)) {
+    t->skip_reason = "target " + marker.id + ": its left ellipse gives no distance";
+    return;
+  }
+  t->measured_diameter_mm = marker.diameter_mm * point->p_in_sensor.norm() / center_in_cam->norm();
+  if (std::abs(t->measured_diameter_mm / marker.diameter_mm - 1.0) >
+      options.max_diameter_mismatch) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "target " << marker.id << ": left and right disagree: the stereo distance gives "
+      << t->measured_diameter_mm << " mm across, " << marker.diameter_mm
+      << " mm declared (a wrong pairing or identity)";
+    t->skip_reason = m.str();
+  }
+}
+
+// "tip (6 mm), x (8 mm)"
+std::string DescribeTargets(const std::vector<Marker>& targets) {
+  std::ostringstream out;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    out << (i ? ", " : "") << targets[i].id << " (" << targets[i].diameter_mm << " mm)";
+  }
+  return out.str();
+}
+
+// Empty when every pair of declared diameters differs by at least min_difference (of the
+// larger); else the pair that does not.
+std::string TooSimilarDiameters(const std::vector<Marker>& targets, double min_difference) {
+  for (size_t i = 0; i < targets.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      const double a = targets[i].diameter_mm;
+      const double b = targets[j].diameter_mm;
+      if (std::abs(a - b) < min_difference * std::max(a, b)) {
+        std::ostringstream m;
+        m << "targets " << targets[j].id << " (" << b << " mm) and " << targets[i].id << " (" << a
+          << " mm) differ by less than " << 100.0 * min_difference
+          << " % in diameter: they cannot be told apart by size";
+        return m.str();
+      }
+    }
+  }
+  return {};
+}
+
+// Every declared target in one image, named by size: the k-th largest ellipse (semi-major
+// axis, undistorted px) is the target with the k-th largest diameter. Empty + reason when the
+// image does not show exactly as many targets as declared.
+std::vector<CameraDetection> DetectNamed(const cv::Mat& image, const Camera& camera,
+                                         const std::vector<Marker>& targets,
+                                         const ImageDatasetOptions& options,
+                                         const std::string& name, std::string* reason) {
+  auto found = DetectCircularTargets(image, &camera, options.detector);
+  if (!found.ok()) {
+    *reason = name + ": " + found.status().message();
+    return {};
+  }
+  if (found->size() != targets.size()) {
+    std::ostringstream m;
+    m << name << ": " << found->size() << " target" << (found->size() == 1 ? "" : "s") << " found, "
+      << targets.size() << " declared (" << DescribeTargets(targets)
+      << "): cannot name them by size";
+    *reason = m.str();
+    return {};
+  }
+  std::vector<size_t> by_image_size(found->size());
+  std::vector<size_t> by_diameter(targets.size());
+  for (size_t i = 0; i < found->size(); ++i) by_image_size[i] = by_diameter[i] = i;
+  std::stable_sort(by_image_size.begin(), by_image_size.end(), [&](size_t a, size_t b) {
+    return (*found)[a].ellipse.semi_major > (*found)[b].ellipse.semi_major;
+  });
+  std::stable_sort(by_diameter.begin(), by_diameter.end(), [&](size_t a, size_t b) {
+    return targets[a].diameter_mm > targets[b].diameter_mm;
+  });
+  std::vector<CameraDetection> named(targets.size());
+  for (size_t k = 0; k < targets.size(); ++k) {
+    named[by_diameter[k]] = FromTarget((*found)[by_image_size[k]], image, camera, options);
+  }
+  return named;
+}
+
+// The one-target path, as before targets had names; the pose's single entry mirrors it.
+void LoadSingleTarget(const ImageDataset& ds, const cv::Mat& left, const cv::Mat& right,
+                      const std::string& name, const ImageDatasetOptions& options,
+                      DatasetPose* pose) {
+  pose->left = Detect(left, ds.rig.left, options, "left/" + name);
+  pose->right = Detect(right, ds.rig.right, options, "right/" + name);
+  if (!pose->left.found) {
+    pose->skip_reason = pose->left.message;
+  } else if (!pose->right.found) {
+    pose->skip_reason = pose->right.message;
+  } else if (options.correct_bias) {
+    TargetDetection t;
+    t.left = pose->left;
+    t.right = pose->right;
+    CorrectBias(ds.rig, ds.marker, &t);
+    pose->skip_reason = t.skip_reason;
+    if (t.skip_reason.empty()) {
+      pose->left.center_px = t.left.center_px;
+      pose->right.center_px = t.right.center_px;
+      pose->tilt_deg = t.tilt_deg;
+      pose->normal_in_sensor = t.normal_in_sensor;
+    }
+  }
+  TargetDetection t;
+  t.target_id = ds.marker.id;
+  t.left = pose->left;
+  t.right = pose->right;
+  t.tilt_deg = pose->tilt_deg;
+  t.normal_in_sensor = pose->normal_in_sensor;
+  t.skip_reason = pose->skip_reason;
+  pose->targets = {std::move(t)};
+}
+
+void LoadSeveralTargets(const ImageDataset& ds, const cv::Mat& left, const cv::Mat& right,
+                        const std::string& name, const ImageDatasetOptions& options,
+                        DatasetPose* pose) {
+  std::string reason;
+  std::vector<CameraDetection> l =
+      DetectNamed(left, ds.rig.left, ds.targets, options, "left/" + name, &reason);
+  std::vector<CameraDetection> r =
+      l.empty() ? std::vector<CameraDetection>()
+                : DetectNamed(right, ds.rig.right, ds.targets, options, "right/" + name, &reason);
+  pose->targets.clear();
+  for (size_t k = 0; k < ds.targets.size(); ++k) {
+    TargetDetection t;
+    t.target_id = ds.targets[k].id;
+    if (r.empty()) {
+      t.skip_reason = reason;
+    } else {
+      t.left = std::move(l[k]);
+      t.right = std::move(r[k]);
+      if (options.correct_bias) CorrectBias(ds.rig, ds.targets[k], &t);
+      if (t.used()) CheckAcrossCameras(ds.rig, ds.targets[k], options, &t);
+    }
+    pose->targets.push_back(std::move(t));
+  }
+  if (r.empty()) {
+    pose->skip_reason = reason;
+    return;
+  }
+  const TargetDetection& tcp = pose->targets[0];
+  pose->left = tcp.left;
+  pose->right = tcp.right;
+  pose->tilt_deg = tcp.tilt_deg;
+  pose->normal_in_sensor = tcp.normal_in_sensor;
+  bool any = false;
+  for (const TargetDetection& t : pose->targets) any = any || t.used();
+  if (!any) pose->skip_reason = "no target usable: " + tcp.skip_reason;
 }
 
 }  // namespace
@@ -171,6 +420,8 @@ void CorrectBias(const StereoRig& rig, const Marker& marker, DatasetPose* pose) 
 void ImageDatasetOptions::Check() const {
   TCPCAL_CHECK(!marker_diameter_mm || *marker_diameter_mm > 0.0);
   TCPCAL_CHECK(crop_margin_px >= 0);
+  TCPCAL_CHECK(min_diameter_difference >= 0.0 && min_diameter_difference < 1.0);
+  TCPCAL_CHECK(max_diameter_mismatch > 0.0);
   detector.Check();
 }
 
@@ -178,6 +429,7 @@ std::vector<PixelSample> ImageDataset::Samples() const {
   std::vector<PixelSample> samples;
   for (const DatasetPose& p : poses) {
     if (!p.used()) continue;
+    if (!p.targets.empty() && !p.targets[0].used()) continue;  // the TCP target is not
     PixelSample s;
     s.id = p.pose.id;
     s.base_from_flange = p.pose.base_from_flange;
@@ -191,6 +443,37 @@ std::vector<PixelSample> ImageDataset::Samples() const {
     samples.push_back(s);
   }
   return samples;
+}
+
+std::vector<ToolPixelSample> ImageDataset::ToolSamples() const {
+  std::vector<ToolPixelSample> samples;
+  for (const DatasetPose& p : poses) {
+    if (!p.used()) continue;
+    ToolPixelSample s;
+    s.id = p.pose.id;
+    s.base_from_flange = p.pose.base_from_flange;
+    s.kind = p.pose.kind;
+    for (const TargetDetection& t : p.targets) {
+      if (!t.used()) continue;
+      TargetPixels pixels;
+      pixels.target_id = t.target_id;
+      pixels.uv_left = t.left.center_px;
+      pixels.uv_right = t.right.center_px;
+      Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
+      cov.topLeftCorner<2, 2>() = t.left.covariance_px2;
+      cov.bottomRightCorner<2, 2>() = t.right.covariance_px2;
+      pixels.covariance_px2 = cov;
+      s.targets.push_back(pixels);
+    }
+    if (!s.targets.empty()) samples.push_back(std::move(s));
+  }
+  return samples;
+}
+
+std::vector<ToolTarget> ImageDataset::ToolTargets() const {
+  std::vector<ToolTarget> out;
+  for (const Marker& m : targets) out.push_back({.id = m.id, .p_in_tool = m.center_in_tool});
+  return out;
 }
 
 std::vector<std::string> ImageDataset::SkippedPoses() const {
@@ -208,9 +491,15 @@ ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& op
   ds.dir = dir;
   const DatasetJson meta = ReadDatasetJson(dir / "dataset.json");
   ds.pose_format = options.pose_format.value_or(meta.pose_format);
-  ds.marker = meta.marker;
-  if (options.marker_type) ds.marker.type = *options.marker_type;
-  if (options.marker_diameter_mm) ds.marker.diameter_mm = *options.marker_diameter_mm;
+  ds.targets = meta.targets;
+  if (options.marker_type) ds.targets[0].type = *options.marker_type;
+  if (options.marker_diameter_mm) ds.targets[0].diameter_mm = *options.marker_diameter_mm;
+  ds.marker = ds.targets[0];
+  for (const std::string& n : meta.notes) ds.notes.push_back(n);
+  const std::string too_similar =
+      ds.targets.size() > 1 ? TooSimilarDiameters(ds.targets, options.min_diameter_difference)
+                            : std::string();
+  if (!too_similar.empty()) ds.notes.push_back("dataset.json: " + too_similar);
   if (!meta.has_marker && !options.marker_diameter_mm) {
     ds.notes.push_back("no marker given (dataset.json or --marker-diameter-mm): assuming a " +
                        std::to_string(ds.marker.diameter_mm) + " mm disk");
@@ -251,15 +540,21 @@ ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& op
           right.cols != ds.rig.right.width || right.rows != ds.rig.right.height) {
         pose.skip_reason = name + ": image size differs from the rig's";
       } else {
-        pose.left = Detect(left, ds.rig.left, options, "left/" + name);
-        pose.right = Detect(right, ds.rig.right, options, "right/" + name);
-        if (!pose.left.found) {
-          pose.skip_reason = pose.left.message;
-        } else if (!pose.right.found) {
-          pose.skip_reason = pose.right.message;
-        } else if (options.correct_bias) {
-          CorrectBias(ds.rig, ds.marker, &pose);
+        if (!too_similar.empty()) {
+          pose.skip_reason = too_similar;
+        } else if (ds.targets.size() == 1) {
+          LoadSingleTarget(ds, left, right, name, options, &pose);
+        } else {
+          LoadSeveralTargets(ds, left, right, name, options, &pose);
         }
+      }
+    }
+    if (pose.targets.empty()) {
+      for (const Marker& m : ds.targets) {
+        TargetDetection t;
+        t.target_id = m.id;
+        t.skip_reason = pose.skip_reason;
+        pose.targets.push_back(std::move(t));
       }
     }
     ds.poses.push_back(std::move(pose));

@@ -32,7 +32,12 @@ void CellOptions::Check() const {
   TCPCAL_CHECK(gt_flange_from_tool.translation.allFinite());
   TCPCAL_CHECK(std::abs(gt_flange_from_tool.rotation.norm() - 1.0) < 1e-9);
   TCPCAL_CHECK_MSG(!markers.empty(), "a cell needs at least one marker on the tool");
-  for (const Marker& marker : markers) marker.Check();
+  for (size_t i = 0; i < markers.size(); ++i) {
+    markers[i].Check();
+    for (size_t j = 0; j < i; ++j) {
+      TCPCAL_CHECK_MSG(markers[j].id != markers[i].id, "two markers have the id " << markers[i].id);
+    }
+  }
   TCPCAL_CHECK(up_in_base.allFinite() && up_in_base.norm() > 0.0);
 }
 

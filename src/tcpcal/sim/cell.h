@@ -48,12 +48,14 @@ struct CellOptions {
   // The true tool: flange_from_tool, translation = the TCP in the flange frame, mm.
   Rigid3 gt_flange_from_tool = Rigid3::Translation(kPaperTcpInFlangeMm);
   // Targets on the tool, in the tool frame. Default: one 6 mm disk at the TCP facing along z.
+  // The first is the TCP target (the one the single-target solvers use); ToolPresetMarkers and
+  // ThreeDiskToolMarkers (marker.h) give the named tools of `tcpcal simulate --tool`.
   std::vector<Marker> markers = {Marker{}};
   // The base's up direction, which the sensor's image-up (-y) is aligned with.
   Eigen::Vector3d up_in_base = Eigen::Vector3d::UnitZ();
 
-  // CHECKs finite values, a valid tool rotation, at least one marker (each Marker::Check), and
-  // a non-zero up vector.
+  // CHECKs finite values, a valid tool rotation, at least one marker (each Marker::Check, ids
+  // unique), and a non-zero up vector.
   void Check() const;
 };
 

@@ -50,12 +50,14 @@ const char* MarkerTypeName(MarkerType type) {
   return type == MarkerType::kDisk ? "disk" : "sphere";
 }
 
-ordered_json Markers(const std::vector<Marker>& markers) {
+// dataset.json's and truth.json's `targets` (docs/formats.md).
+ordered_json Targets(const std::vector<Marker>& markers) {
   ordered_json array = ordered_json::array();
   for (const Marker& m : markers) {
-    ordered_json j{{"type", MarkerTypeName(m.type)},
+    ordered_json j{{"id", m.id},
+                   {"type", MarkerTypeName(m.type)},
                    {"diameter_mm", m.diameter_mm},
-                   {"center_in_tool_mm", Vector(m.center_in_tool)}};
+                   {"position_in_tool_mm", Vector(m.center_in_tool)}};
     if (m.type == MarkerType::kDisk) j["normal_in_tool"] = Vector(m.normal_in_tool.normalized());
     array.push_back(j);
   }
@@ -174,7 +176,7 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
   truth["flange_from_tool"] = Transform(cell.gt_flange_from_tool);
   truth["sensor_from_base"] = Transform(cell.gt_sensor_from_base);
   truth["nominal_flange_from_tool"] = Transform(o.trajectory.nominal_flange_from_tool);
-  truth["markers"] = Markers(cell.markers);
+  truth["targets"] = Targets(cell.markers);
   if (!o.bump_translation_mm.isZero() || o.bump_rotation_x_rad != 0.0) {
     // Only bumped datasets carry the key, so earlier truth files stay byte-identical.
     truth["bump"] = {{"translation_mm", Vector(o.bump_translation_mm)},
@@ -223,15 +225,31 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
 
   ordered_json poses = ordered_json::array();
   for (const SimulatedPose& pose : dataset.poses) {
-    poses.push_back({{"id", pose.id},
-                     {"kind", PoseKindName(pose.kind)},
-                     {"q_controller_deg", Vector(pose.q_controller * kRadToDeg)},
-                     {"q_serial_rad", Vector(pose.q_serial)},
-                     {"base_from_flange", Transform(pose.base_from_flange)},
-                     {"gt_base_from_flange", Transform(pose.gt_base_from_flange)},
-                     {"gt_tcp_in_sensor_mm", Vector(pose.gt_tcp_in_sensor)},
-                     {"gt_uv_left_px", Vector(pose.gt_uv_left)},
-                     {"gt_uv_right_px", Vector(pose.gt_uv_right)}});
+    ordered_json p{{"id", pose.id},
+                   {"kind", PoseKindName(pose.kind)},
+                   {"q_controller_deg", Vector(pose.q_controller * kRadToDeg)},
+                   {"q_serial_rad", Vector(pose.q_serial)},
+                   {"base_from_flange", Transform(pose.base_from_flange)},
+                   {"gt_base_from_flange", Transform(pose.gt_base_from_flange)},
+                   {"gt_tcp_in_sensor_mm", Vector(pose.gt_tcp_in_sensor)},
+                   {"gt_uv_left_px", Vector(pose.gt_uv_left)},
+                   {"gt_uv_right_px", Vector(pose.gt_uv_right)}};
+    if (cell.markers.size() > 1) {
+      // Only multi-target tools carry the key: for one target it would repeat gt_uv_*.
+      ordered_json targets = ordered_json::array();
+      for (const SimulatedTargetProjection& t : pose.gt_targets) {
+        ordered_json target{{"id", t.id},
+                            {"gt_center_in_sensor_mm", Vector(t.gt_center_in_sensor)}};
+        if (!t.gt_normal_in_sensor.isZero()) {
+          target["gt_normal_in_sensor"] = Vector(t.gt_normal_in_sensor);
+        }
+        target["gt_uv_left_px"] = Vector(t.gt_uv_left);
+        target["gt_uv_right_px"] = Vector(t.gt_uv_right);
+        targets.push_back(target);
+      }
+      p["gt_targets"] = targets;
+    }
+    poses.push_back(p);
   }
   truth["poses"] = poses;
   return truth.dump(2) + "\n";
@@ -246,7 +264,7 @@ std::string FormatDatasetJson(const SimulatedDataset& dataset) {
   j["pose_frame"] = "base_from_flange";
   j["rig"] = "rig.yaml";
   j["rig_name"] = dataset.cell.rig.name;
-  j["markers"] = Markers(dataset.cell.markers);
+  j["targets"] = Targets(dataset.cell.markers);
   ordered_json ids = ordered_json::array();
   for (const SimulatedPose& pose : dataset.poses) ids.push_back(pose.id);
   j["ids"] = ids;

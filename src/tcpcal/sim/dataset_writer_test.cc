@@ -114,8 +114,14 @@ TEST_F(WrittenDataset, FolderHoldsExactlyTheDocumentedFiles) {
       nlohmann::json::parse(ReadFileToString(tmp.path() / "ds/dataset.json"));
   EXPECT_EQ(meta.at("format"), kDatasetFormatName);
   EXPECT_EQ(meta.at("pose_format"), "abb");
-  EXPECT_EQ(meta.at("markers")[0].at("type"), "disk");
-  EXPECT_EQ(meta.at("markers")[0].at("diameter_mm"), 6.0);
+  EXPECT_FALSE(meta.contains("markers"));
+  ASSERT_EQ(meta.at("targets").size(), 1u);
+  EXPECT_EQ(meta.at("targets")[0].at("id"), "tip");
+  EXPECT_EQ(meta.at("targets")[0].at("type"), "disk");
+  EXPECT_EQ(meta.at("targets")[0].at("diameter_mm"), 6.0);
+  EXPECT_EQ(meta.at("targets")[0].at("position_in_tool_mm"),
+            nlohmann::json::array({0.0, 0.0, 0.0}));
+  EXPECT_EQ(meta.at("targets")[0].at("normal_in_tool"), nlohmann::json::array({0.0, 0.0, 1.0}));
 }
 
 TEST_F(WrittenDataset, PosesCsvRoundTrips) {

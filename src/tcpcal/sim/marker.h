@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
+#include <vector>
 
 #include "tcpcal/geometry/rigid3.h"
 
@@ -15,11 +17,13 @@ enum class MarkerType {
 };
 
 struct Marker {
+  // The target's name on the tool (dataset.json `targets[].id`); unique among a tool's targets.
+  std::string id = "tip";
   MarkerType type = MarkerType::kDisk;
   double diameter_mm = 6.0;                                   // disk or sphere diameter
   Eigen::Vector3d center_in_tool = Eigen::Vector3d::Zero();   // mm; the TCP for the default
   Eigen::Vector3d normal_in_tool = Eigen::Vector3d::UnitZ();  // disk normal; unused for spheres
-  // CHECKs diameter > 0 and finite, finite centre, non-zero normal.
+  // CHECKs a non-empty id, diameter > 0 and finite, finite centre, non-zero normal.
   void Check() const;
 };
 
@@ -28,5 +32,22 @@ struct MarkerView {
   Marker marker;
   Rigid3 camera_from_tool;
 };
+
+// The three-disk tool (issue G): three coplanar disks facing along the tool z axis at the corners
+// of an equilateral triangle of side 20 mm, told apart by size: "tip" 6 mm at the TCP (0, 0, 0),
+// "a" 10 mm at (10, 10 sqrt 3, 0) mm and "b" 8 mm at (-10, 10 sqrt 3, 0) mm. Diameters differ by
+// >= 20 %, above the 15 % the dataset loader needs to name them (docs/vision.md, "Several
+// targets"). The triangle lies on the tool's +y side, which the default cell images along u (the
+// long side): with the paper's trajectory all three stay in both images for a true tool turned
+// about its z axis by -10 to +30 deg (measured; beyond, PlanTrajectory names the pose). The tip
+// is first, so a solver that uses only the first target sees the usual TCP disk.
+std::vector<Marker> ThreeDiskToolMarkers();
+
+// The markers of a named tool: "disk" (one 6 mm disk at the TCP, the default), "sphere" (one
+// 10 mm sphere at the TCP) or "three-disks" (ThreeDiskToolMarkers). Empty for another name.
+std::vector<Marker> ToolPresetMarkers(const std::string& name);
+
+// The preset names ToolPresetMarkers knows, in order ("disk, sphere, three-disks").
+std::string ToolPresetNames();
 
 }  // namespace tcpcal

@@ -257,6 +257,7 @@ void RenderOptions::Check() const {
 }
 
 void Marker::Check() const {
+  TCPCAL_CHECK_MSG(!id.empty(), "a marker needs an id");
   TCPCAL_CHECK_MSG(std::isfinite(diameter_mm) && diameter_mm > 0.0, "diameter_mm=" << diameter_mm);
   TCPCAL_CHECK_MSG(center_in_tool.allFinite(), "center_in_tool=" << center_in_tool.transpose());
   TCPCAL_CHECK_MSG(normal_in_tool.allFinite() && normal_in_tool.norm() > 1e-12,

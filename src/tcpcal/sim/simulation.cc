@@ -84,6 +84,23 @@ StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
     }
     pose.gt_uv_left = *uv_left;
     pose.gt_uv_right = *uv_right;
+    for (const Marker& marker : cell->markers) {
+      SimulatedTargetProjection t;
+      t.id = marker.id;
+      t.gt_center_in_sensor = left_from_tool * marker.center_in_tool;
+      if (marker.type == MarkerType::kDisk) {
+        t.gt_normal_in_sensor = (left_from_tool.rotation * marker.normal_in_tool).normalized();
+      }
+      const auto l = cell->rig.left.Project(t.gt_center_in_sensor);
+      const auto r = cell->rig.right.Project(right_from_tool * marker.center_in_tool);
+      if (!l || !r) {
+        return OutOfRange("pose " + pose.id + ": target " + marker.id + " is behind the " +
+                          (l ? "right" : "left") + " camera");
+      }
+      t.gt_uv_left = *l;
+      t.gt_uv_right = *r;
+      pose.gt_targets.push_back(t);
+    }
 
     if (options.render_images) {
       std::vector<MarkerView> left_views;

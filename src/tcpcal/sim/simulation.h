@@ -64,6 +64,16 @@ struct SimulationOptions {
   void Check() const;
 };
 
+// The exact projections of one target's true centre (noise-free, as gt_uv_left/right for the
+// TCP): what a multi-target detector should find after the perspective-bias correction.
+struct SimulatedTargetProjection {
+  std::string id;                                                 // Marker::id
+  Eigen::Vector3d gt_center_in_sensor = Eigen::Vector3d::Zero();  // mm
+  Eigen::Vector3d gt_normal_in_sensor = Eigen::Vector3d::Zero();  // unit; disks only (else 0)
+  Eigen::Vector2d gt_uv_left = Eigen::Vector2d::Zero();           // px
+  Eigen::Vector2d gt_uv_right = Eigen::Vector2d::Zero();          // px
+};
+
 struct SimulatedPose {
   std::string id;  // "t01", ..., "o06"
   PoseKind kind = PoseKind::kTranslation;
@@ -77,6 +87,8 @@ struct SimulatedPose {
   Eigen::Vector3d gt_tcp_in_sensor = Eigen::Vector3d::Zero();
   Eigen::Vector2d gt_uv_left = Eigen::Vector2d::Zero();
   Eigen::Vector2d gt_uv_right = Eigen::Vector2d::Zero();
+  // Every marker's true centre and its projections, in cell.markers' order.
+  std::vector<SimulatedTargetProjection> gt_targets;
   // CV_8UC1 images; empty when SimulationOptions::render_images is false.
   cv::Mat left_image;
   cv::Mat right_image;
@@ -98,7 +110,7 @@ Rigid3 BumpedFlangeFromTool(const SimulationOptions& options);
 // Builds the cell, plans the trajectory and simulates every pose (file comment). Fails, with
 // the pose and the reason, when the cell cannot be built (unknown rig preset, start joints out
 // of limits) or a pose is unreachable or leaves an image (PlanTrajectory), or when the true TCP
-// does not project (it lies behind a camera). CHECKs options.Check().
+// or a marker's centre does not project (it lies behind a camera). CHECKs options.Check().
 StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options);
 
 }  // namespace tcpcal
