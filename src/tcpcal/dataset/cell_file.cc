@@ -163,6 +163,13 @@ CellFile MakeCellFile(const TcpEstimate& estimate, const std::optional<StereoRig
   return cell;
 }
 
+void SetToolFrame(const ToolFrameEstimate& frame, CellTool* tool) {
+  tool->frame = ToolFrameObservabilityName(frame.observability);
+  tool->axis_in_tool = frame.axis_in_tool;
+  tool->flange_from_tool = frame.flange_from_tool;
+  tool->flange_from_tool_covariance = frame.flange_from_tool_covariance;
+}
+
 std::string FormatCellJson(const CellFile& cell) {
   json j;
   j["format"] = "tcpcal-cell";
@@ -182,9 +189,16 @@ std::string FormatCellJson(const CellFile& cell) {
                {"flange_from_tool", Transform(cell.tool.flange_from_tool)},
                {"tcp_covariance_mm2", Matrix(cell.tool.tcp_covariance_mm2)},
                {"cell_tcp_covariance", Matrix(cell.tool.cell_tcp_covariance)},
+               {"frame", cell.tool.frame},
                {"method", cell.tool.method},
                {"calibrated_utc", cell.tool.calibrated_utc},
                {"input", cell.tool.input}};
+  if (cell.tool.frame != "position") {
+    j["tool"]["axis_in_tool"] = Matrix(cell.tool.axis_in_tool.transpose())[0];
+    j["tool"]["flange_from_tool_covariance"] = Matrix(cell.tool.flange_from_tool_covariance);
+  }
+  if (!cell.tool.z_from.empty()) j["tool"]["z_from"] = cell.tool.z_from;
+  if (!cell.tool.x_toward.empty()) j["tool"]["x_toward"] = cell.tool.x_toward;
   return j.dump(2) + "\n";
 }
 
@@ -225,6 +239,21 @@ CellFile ParseCellJson(const std::string& text, const std::string& file) {
       r.Covariance(r.At(tool, "tool", "tcp_covariance_mm2"), "tool.tcp_covariance_mm2", 3);
   cell.tool.cell_tcp_covariance =
       r.MatrixOf(r.At(tool, "tool", "cell_tcp_covariance"), "tool.cell_tcp_covariance", 6, 3);
+  // Cells written before issue G have no "frame": the TCP only.
+  if (tool.contains("frame")) cell.tool.frame = r.String(tool.at("frame"), "tool.frame");
+  if (cell.tool.frame != "position" && cell.tool.frame != "axis" && cell.tool.frame != "full")
+    r.Fail("tool.frame",
+           "expected \"position\", \"axis\" or \"full\", got \"" + cell.tool.frame + "\"");
+  if (cell.tool.frame != "position") {
+    cell.tool.axis_in_tool = r.VectorOf(r.At(tool, "tool", "axis_in_tool"), "tool.axis_in_tool", 3);
+    if (std::abs(cell.tool.axis_in_tool.norm() - 1.0) > 1e-6)
+      r.Fail("tool.axis_in_tool", "not a unit vector");
+    cell.tool.flange_from_tool_covariance = r.Covariance(
+        r.At(tool, "tool", "flange_from_tool_covariance"), "tool.flange_from_tool_covariance", 6);
+  }
+  if (tool.contains("z_from")) cell.tool.z_from = r.String(tool.at("z_from"), "tool.z_from");
+  if (tool.contains("x_toward"))
+    cell.tool.x_toward = r.String(tool.at("x_toward"), "tool.x_toward");
   cell.tool.method = r.String(r.At(tool, "tool", "method"), "tool.method");
   cell.tool.calibrated_utc = r.String(r.At(tool, "tool", "calibrated_utc"), "tool.calibrated_utc");
   cell.tool.input = r.String(r.At(tool, "tool", "input"), "tool.input");

@@ -18,6 +18,7 @@
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/recalibration.h"
 #include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/geometry/rigid3.h"
 
@@ -33,6 +34,17 @@ struct CellTool {
   // calibration's 9x9 covariance, columns 6..8; after a re-calibration its
   // RecalibrationCellTcpCovariance (calib/tcp_deviation.h), so a check counts the cell once.
   Eigen::Matrix<double, 6, 3> cell_tcp_covariance = Eigen::Matrix<double, 6, 3>::Zero();
+  // What of the tool's orientation was calibrated (issue G, several targets): "position" (the
+  // TCP only; flange_from_tool's rotation is the identity and means nothing), "axis" (collinear
+  // targets: the direction axis_in_tool is calibrated, the turn about it is convention) or
+  // "full". With "axis" or "full", flange_from_tool_covariance is the estimate's 6x6 (phi rad
+  // in the tool frame, then T mm; tool_frame.h).
+  std::string frame = "position";
+  Eigen::Vector3d axis_in_tool = Eigen::Vector3d::UnitZ();
+  Matrix6d flange_from_tool_covariance = Matrix6d::Zero();
+  // The user's tool-frame convention the outputs apply (--tool-z-from/--tool-x-toward target
+  // ids; empty: the declared frame), kept so a later check prints tool data in the same frame.
+  std::string z_from, x_toward;
   std::string method = "ml";   // TcpMethodName, or "recalibration"
   std::string calibrated_utc;  // ISO 8601, e.g. 2026-12-14T06:00:00Z
   std::string input;           // the dataset folder or measurement file it came from
@@ -56,6 +68,10 @@ struct CellFile {
 CellFile MakeCellFile(const TcpEstimate& estimate, const std::optional<StereoRig>& rig,
                       const std::string& tool_name, const std::string& input,
                       const std::string& utc);
+
+// Stores a tool-frame estimate's orientation in the tool (frame, axis, flange_from_tool with
+// its rotation, the 6x6 covariance); the TCP parts stay as the TcpEstimate put them.
+void SetToolFrame(const ToolFrameEstimate& frame, CellTool* tool);
 
 std::string FormatCellJson(const CellFile& cell);
 // Throws InputError "FILE: key KEY: WHAT" for malformed JSON, a missing or mistyped key, a

@@ -17,6 +17,7 @@ namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 CellFile SampleCell() {
   const StereoRig rig = StereoRigPreset("paper-2015").value();
@@ -58,6 +59,45 @@ TEST(CellFile, RoundTripIsExact) {
   EXPECT_EQ(back.created_utc, "2026-12-14T06:00:00Z");
   EXPECT_EQ(FormatCellJson(back), FormatCellJson(cell));
   std::filesystem::remove(path);
+}
+
+TEST(CellFile, ToolFrameRoundTripsAndOldCellsReadAsPositionOnly) {
+  CellFile cell = SampleCell();
+  EXPECT_EQ(cell.tool.frame, "position");
+  EXPECT_THAT(FormatCellJson(cell), Not(HasSubstr("flange_from_tool_covariance")));
+  ToolFrameEstimate frame;
+  frame.observability = ToolFrameObservability::kFull;
+  frame.flange_from_tool =
+      Rigid3::FromRotationVector(Eigen::Vector3d(0.01, -0.02, 0.6), {0.1, 0.2, 165.5});
+  frame.axis_in_tool = Eigen::Vector3d::UnitZ();
+  frame.flange_from_tool_covariance = Matrix6d::Identity() * 1e-7;
+  frame.flange_from_tool_covariance(0, 1) = frame.flange_from_tool_covariance(1, 0) = 3e-8;
+  SetToolFrame(frame, &cell.tool);
+  cell.tool.x_toward = "x";
+  const CellFile back = ParseCellJson(FormatCellJson(cell), "cell.json");
+  EXPECT_EQ(back.tool.frame, "full");
+  ExpectSame(back.tool.flange_from_tool, frame.flange_from_tool);
+  EXPECT_EQ(back.tool.flange_from_tool_covariance, frame.flange_from_tool_covariance);
+  EXPECT_EQ(back.tool.axis_in_tool, Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(back.tool.x_toward, "x");
+  EXPECT_TRUE(back.tool.z_from.empty());
+  EXPECT_EQ(FormatCellJson(back), FormatCellJson(cell));
+
+  nlohmann::json j = nlohmann::json::parse(FormatCellJson(cell));
+  j["tool"]["frame"] = "twisted";
+  EXPECT_THROW(
+      {
+        try {
+          ParseCellJson(j.dump(), "cell.json");
+        } catch (const InputError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("cell.json: key tool.frame"));
+          throw;
+        }
+      },
+      InputError);
+  j["tool"]["frame"] = "full";
+  j["tool"]["axis_in_tool"] = {0, 0, 2};
+  EXPECT_THROW(ParseCellJson(j.dump(), "cell.json"), InputError);
 }
 
 // The stored estimate is the calibration's, so CheckTcp sees the full 9x9 covariance.

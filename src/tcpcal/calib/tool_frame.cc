@@ -1,0 +1,792 @@
+#include "tcpcal/calib/tool_frame.h"
+
+#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/rotation.h>
+#include <ceres/solver.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "tcpcal/calib/cramer_rao_bound.h"
+#include "tcpcal/calib/gaussian_statistics.h"
+#include "tcpcal/calib/measurement_jacobian.h"
+#include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/tcp_fit.h"
+#include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/check.h"
+
+namespace tcpcal {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string FormatG(double v, int precision = 3) {
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// The targets' best-fit line: centroid, direction (unit) and RMS distance from it.
+struct TargetLine {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
+  double rms_off_line_mm = 0.0;
+};
+
+TargetLine FitLine(const std::vector<ToolTarget>& targets) {
+  TargetLine line;
+  for (const ToolTarget& t : targets) line.centroid += t.p_in_tool;
+  line.centroid /= static_cast<double>(targets.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const ToolTarget& t : targets) {
+    const Eigen::Vector3d d = t.p_in_tool - line.centroid;
+    scatter += d * d.transpose();
+  }
+  scatter /= static_cast<double>(targets.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  line.direction = eig.eigenvectors().col(2).normalized();
+  // Point the axis from the centroid toward the tool origin's side... by convention toward
+  // +z of the tool when it is not perpendicular to it, so a sleeve along z reads as +z.
+  if (line.direction.z() < 0.0 || (line.direction.z() == 0.0 && line.direction.x() < 0.0))
+    line.direction = -line.direction;
+  line.rms_off_line_mm = std::sqrt(std::max(eig.eigenvalues()(0) + eig.eigenvalues()(1), 0.0));
+  return line;
+}
+
+// Two unit vectors completing `u` to an orthonormal basis (columns).
+Eigen::Matrix<double, 3, 2> PerpendicularBasis(const Eigen::Vector3d& u) {
+  const Eigen::Vector3d seed =
+      std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  Eigen::Matrix<double, 3, 2> b;
+  b.col(0) = u.cross(seed).normalized();
+  b.col(1) = u.cross(b.col(0)).normalized();
+  return b;
+}
+
+struct Params {
+  Rigid3 sensor_from_base;
+  Rigid3 flange_from_tool;
+};
+
+// One sighting: target index, measured pixels and their own covariance.
+struct Sighting {
+  int target = 0;
+  Eigen::Vector4d uv = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d own = Eigen::Matrix4d::Identity();
+};
+
+struct PoseData {
+  std::string id;
+  Rigid3 base_from_flange;
+  std::vector<Sighting> sightings;
+};
+
+// The pose's prediction, Jacobian w.r.t. the 12 parameters and total covariance.
+struct PoseLinearisation {
+  Eigen::VectorXd prediction;
+  Eigen::MatrixXd d_params;  // 4K x 12
+  Eigen::MatrixXd sigma;     // 4K x 4K
+};
+
+bool PredictTargetPixels(const StereoRigParams& rig, const Rigid3& base_from_flange,
+                         const Rigid3& sensor_from_base, const Rigid3& flange_from_tool,
+                         const Eigen::Vector3d& p_in_tool, Eigen::Vector4d* uv,
+                         Eigen::Matrix<double, 4, 12>* d_params,
+                         Eigen::Matrix<double, 4, 6>* d_robot) {
+  const CellAndTcp point{sensor_from_base, flange_from_tool * p_in_tool};
+  MeasurementJacobians<4> j;
+  if (!PixelMeasurementJacobians(rig, base_from_flange, point, &j)) return false;
+  *uv = j.prediction;
+  if (d_params != nullptr) {
+    d_params->leftCols<6>() = j.d_params.leftCols<6>();
+    const Eigen::Matrix<double, 4, 3> d_point = j.d_params.rightCols<3>();
+    // P = R_ft Exp(phi) p + T_ft: dP/dphi = -R_ft [p]x, dP/dT_ft = I.
+    d_params->middleCols<3>(kToolRotationIndex) =
+        -d_point * flange_from_tool.RotationMatrix() * Hat(p_in_tool);
+    d_params->middleCols<3>(kToolTranslationIndex) = d_point;
+  }
+  if (d_robot != nullptr) *d_robot = j.d_robot;
+  return true;
+}
+
+bool Linearise(const StereoRigParams& rig, const std::vector<ToolTarget>& targets,
+               const PoseData& pose, const Params& at, const NoiseModel& noise,
+               PoseLinearisation* out) {
+  const int n = 4 * static_cast<int>(pose.sightings.size());
+  out->prediction.resize(n);
+  out->d_params.setZero(n, 12);
+  out->sigma.setZero(n, n);
+  Eigen::MatrixXd d_robot(n, 6);
+  for (size_t s = 0; s < pose.sightings.size(); ++s) {
+    const Sighting& sighting = pose.sightings[s];
+    const int row = 4 * static_cast<int>(s);
+    Eigen::Vector4d uv;
+    Eigen::Matrix<double, 4, 12> d_params;
+    Eigen::Matrix<double, 4, 6> d_rob;
+    if (!PredictTargetPixels(rig, pose.base_from_flange, at.sensor_from_base, at.flange_from_tool,
+                             targets[sighting.target].p_in_tool, &uv, &d_params, &d_rob))
+      return false;
+    out->prediction.segment<4>(row) = uv;
+    out->d_params.middleRows<4>(row) = d_params;
+    d_robot.middleRows<4>(row) = d_rob;
+    out->sigma.block<4, 4>(row, row) = sighting.own;
+  }
+  out->sigma += d_robot * RobotPoseCovariance(noise) * d_robot.transpose();
+  return true;
+}
+
+// Lower-triangular W with W^T W = sigma^-1.
+std::optional<Eigen::MatrixXd> Whitening(const Eigen::MatrixXd& sigma) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::MatrixXd l = llt.matrixL();
+  return Eigen::MatrixXd(l.triangularView<Eigen::Lower>().solve(
+      Eigen::MatrixXd::Identity(sigma.rows(), sigma.cols())));
+}
+
+// Whitened residuals of one pose: blocks (q0_wxyz, T0, q_ft_wxyz, T_ft).
+struct ToolPoseCost {
+  const StereoRigParams* rig;
+  std::vector<Eigen::Vector3d> p_in_tool;  // per sighting
+  Rigid3 base_from_flange;
+  Eigen::VectorXd measured;
+  Eigen::MatrixXd whitening;
+
+  template <typename T>
+  bool operator()(T const* const* blocks, T* residuals) const {
+    const int n = static_cast<int>(measured.size());
+    std::vector<T> error(n);
+    for (size_t s = 0; s < p_in_tool.size(); ++s) {
+      const T p[3] = {T(p_in_tool[s].x()), T(p_in_tool[s].y()), T(p_in_tool[s].z())};
+      T in_flange[3];
+      ceres::UnitQuaternionRotatePoint(blocks[2], p, in_flange);
+      for (int k = 0; k < 3; ++k) in_flange[k] += blocks[3][k];
+      T in_sensor[3], uv[4];
+      PredictTcpInSensor(base_from_flange, blocks[0], blocks[1], in_flange,
+                         static_cast<const T*>(nullptr), in_sensor);
+      if (!ProjectStereo(*rig, in_sensor, uv)) return false;
+      for (int c = 0; c < 4; ++c) error[4 * s + c] = T(measured(4 * s + c)) - uv[c];
+    }
+    for (int r = 0; r < n; ++r) {
+      residuals[r] = T(0);
+      for (int c = 0; c <= r; ++c) residuals[r] += whitening(r, c) * error[c];
+    }
+    return true;
+  }
+};
+
+std::array<double, 4> Wxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+Eigen::Quaterniond FromWxyz(const std::array<double, 4>& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+}
+
+class ToolFrameSolver {
+ public:
+  ToolFrameSolver(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                  std::vector<PoseData> poses, const NoiseModel& noise,
+                  const ToolFrameOptions& options, ToolFrameObservability observability,
+                  const Eigen::Vector3d& axis_in_tool)
+      : rig_(rig),
+        targets_(targets),
+        poses_(std::move(poses)),
+        noise_(noise),
+        options_(options),
+        observability_(observability),
+        axis_in_tool_(axis_in_tool) {}
+
+  bool known_cell() const { return options_.known_sensor_from_base.has_value(); }
+  const std::vector<PoseData>& poses() const { return poses_; }
+
+  // The 12 x m basis of the free parameters: x = S y.
+  Eigen::MatrixXd FreeBasis() const {
+    std::vector<Eigen::VectorXd> columns;
+    auto unit = [](int i) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(12);
+      e(i) = 1.0;
+      return e;
+    };
+    if (!known_cell())
+      for (int i = 0; i < 6; ++i) columns.push_back(unit(i));
+    if (observability_ == ToolFrameObservability::kFull) {
+      for (int i = 0; i < 3; ++i) columns.push_back(unit(kToolRotationIndex + i));
+    } else {
+      const Eigen::Matrix<double, 3, 2> b = PerpendicularBasis(axis_in_tool_);
+      for (int c = 0; c < 2; ++c) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(12);
+        e.segment<3>(kToolRotationIndex) = b.col(c);
+        columns.push_back(e);
+      }
+    }
+    for (int i = 0; i < 3; ++i) columns.push_back(unit(kToolTranslationIndex + i));
+    Eigen::MatrixXd s(12, static_cast<int>(columns.size()));
+    for (size_t c = 0; c < columns.size(); ++c) s.col(static_cast<int>(c)) = columns[c];
+    return s;
+  }
+  int NumFree() const { return static_cast<int>(FreeBasis().cols()); }
+
+  // The pose's whitened chi2 at `at` (infinity when a target is behind a camera).
+  double Chi2(int i, const Params& at, double* rms_px = nullptr) const {
+    PoseLinearisation lin;
+    if (!Linearise(rig_params_, targets_, poses_[i], at, noise_, &lin))
+      return std::numeric_limits<double>::infinity();
+    const Eigen::VectorXd r = Measured(i) - lin.prediction;
+    if (rms_px != nullptr) *rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
+    return r.dot(lin.sigma.ldlt().solve(r));
+  }
+
+  Eigen::VectorXd Measured(int i) const {
+    Eigen::VectorXd z(4 * poses_[i].sightings.size());
+    for (size_t s = 0; s < poses_[i].sightings.size(); ++s)
+      z.segment<4>(4 * static_cast<int>(s)) = poses_[i].sightings[s].uv;
+    return z;
+  }
+
+  Status Solve(const std::vector<bool>& used, bool robust, Params* current) const {
+    for (int pass = 0; pass < options_.max_reweightings; ++pass) {
+      const Params previous = *current;
+      std::array<double, 4> q0 = Wxyz(current->sensor_from_base.rotation);
+      std::array<double, 4> qft = Wxyz(current->flange_from_tool.rotation);
+      Eigen::Vector3d t0 = current->sensor_from_base.translation;
+      Eigen::Vector3d tft = current->flange_from_tool.translation;
+      ceres::Problem problem;
+      for (size_t i = 0; i < poses_.size(); ++i) {
+        if (!used[i]) continue;
+        PoseLinearisation lin;
+        if (!Linearise(rig_params_, targets_, poses_[i], *current, noise_, &lin))
+          return OutOfRange("pose " + poses_[i].id + ": a target is predicted behind a camera");
+        const std::optional<Eigen::MatrixXd> w = Whitening(lin.sigma);
+        if (!w)
+          return InvalidArgument("pose " + poses_[i].id +
+                                 ": its covariance is not positive definite");
+        auto* functor = new ToolPoseCost{
+            &rig_params_, {}, poses_[i].base_from_flange, Measured(static_cast<int>(i)), *w};
+        for (const Sighting& s : poses_[i].sightings)
+          functor->p_in_tool.push_back(targets_[s.target].p_in_tool);
+        auto* cost = new ceres::DynamicAutoDiffCostFunction<ToolPoseCost, 4>(functor);
+        cost->AddParameterBlock(4);
+        cost->AddParameterBlock(3);
+        cost->AddParameterBlock(4);
+        cost->AddParameterBlock(3);
+        cost->SetNumResiduals(static_cast<int>(functor->measured.size()));
+        // Huber on the pose's whitened norm scale: 3 sigma per residual dimension.
+        ceres::LossFunction* loss =
+            robust ? new ceres::HuberLoss(3.0 * std::sqrt(functor->measured.size() / 4.0))
+                   : nullptr;
+        problem.AddResidualBlock(cost, loss, q0.data(), t0.data(), qft.data(), tft.data());
+      }
+      problem.SetManifold(q0.data(), new ceres::QuaternionManifold);
+      problem.SetManifold(qft.data(), new ceres::QuaternionManifold);
+      if (known_cell()) {
+        problem.SetParameterBlockConstant(q0.data());
+        problem.SetParameterBlockConstant(t0.data());
+      }
+      ceres::Solver::Options solver_options;
+      // The turn about the axis of collinear targets is a null direction of the Jacobian:
+      // Levenberg-Marquardt's damping keeps it where the initialisation put it, and
+      // FixTurnAboutAxis() removes what round-off adds.
+      solver_options.linear_solver_type = ceres::DENSE_QR;
+      solver_options.max_num_iterations = options_.max_iterations;
+      solver_options.function_tolerance = 1e-13;
+      solver_options.gradient_tolerance = 1e-13;
+      solver_options.parameter_tolerance = 1e-12;
+      solver_options.max_num_consecutive_invalid_steps = 20;
+      solver_options.logging_type = ceres::SILENT;
+      solver_options.num_threads = 1;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver_options, &problem, &summary);
+      const bool stalled_at_optimum = summary.termination_type == ceres::FAILURE &&
+                                      summary.iterations.size() > 1 &&
+                                      summary.final_cost <= summary.initial_cost;
+      if (!summary.IsSolutionUsable() && !stalled_at_optimum)
+        return NotConverged("the tool-frame solve failed: " + summary.message);
+      if (summary.termination_type == ceres::NO_CONVERGENCE)
+        return NotConverged("the tool-frame solve did not converge in " +
+                            std::to_string(options_.max_iterations) + " iterations");
+      current->sensor_from_base = Rigid3(FromWxyz(q0), t0);
+      current->flange_from_tool = Rigid3(FromWxyz(qft), tft);
+      FixTurnAboutAxis(current);
+      if (!t0.allFinite() || !tft.allFinite())
+        return NotConverged("the tool-frame solve produced a non-finite result");
+      const double step =
+          (previous.flange_from_tool.translation - current->flange_from_tool.translation).norm() +
+          (previous.sensor_from_base.translation - current->sensor_from_base.translation).norm();
+      const double turn =
+          previous.flange_from_tool.rotation.angularDistance(current->flange_from_tool.rotation) +
+          previous.sensor_from_base.rotation.angularDistance(current->sensor_from_base.rotation);
+      if (step < 1e-10 && turn < 1e-13) break;
+    }
+    return Status::Ok();
+  }
+
+  // Collinear targets: the convention for the unobservable turn, the smallest rotation taking
+  // the axis in the tool frame onto its measured direction in the flange.
+  void FixTurnAboutAxis(Params* p) const {
+    if (observability_ != ToolFrameObservability::kAxis) return;
+    const Eigen::Vector3d axis_in_flange = p->flange_from_tool.rotation * axis_in_tool_;
+    p->flange_from_tool.rotation =
+        Eigen::Quaterniond::FromTwoVectors(axis_in_tool_, axis_in_flange).normalized();
+  }
+
+  StatusOr<Matrix12d> CovarianceAt(const std::vector<bool>& used, const Params& at) const {
+    Matrix12d info = Matrix12d::Zero();
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      if (!used[i]) continue;
+      PoseLinearisation lin;
+      if (!Linearise(rig_params_, targets_, poses_[i], at, noise_, &lin))
+        return OutOfRange("pose " + poses_[i].id + ": a target is predicted behind a camera");
+      info += lin.d_params.transpose() * lin.sigma.ldlt().solve(lin.d_params);
+    }
+    return CovarianceFromToolInformation(info);
+  }
+
+  StatusOr<Matrix12d> CovarianceFromToolInformation(const Matrix12d& info) const {
+    const Eigen::MatrixXd s = FreeBasis();
+    const Eigen::MatrixXd info_free = s.transpose() * info * s;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info_free);
+    const double largest = eig.eigenvalues().maxCoeff();
+    if (!(eig.eigenvalues().minCoeff() > 1e-12 * largest))
+      return Degenerate(
+          "the tool frame is not determined by these poses and targets (an unobservable "
+          "direction): use poses that tilt the tool about at least two different axes");
+    const Eigen::MatrixXd cov_free = info_free.inverse();
+    Eigen::MatrixXd cov = s * cov_free * s.transpose();
+    if (known_cell() && options_.known_sensor_from_base_covariance.has_value()) {
+      // y depends on the fixed cell c through dy/dc = -F_yy^-1 S^T F_xc.
+      const Eigen::MatrixXd d_y_d_cell = -cov_free * s.transpose() * info.leftCols<6>();
+      const Eigen::MatrixXd d_x_d_cell = s * d_y_d_cell;
+      cov += d_x_d_cell * (*options_.known_sensor_from_base_covariance) * d_x_d_cell.transpose();
+      cov.topLeftCorner<6, 6>().setZero();
+      cov.topRightCorner<6, 6>().setZero();
+      cov.bottomLeftCorner<6, 6>().setZero();
+    }
+    return Matrix12d(cov);
+  }
+
+ private:
+  const StereoRig& rig_;
+  StereoRigParams rig_params_{rig_};
+  const std::vector<ToolTarget>& targets_;
+  std::vector<PoseData> poses_;
+  const NoiseModel& noise_;
+  const ToolFrameOptions& options_;
+  ToolFrameObservability observability_;
+  Eigen::Vector3d axis_in_tool_;
+};
+
+StatusOr<std::vector<PoseData>> Organise(const std::vector<ToolTarget>& targets,
+                                         const std::vector<ToolPixelSample>& samples,
+                                         const NoiseModel& noise) {
+  std::map<std::string, int> index;
+  for (size_t k = 0; k < targets.size(); ++k) index[targets[k].id] = static_cast<int>(k);
+  std::vector<PoseData> poses;
+  for (const ToolPixelSample& sample : samples) {
+    if (sample.targets.empty())
+      return InvalidArgument("pose " + sample.id + ": no target seen (leave the pose out)");
+    PoseData pose{sample.id, sample.base_from_flange, {}};
+    std::set<int> seen;
+    for (const TargetPixels& t : sample.targets) {
+      const auto it = index.find(t.target_id);
+      if (it == index.end())
+        return InvalidArgument("pose " + sample.id + ": unknown target '" + t.target_id + "'");
+      if (!seen.insert(it->second).second)
+        return InvalidArgument("pose " + sample.id + ": target '" + t.target_id +
+                               "' appears twice");
+      Sighting s;
+      s.target = it->second;
+      s.uv << t.uv_left, t.uv_right;
+      s.own =
+          t.covariance_px2.value_or(Eigen::Matrix4d::Identity() * noise.sigma_px * noise.sigma_px);
+      pose.sightings.push_back(s);
+    }
+    poses.push_back(std::move(pose));
+  }
+  return poses;
+}
+
+// The PixelSamples of one target (the poses that saw it).
+std::vector<PixelSample> SamplesOfTarget(const std::vector<ToolPixelSample>& samples,
+                                         const std::string& id) {
+  std::vector<PixelSample> out;
+  for (const ToolPixelSample& sample : samples)
+    for (const TargetPixels& t : sample.targets)
+      if (t.target_id == id)
+        out.push_back({sample.id, sample.base_from_flange, sample.kind, t.uv_left, t.uv_right,
+                       t.covariance_px2});
+  return out;
+}
+
+// Initial values: sensor_from_base from the TCP-only solve of the most seen target (unless
+// known); every sighting triangulated and carried into the flange; flange_from_tool from those
+// points by the least-squares rigid fit (full) or the line fit (axis).
+StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                            const std::vector<ToolPixelSample>& samples, const NoiseModel& noise,
+                            const ToolFrameOptions& options, ToolFrameObservability observability,
+                            const TargetLine& line) {
+  Params init;
+  if (options.known_sensor_from_base.has_value()) {
+    init.sensor_from_base = *options.known_sensor_from_base;
+  } else {
+    size_t best = 0, best_count = 0;
+    for (size_t k = 0; k < targets.size(); ++k) {
+      const size_t count = SamplesOfTarget(samples, targets[k].id).size();
+      if (count > best_count) best = k, best_count = count;
+    }
+    MaximumLikelihoodOptions tip = options.initialisation;
+    tip.reject_outliers = false;
+    const StatusOr<TcpEstimate> first =
+        EstimateTcpMaximumLikelihood(rig, SamplesOfTarget(samples, targets[best].id), noise, tip);
+    if (!first.ok())
+      return Status(first.status().code(),
+                    "target '" + targets[best].id + "': " + first.status().message());
+    init.sensor_from_base = first->sensor_from_base;
+  }
+  const Rigid3 base_from_sensor = init.sensor_from_base.Inverse();
+  std::vector<Eigen::Vector3d> in_tool, in_flange;
+  for (const ToolTarget& target : targets) {
+    const std::vector<PixelSample> pixels = SamplesOfTarget(samples, target.id);
+    if (pixels.empty()) continue;
+    const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
+    if (!points.ok())
+      return Status(points.status().code(),
+                    "target '" + target.id + "': " + points.status().message());
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const PointSample& p : *points)
+      sum += p.base_from_flange.Inverse() * (base_from_sensor * p.p_in_sensor);
+    in_tool.push_back(target.p_in_tool);
+    in_flange.push_back(sum / static_cast<double>(points->size()));
+  }
+  if (in_tool.size() < 2)
+    return Degenerate("only one of the targets was seen: the tool frame needs at least two");
+  if (observability == ToolFrameObservability::kFull && in_tool.size() >= 3) {
+    Eigen::Matrix3Xd src(3, in_tool.size()), dst(3, in_tool.size());
+    for (size_t k = 0; k < in_tool.size(); ++k) {
+      src.col(static_cast<int>(k)) = in_tool[k];
+      dst.col(static_cast<int>(k)) = in_flange[k];
+    }
+    const Eigen::Matrix4d t = Eigen::umeyama(src, dst, false);
+    init.flange_from_tool = Rigid3(Eigen::Quaterniond(Eigen::Matrix3d(t.topLeftCorner<3, 3>())),
+                                   t.topRightCorner<3, 1>());
+    return init;
+  }
+  // On a line (or a full tool with only collinear targets seen): direction from the two most
+  // distant sightings' targets, the smallest rotation onto it, T_ft so the centroid matches.
+  size_t a = 0, b = 1;
+  double widest = -1.0;
+  for (size_t i = 0; i < in_tool.size(); ++i)
+    for (size_t j = i + 1; j < in_tool.size(); ++j)
+      if ((in_tool[i] - in_tool[j]).norm() > widest)
+        widest = (in_tool[i] - in_tool[j]).norm(), a = i, b = j;
+  const Eigen::Vector3d u_tool = (in_tool[b] - in_tool[a]).normalized();
+  const Eigen::Vector3d u_flange = (in_flange[b] - in_flange[a]).normalized();
+  Eigen::Quaterniond r = Eigen::Quaterniond::FromTwoVectors(u_tool, u_flange);
+  if (observability == ToolFrameObservability::kAxis) {
+    const Eigen::Vector3d axis_in_flange = r * line.direction;
+    r = Eigen::Quaterniond::FromTwoVectors(line.direction, axis_in_flange);
+  }
+  Eigen::Vector3d centroid_tool = Eigen::Vector3d::Zero(),
+                  centroid_flange = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < in_tool.size(); ++k)
+    centroid_tool += in_tool[k], centroid_flange += in_flange[k];
+  centroid_tool /= static_cast<double>(in_tool.size());
+  centroid_flange /= static_cast<double>(in_tool.size());
+  init.flange_from_tool = Rigid3(r.normalized(), centroid_flange - r * centroid_tool);
+  return init;
+}
+
+}  // namespace
+
+const char* ToolFrameObservabilityName(ToolFrameObservability o) {
+  return o == ToolFrameObservability::kAxis ? "axis" : "full";
+}
+
+void ToolFrameOptions::Check() const {
+  TCPCAL_CHECK(collinear_tolerance_mm > 0.0 && std::isfinite(collinear_tolerance_mm));
+  TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 1.0);
+  TCPCAL_CHECK(min_poses >= 3 && min_poses_known_cell >= 1);
+  TCPCAL_CHECK(max_reweightings >= 1 && max_iterations >= 1);
+  initialisation.Check();
+}
+
+StatusOr<ToolFrameObservability> ClassifyTargets(const std::vector<ToolTarget>& targets,
+                                                 const ToolFrameOptions& options) {
+  if (targets.size() < 2)
+    return InvalidArgument("the tool frame needs at least two targets (one gives the TCP only)");
+  std::set<std::string> ids;
+  for (const ToolTarget& t : targets) {
+    if (t.id.empty()) return InvalidArgument("a target has an empty id");
+    if (!ids.insert(t.id).second) return InvalidArgument("target id '" + t.id + "' appears twice");
+    if (!t.p_in_tool.allFinite())
+      return InvalidArgument("target '" + t.id + "': its position is not finite");
+  }
+  const TargetLine line = FitLine(targets);
+  double spread = 0.0;
+  for (const ToolTarget& t : targets)
+    spread = std::max(spread, (t.p_in_tool - line.centroid).norm());
+  if (spread < options.collinear_tolerance_mm)
+    return Degenerate("the targets are all at one point: they give the TCP only");
+  if (line.rms_off_line_mm >= options.collinear_tolerance_mm) return ToolFrameObservability::kFull;
+  const Eigen::Vector3d off = -line.centroid - line.direction * line.direction.dot(-line.centroid);
+  if (off.norm() > options.collinear_tolerance_mm)
+    return Degenerate("the targets lie on one line that misses the tool origin (the TCP) by " +
+                      FormatG(off.norm()) +
+                      " mm: with collinear targets the TCP must be on their line. Declare a "
+                      "target at the TCP, or add a target off the line for the full frame");
+  return ToolFrameObservability::kAxis;
+}
+
+bool PredictTargetPixels(const StereoRig& rig, const Rigid3& base_from_flange,
+                         const Rigid3& sensor_from_base, const Rigid3& flange_from_tool,
+                         const Eigen::Vector3d& p_in_tool, Eigen::Vector4d* uv,
+                         Eigen::Matrix<double, 4, 12>* d_params,
+                         Eigen::Matrix<double, 4, 6>* d_robot) {
+  return PredictTargetPixels(StereoRigParams(rig), base_from_flange, sensor_from_base,
+                             flange_from_tool, p_in_tool, uv, d_params, d_robot);
+}
+
+double ToolAxisAngleDeg(const Rigid3& a, const Rigid3& b, const Eigen::Vector3d& axis_in_tool) {
+  const Eigen::Vector3d u = (a.rotation * axis_in_tool).normalized();
+  const Eigen::Vector3d v = (b.rotation * axis_in_tool).normalized();
+  return std::atan2(u.cross(v).norm(), u.dot(v)) * kRadToDeg;
+}
+
+StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
+                                              const std::vector<ToolTarget>& targets,
+                                              const std::vector<ToolPixelSample>& samples,
+                                              const NoiseModel& noise,
+                                              const ToolFrameOptions& options) {
+  options.Check();
+  noise.Check();
+  const StatusOr<ToolFrameObservability> observability = ClassifyTargets(targets, options);
+  if (!observability.ok()) return observability.status();
+  const TargetLine line = FitLine(targets);
+  StatusOr<std::vector<PoseData>> poses = Organise(targets, samples, noise);
+  if (!poses.ok()) return poses.status();
+  const bool known = options.known_sensor_from_base.has_value();
+  const int min_poses = known ? options.min_poses_known_cell : options.min_poses;
+  if (static_cast<int>(samples.size()) < min_poses)
+    return Degenerate(std::to_string(samples.size()) + " poses: the tool frame needs at least " +
+                      std::to_string(min_poses));
+
+  StatusOr<Params> init = Initialise(rig, targets, samples, noise, options, *observability, line);
+  if (!init.ok()) return init.status();
+  Params current = *init;
+  const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
+                               line.direction);
+  const std::vector<PoseData>& data = solver.poses();
+  std::vector<bool> used(data.size(), true);
+  std::vector<std::string> rejected, warnings;
+
+  Status s = solver.Solve(used, options.reject_outliers, &current);
+  if (!s.ok()) return s;
+  while (options.reject_outliers) {
+    int worst = -1, n_used = 0;
+    double worst_p = 1.0, worst_chi2 = 0.0;
+    for (size_t i = 0; i < data.size(); ++i) {
+      if (!used[i]) continue;
+      ++n_used;
+      const double chi2 = solver.Chi2(static_cast<int>(i), current);
+      const int dof = 4 * static_cast<int>(data[i].sightings.size());
+      const double p = std::isfinite(chi2) ? 1.0 - ChiSquareCdf(chi2, dof) : 0.0;
+      if (p < worst_p) worst_p = p, worst = static_cast<int>(i), worst_chi2 = chi2;
+    }
+    if (worst < 0 || worst_p >= options.outlier_probability) break;
+    if (n_used - 1 < min_poses) {
+      warnings.push_back("pose " + data[worst].id + " fails the outlier test (chi2 " +
+                         FormatG(worst_chi2) +
+                         ") but was kept: rejecting it would leave fewer than " +
+                         std::to_string(min_poses) + " poses");
+      break;
+    }
+    used[worst] = false;
+    rejected.push_back(data[worst].id);
+    s = solver.Solve(used, true, &current);
+    if (!s.ok()) return s;
+  }
+  // The final solve is plain least squares on the inliers: its covariance is the ML one.
+  s = solver.Solve(used, false, &current);
+  if (!s.ok()) return s;
+  const StatusOr<Matrix12d> cov = solver.CovarianceAt(used, current);
+  if (!cov.ok()) return cov.status();
+
+  ToolFrameEstimate out;
+  out.observability = *observability;
+  out.flange_from_tool = current.flange_from_tool;
+  out.sensor_from_base = current.sensor_from_base;
+  out.sensor_from_base_fixed = known;
+  out.axis_in_tool = line.direction;
+  out.covariance = *cov;
+  out.flange_from_tool_covariance = cov->bottomRightCorner<6, 6>();
+  const Eigen::Matrix3d tcp_cov = cov->block<3, 3>(kToolTranslationIndex, kToolTranslationIndex);
+  out.tcp_sigma_mm = tcp_cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.tcp_95_radius_mm = GaussianBallRadius(tcp_cov);
+  const Eigen::Matrix3d phi = cov->block<3, 3>(kToolRotationIndex, kToolRotationIndex);
+  // |phi x e_j|^2 = the two other components of phi.
+  for (int j = 0; j < 3; ++j)
+    out.tool_axes_sigma_deg(j) = std::sqrt(std::max(phi.trace() - phi(j, j), 0.0)) * kRadToDeg;
+  const Eigen::Matrix3d across =
+      Eigen::Matrix3d::Identity() - line.direction * line.direction.transpose();
+  out.axis_sigma_deg = std::sqrt(std::max((across * phi * across).trace(), 0.0)) * kRadToDeg;
+  if (*observability == ToolFrameObservability::kAxis) {
+    out.tool_axes_sigma_deg.setConstant(std::numeric_limits<double>::quiet_NaN());
+    out.warnings.push_back(
+        "the targets lie on one line: the TCP and the tool axis are calibrated, the turn about "
+        "the axis is not (it is set to the smallest rotation onto the measured axis). Add a "
+        "target off the line for the full tool frame");
+  }
+  double sum_sq = 0.0;
+  for (size_t i = 0; i < data.size(); ++i) {
+    double rms = 0.0;
+    const double chi2 = solver.Chi2(static_cast<int>(i), current, &rms);
+    out.residuals.push_back({data[i].id, rms, chi2, !used[i]});
+    if (!used[i]) continue;
+    out.poses_used.push_back(data[i].id);
+    out.chi2 += chi2;
+    out.observations += static_cast<int>(data[i].sightings.size());
+    sum_sq += rms * rms * 4.0 * static_cast<double>(data[i].sightings.size());
+  }
+  out.rms_px = std::sqrt(sum_sq / (4.0 * std::max(out.observations, 1)));
+  out.dof = 4 * out.observations - solver.NumFree();
+  out.rejected_poses = rejected;
+  for (const std::string& w : warnings) out.warnings.push_back(w);
+  return out;
+}
+
+StatusOr<Matrix12d> ToolFrameCramerRaoBound(
+    const StereoRig& rig, const std::vector<ToolTarget>& targets,
+    const std::vector<ToolPixelSample>& samples, const Rigid3& gt_sensor_from_base,
+    const Rigid3& gt_flange_from_tool, const NoiseModel& noise, const ToolFrameOptions& options) {
+  options.Check();
+  noise.Check();
+  const StatusOr<ToolFrameObservability> observability = ClassifyTargets(targets, options);
+  if (!observability.ok()) return observability.status();
+  StatusOr<std::vector<PoseData>> poses = Organise(targets, samples, noise);
+  if (!poses.ok()) return poses.status();
+  const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
+                               FitLine(targets).direction);
+  return solver.CovarianceAt(std::vector<bool>(samples.size(), true),
+                             Params{gt_sensor_from_base, gt_flange_from_tool});
+}
+
+TcpEstimate AsTcpEstimate(const ToolFrameEstimate& f) {
+  TcpEstimate e;
+  e.method = TcpMethod::kMaximumLikelihood;
+  e.tcp_in_flange = f.flange_from_tool.translation;
+  e.sensor_from_base = f.sensor_from_base;
+  e.sensor_from_base_fixed = f.sensor_from_base_fixed;
+  Matrix9d cov = Matrix9d::Zero();
+  cov.topLeftCorner<6, 6>() = f.covariance.topLeftCorner<6, 6>();
+  cov.block<6, 3>(0, kTcpIndex) = f.covariance.block<6, 3>(0, kToolTranslationIndex);
+  cov.block<3, 6>(kTcpIndex, 0) = f.covariance.block<3, 6>(kToolTranslationIndex, 0);
+  cov.block<3, 3>(kTcpIndex, kTcpIndex) =
+      f.covariance.block<3, 3>(kToolTranslationIndex, kToolTranslationIndex);
+  e.SetCovariance(cov);
+  e.residual_unit = "px";
+  e.rms = f.rms_px;
+  e.chi2 = f.chi2;
+  e.dof = f.dof;
+  e.residuals = f.residuals;
+  e.poses_used = f.poses_used;
+  e.rejected_poses = f.rejected_poses;
+  e.warnings = f.warnings;
+  return e;
+}
+
+StatusOr<Eigen::Matrix3d> ToolFromUserFrame(const std::vector<ToolTarget>& targets,
+                                            const std::string& z_from,
+                                            const std::string& x_toward) {
+  auto find = [&](const std::string& flag, const std::string& id) -> StatusOr<Eigen::Vector3d> {
+    std::string ids;
+    for (const ToolTarget& t : targets) {
+      if (t.id == id) {
+        if (t.p_in_tool.norm() < 1e-6)
+          return InvalidArgument(flag + ": target '" + id +
+                                 "' is at the TCP and gives no direction");
+        return t.p_in_tool;
+      }
+      ids += (ids.empty() ? "" : ", ") + t.id;
+    }
+    return InvalidArgument(flag + ": no target '" + id + "' (the tool has: " + ids + ")");
+  };
+  Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  if (!z_from.empty()) {
+    const StatusOr<Eigen::Vector3d> p = find("--tool-z-from", z_from);
+    if (!p.ok()) return p.status();
+    z = (-*p).normalized();
+  }
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  if (!x_toward.empty()) {
+    const StatusOr<Eigen::Vector3d> p = find("--tool-x-toward", x_toward);
+    if (!p.ok()) return p.status();
+    x = *p;
+  }
+  const double length = x.norm();
+  x -= z * z.dot(x);
+  if (x.norm() < 1e-6 * length) {
+    if (!x_toward.empty())
+      return InvalidArgument("--tool-x-toward: target '" + x_toward +
+                             "' lies on the tool z axis and gives no x direction");
+    // The declared x is along the new z: take the declared y instead.
+    x = Eigen::Vector3d::UnitY() - z * z.y();
+  }
+  x.normalize();
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = z.cross(x);
+  r.col(2) = z;
+  return r;
+}
+
+ToolFrameInUserAxes InUserAxes(const Rigid3& flange_from_tool, const Matrix6d& covariance,
+                               const Eigen::Matrix3d& tool_from_user) {
+  ToolFrameInUserAxes out;
+  out.flange_from_tool =
+      Rigid3(Eigen::Quaterniond(flange_from_tool.RotationMatrix() * tool_from_user).normalized(),
+             flange_from_tool.translation);
+  Matrix6d a = Matrix6d::Identity();
+  a.topLeftCorner<3, 3>() = tool_from_user.transpose();
+  out.covariance = a * covariance * a.transpose();
+  const Eigen::Matrix3d phi = out.covariance.topLeftCorner<3, 3>();
+  for (int j = 0; j < 3; ++j)
+    out.axes_sigma_deg(j) = std::sqrt(std::max(phi.trace() - phi(j, j), 0.0)) * kRadToDeg;
+  return out;
+}
+
+std::string ToolFrameEstimate::BriefReport() const {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(4);
+  const Eigen::Vector3d& t = flange_from_tool.translation;
+  os << "tool frame (" << ToolFrameObservabilityName(observability) << "): TCP [" << t.x() << ", "
+     << t.y() << ", " << t.z() << "] mm +- [" << tcp_sigma_mm.x() << ", " << tcp_sigma_mm.y()
+     << ", " << tcp_sigma_mm.z() << "]";
+  if (observability == ToolFrameObservability::kFull)
+    os << "; axes sigma x " << tool_axes_sigma_deg.x() << ", y " << tool_axes_sigma_deg.y()
+       << ", z " << tool_axes_sigma_deg.z() << " deg";
+  else
+    os << "; axis sigma " << axis_sigma_deg << " deg";
+  os << "; RMS " << rms_px << " px over " << poses_used.size() << " poses (" << observations
+     << " sightings)";
+  if (!rejected_poses.empty()) {
+    os << "; rejected:";
+    for (const std::string& id : rejected_poses) os << " " << id;
+  }
+  for (const std::string& w : warnings) os << "\nwarning: " << w;
+  return os.str();
+}
+
+}  // namespace tcpcal

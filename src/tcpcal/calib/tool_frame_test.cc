@@ -1,0 +1,297 @@
+// The tool-frame solver (issue G): its Jacobians against numeric differences, exactness on
+// noise-free pixels, Monte-Carlo against its Cramer-Rao bound for a three-target tool, the
+// collinear (axis-only) case said plainly, the one-pose check with a known cell, outliers and
+// refused inputs. Geometry: the paper-2015 rig and the paper's 6 + 6 design.
+#include "tcpcal/calib/tool_frame.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "tcpcal/calib/synthetic_tool_scene.h"
+#include "tcpcal/geometry/so3.h"
+
+namespace tcpcal {
+namespace {
+
+using ::testing::HasSubstr;
+
+const StereoRig& PaperRig() {
+  static const StereoRig rig = StereoRigPreset("paper-2015").value();
+  return rig;
+}
+
+// A tip target at the TCP and two 20 mm away across the tool axis: the full frame.
+std::vector<ToolTarget> ThreeTargets() {
+  return {{"tip", {0, 0, 0}}, {"x", {20, 0, 0}}, {"y", {0, 20, 0}}};
+}
+
+// Two on the tool axis (a sleeve): the axis only.
+std::vector<ToolTarget> SleeveTargets() { return {{"tip", {0, 0, 0}}, {"back", {0, 0, -20}}}; }
+
+// The paper design with a generic tool rotation.
+ToolScene MakeScene(const std::vector<ToolTarget>& targets, const NoiseModel& noise,
+                    uint64_t seed) {
+  const TcpDesign design = PaperDesign();
+  return SimulateToolScene(PaperRig(), design, targets,
+                           SyntheticSensorFromBase(design, SyntheticSceneOptions{}),
+                           SyntheticFlangeFromTool(), noise, seed);
+}
+
+NoiseModel Noise(double sigma_px, double robot_mm = 0.0, double robot_deg = 0.0) {
+  NoiseModel n;
+  n.sigma_px = sigma_px;
+  n.robot_sigma_mm = robot_mm;
+  n.robot_sigma_deg = robot_deg;
+  return n;
+}
+
+TEST(ToolFrame, ClassifiesTheTargetGeometry) {
+  EXPECT_EQ(ClassifyTargets(ThreeTargets()).value(), ToolFrameObservability::kFull);
+  EXPECT_EQ(ClassifyTargets(SleeveTargets()).value(), ToolFrameObservability::kAxis);
+  const StatusOr<ToolFrameObservability> off =
+      ClassifyTargets({{"a", {5, 0, 0}}, {"b", {5, 0, -20}}});
+  ASSERT_FALSE(off.ok());
+  EXPECT_THAT(off.status().message(), HasSubstr("misses the tool origin (the TCP) by 5 mm"));
+  EXPECT_THAT(ClassifyTargets({{"a", {0, 0, 0}}}).status().message(),
+              HasSubstr("at least two targets"));
+  EXPECT_THAT(ClassifyTargets({{"a", {0, 0, 0}}, {"a", {1, 0, 0}}}).status().message(),
+              HasSubstr("appears twice"));
+  EXPECT_THAT(ClassifyTargets({{"a", {0, 0, 0}}, {"b", {0.1, 0, 0}}}).status().message(),
+              HasSubstr("all at one point"));
+}
+
+TEST(ToolFrame, PixelJacobiansMatchNumericDifferences) {
+  const ToolScene scene = MakeScene(ThreeTargets(), Noise(0.0), 1);
+  const Rigid3& pose = scene.samples[8].base_from_flange;
+  const Eigen::Vector3d p_in_tool(20, 0, 0);
+  Eigen::Vector4d uv;
+  Eigen::Matrix<double, 4, 12> d_params;
+  Eigen::Matrix<double, 4, 6> d_robot;
+  ASSERT_TRUE(PredictTargetPixels(PaperRig(), pose, scene.gt_sensor_from_base,
+                                  scene.gt_flange_from_tool, p_in_tool, &uv, &d_params, &d_robot));
+  auto predict = [&](const Rigid3& b, const Rigid3& s, const Rigid3& f) {
+    Eigen::Vector4d out;
+    EXPECT_TRUE(PredictTargetPixels(PaperRig(), b, s, f, p_in_tool, &out));
+    return out;
+  };
+  const double h = 1e-6;
+  for (int c = 0; c < 12; ++c) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d(c % 3) = h;
+    Rigid3 s = scene.gt_sensor_from_base, f = scene.gt_flange_from_tool;
+    Rigid3 s_minus = s, f_minus = f;
+    if (c < 3) {
+      s.rotation = Eigen::Quaterniond(s.RotationMatrix() * ExpSO3(d));
+      s_minus.rotation = Eigen::Quaterniond(s_minus.RotationMatrix() * ExpSO3(-d));
+    } else if (c < 6) {
+      s.translation += d, s_minus.translation -= d;
+    } else if (c < 9) {
+      f.rotation = Eigen::Quaterniond(f.RotationMatrix() * ExpSO3(d));
+      f_minus.rotation = Eigen::Quaterniond(f_minus.RotationMatrix() * ExpSO3(-d));
+    } else {
+      f.translation += d, f_minus.translation -= d;
+    }
+    const Eigen::Vector4d numeric =
+        (predict(pose, s, f) - predict(pose, s_minus, f_minus)) / (2 * h);
+    EXPECT_LT((numeric - d_params.col(c)).norm(), 1e-4 * (1.0 + numeric.norm())) << "column " << c;
+  }
+  for (int c = 0; c < 6; ++c) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d(c % 3) = h;
+    Rigid3 plus = pose, minus = pose;
+    if (c < 3) {
+      plus.rotation = Eigen::Quaterniond(ExpSO3(d) * pose.RotationMatrix());
+      minus.rotation = Eigen::Quaterniond(ExpSO3(-d) * pose.RotationMatrix());
+    } else {
+      plus.translation += d, minus.translation -= d;
+    }
+    const Eigen::Vector4d numeric =
+        (predict(plus, scene.gt_sensor_from_base, scene.gt_flange_from_tool) -
+         predict(minus, scene.gt_sensor_from_base, scene.gt_flange_from_tool)) /
+        (2 * h);
+    EXPECT_LT((numeric - d_robot.col(c)).norm(), 1e-4 * (1.0 + numeric.norm())) << "robot " << c;
+  }
+}
+
+TEST(ToolFrame, ExactOnNoiseFreePixels) {
+  const ToolScene scene = MakeScene(ThreeTargets(), Noise(0.0), 2);
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, Noise(0.05));
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_EQ(e->observability, ToolFrameObservability::kFull);
+  EXPECT_LT((e->flange_from_tool.translation - scene.gt_flange_from_tool.translation).norm(), 1e-6);
+  EXPECT_LT(e->flange_from_tool.rotation.angularDistance(scene.gt_flange_from_tool.rotation), 1e-8);
+  EXPECT_LT((e->sensor_from_base.translation - scene.gt_sensor_from_base.translation).norm(), 1e-6);
+  EXPECT_TRUE(e->rejected_poses.empty());
+  EXPECT_EQ(e->observations, 36);
+  EXPECT_EQ(e->dof, 4 * 36 - 12);
+}
+
+// The acceptance of issue G in miniature (bench/tool_frame has the full run): the TCP's RMS
+// error within 1.10 x the bound, the reported sigma honest, the axis well under 0.02 deg.
+TEST(ToolFrame, MonteCarloAttainsTheCramerRaoBound) {
+  const NoiseModel noise = Noise(0.05, 0.02, 0.002);
+  const std::vector<ToolTarget> targets = ThreeTargets();
+  const ToolScene gt = MakeScene(targets, Noise(0.0), 3);
+  const StatusOr<Matrix12d> crlb = ToolFrameCramerRaoBound(
+      PaperRig(), targets, gt.samples, gt.gt_sensor_from_base, gt.gt_flange_from_tool, noise);
+  ASSERT_TRUE(crlb.ok()) << crlb.status().ToString();
+  const double crlb_tcp_mm =
+      std::sqrt(crlb->block<3, 3>(kToolTranslationIndex, kToolTranslationIndex).trace());
+  const Eigen::Matrix3d phi = crlb->block<3, 3>(kToolRotationIndex, kToolRotationIndex);
+  const double crlb_axis_deg = std::sqrt(phi(0, 0) + phi(1, 1)) * 180.0 / M_PI;
+
+  const int trials = 100;
+  double sum_tcp = 0.0, sum_axis = 0.0, sum_reported_tcp = 0.0, sum_reported_axis = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    const ToolScene scene = MakeScene(targets, noise, 100 + t);
+    const StatusOr<ToolFrameEstimate> e =
+        EstimateToolFrame(PaperRig(), targets, scene.samples, noise);
+    ASSERT_TRUE(e.ok()) << e.status().ToString();
+    sum_tcp += (e->flange_from_tool.translation - gt.gt_flange_from_tool.translation).squaredNorm();
+    const double axis = ToolAxisAngleDeg(e->flange_from_tool, gt.gt_flange_from_tool);
+    sum_axis += axis * axis;
+    sum_reported_tcp += e->tcp_sigma_mm.squaredNorm();
+    sum_reported_axis += e->tool_axes_sigma_deg.z() * e->tool_axes_sigma_deg.z();
+  }
+  const double rms_tcp = std::sqrt(sum_tcp / trials), rms_axis = std::sqrt(sum_axis / trials);
+  std::printf(
+      "TCP RMS %.5f mm (CRLB %.5f, %.3fx, reported %.5f); axis RMS %.5f deg (CRLB %.5f, "
+      "reported %.5f)\n",
+      rms_tcp, crlb_tcp_mm, rms_tcp / crlb_tcp_mm, std::sqrt(sum_reported_tcp / trials), rms_axis,
+      crlb_axis_deg, std::sqrt(sum_reported_axis / trials));
+  EXPECT_LE(rms_tcp, 1.10 * crlb_tcp_mm);
+  EXPECT_NEAR(std::sqrt(sum_reported_tcp / trials) / crlb_tcp_mm, 1.0, 0.05);
+  // 100 trials of a 2-dof angle: the RMS is within ~10 % of its sigma with high probability.
+  EXPECT_NEAR(rms_axis / crlb_axis_deg, 1.0, 0.2);
+  EXPECT_NEAR(std::sqrt(sum_reported_axis / trials) / crlb_axis_deg, 1.0, 0.05);
+  EXPECT_LT(rms_axis, 0.02);
+}
+
+TEST(ToolFrame, CollinearTargetsGiveTheAxisAndSaySo) {
+  const NoiseModel noise = Noise(0.05);
+  const ToolScene scene = MakeScene(SleeveTargets(), noise, 4);
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), SleeveTargets(), scene.samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_EQ(e->observability, ToolFrameObservability::kAxis);
+  ASSERT_FALSE(e->warnings.empty());
+  EXPECT_THAT(e->warnings[0], HasSubstr("the turn about the axis is not"));
+  EXPECT_TRUE(std::isnan(e->tool_axes_sigma_deg.x()));
+  EXPECT_GT(e->axis_sigma_deg, 0.0);
+  const double axis_error = ToolAxisAngleDeg(e->flange_from_tool, scene.gt_flange_from_tool);
+  EXPECT_LT(axis_error, 4.0 * e->axis_sigma_deg);
+  const Eigen::Vector3d tcp_error =
+      e->flange_from_tool.translation - scene.gt_flange_from_tool.translation;
+  EXPECT_LT(tcp_error.norm(), 4.0 * e->tcp_sigma_mm.norm());
+  EXPECT_EQ(e->dof, 4 * 24 - 11);
+}
+
+TEST(ToolFrame, OnePoseChecksTheToolWithAKnownCell) {
+  const NoiseModel noise = Noise(0.05);
+  const ToolScene scene = MakeScene(ThreeTargets(), noise, 5);
+  ToolFrameOptions options;
+  options.known_sensor_from_base = scene.gt_sensor_from_base;
+  options.known_sensor_from_base_covariance = Matrix6d::Identity() * 1e-10;
+  const std::vector<ToolPixelSample> one = {scene.samples[7]};
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), one, noise, options);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_TRUE(e->sensor_from_base_fixed);
+  EXPECT_EQ(e->dof, 12 - 6);
+  const Eigen::Vector3d tcp_error =
+      e->flange_from_tool.translation - scene.gt_flange_from_tool.translation;
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(tcp_error(k)), 4.0 * e->tcp_sigma_mm(k));
+  EXPECT_LT(ToolAxisAngleDeg(e->flange_from_tool, scene.gt_flange_from_tool),
+            4.0 * e->tool_axes_sigma_deg.z());
+}
+
+TEST(ToolFrame, RejectsAPoseWithABadTarget) {
+  const NoiseModel noise = Noise(0.05);
+  ToolScene scene = MakeScene(ThreeTargets(), noise, 6);
+  scene.samples[9].targets[1].uv_left += Eigen::Vector2d(2.0, -1.5);
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  ASSERT_EQ(e->rejected_poses.size(), 1u);
+  EXPECT_EQ(e->rejected_poses[0], "p9");
+  EXPECT_TRUE(e->residuals[9].rejected);
+  EXPECT_LT((e->flange_from_tool.translation - scene.gt_flange_from_tool.translation).norm(),
+            4.0 * e->tcp_sigma_mm.norm());
+}
+
+TEST(ToolFrame, ToleratesTargetsMissingAtSomePoses) {
+  const NoiseModel noise = Noise(0.05);
+  ToolScene scene = MakeScene(ThreeTargets(), noise, 7);
+  scene.samples[2].targets.erase(scene.samples[2].targets.begin() + 2);
+  scene.samples[5].targets.erase(scene.samples[5].targets.begin());
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_EQ(e->observations, 34);
+}
+
+TEST(ToolFrame, RefusesBadInputWithItsName) {
+  const NoiseModel noise = Noise(0.05);
+  ToolScene scene = MakeScene(ThreeTargets(), noise, 8);
+  ToolScene bad = scene;
+  bad.samples[3].targets[0].target_id = "nose";
+  EXPECT_THAT(EstimateToolFrame(PaperRig(), ThreeTargets(), bad.samples, noise).status().message(),
+              HasSubstr("pose p3: unknown target 'nose'"));
+  bad = scene;
+  bad.samples[4].targets.clear();
+  EXPECT_THAT(EstimateToolFrame(PaperRig(), ThreeTargets(), bad.samples, noise).status().message(),
+              HasSubstr("pose p4: no target seen"));
+  const std::vector<ToolPixelSample> few(scene.samples.begin(), scene.samples.begin() + 3);
+  EXPECT_EQ(EstimateToolFrame(PaperRig(), ThreeTargets(), few, noise).status().code(),
+            StatusCode::kDegenerate);
+}
+
+TEST(ToolFrame, UserConventionTurnsTheOutputFrame) {
+  const Eigen::Matrix3d identity = ToolFromUserFrame(ThreeTargets(), "", "").value();
+  EXPECT_TRUE(identity.isIdentity(1e-12));
+  EXPECT_TRUE(ToolFromUserFrame(SleeveTargets(), "back", "").value().isIdentity(1e-12));
+  const Eigen::Matrix3d x_to_y = ToolFromUserFrame(ThreeTargets(), "", "y").value();
+  EXPECT_TRUE(x_to_y.col(0).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(x_to_y.col(1).isApprox(-Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE(x_to_y.col(2).isApprox(Eigen::Vector3d::UnitZ()));
+  // z from a target beside the tip: the new z points from it to the TCP, -x of the tool.
+  const Eigen::Matrix3d z_from_x = ToolFromUserFrame(ThreeTargets(), "x", "").value();
+  EXPECT_TRUE(z_from_x.col(2).isApprox(-Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(z_from_x.determinant(), 1.0, 1e-12);
+  EXPECT_THAT(ToolFromUserFrame(ThreeTargets(), "nose", "").status().message(),
+              HasSubstr("--tool-z-from: no target 'nose' (the tool has: tip, x, y)"));
+  EXPECT_THAT(ToolFromUserFrame(ThreeTargets(), "", "tip").status().message(),
+              HasSubstr("is at the TCP"));
+  EXPECT_THAT(ToolFromUserFrame(SleeveTargets(), "", "back").status().message(),
+              HasSubstr("lies on the tool z axis"));
+
+  // The frame and its covariance follow: the user's x axis is the declared y.
+  const Rigid3 f = Rigid3::FromRotationVector(Eigen::Vector3d(0.1, 0.2, 0.3), {1, 2, 3});
+  Matrix6d cov = Matrix6d::Identity() * 1e-6;
+  cov(0, 0) = 4e-6;  // the declared x direction is the uncertain one
+  const ToolFrameInUserAxes user = InUserAxes(f, cov, x_to_y);
+  EXPECT_TRUE((user.flange_from_tool.RotationMatrix() * Eigen::Vector3d::UnitX())
+                  .isApprox(f.RotationMatrix() * Eigen::Vector3d::UnitY()));
+  EXPECT_NEAR(user.covariance(1, 1), 4e-6, 1e-18);  // phi about user y = about declared -x
+  EXPECT_TRUE(user.flange_from_tool.translation.isApprox(f.translation));
+}
+
+TEST(ToolFrame, AsTcpEstimateCarriesTheTcpAndItsCovariance) {
+  const NoiseModel noise = Noise(0.05);
+  const ToolScene scene = MakeScene(ThreeTargets(), noise, 9);
+  const ToolFrameEstimate f =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise).value();
+  const TcpEstimate e = AsTcpEstimate(f);
+  EXPECT_EQ(e.tcp_in_flange, f.flange_from_tool.translation);
+  EXPECT_TRUE(e.tcp_sigma_mm.isApprox(f.tcp_sigma_mm));
+  EXPECT_NEAR(e.covariance(kTcpIndex, 0), f.covariance(kToolTranslationIndex, 0), 1e-15);
+  EXPECT_EQ(e.poses_used.size(), 12u);
+  EXPECT_EQ(e.residual_unit, "px");
+}
+
+}  // namespace
+}  // namespace tcpcal
