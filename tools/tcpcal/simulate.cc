@@ -38,6 +38,8 @@ struct SimulateOptions {
                                 kPaperTcpInFlangeMm.z()};
   std::vector<double> bump_mm = {0.0, 0.0, 0.0};
   double bump_deg = 0.0;
+  std::string tool = "disk";
+  std::vector<double> tool_rotation_deg = {0.0, 0.0, 0.0};
   std::string marker = "disk";
   double marker_diameter_mm = 0.0;  // 0: 6 mm for a disk, 10 mm for a sphere
   double margin_px = 20.0;
@@ -87,22 +89,45 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   SimulationOptions s;
   s.seed = o.seed;
   s.cell.rig_preset = o.preset;
+  RequireFinite3(o.tool_rotation_deg, "--tool-rotation-deg");
+  for (double a : o.tool_rotation_deg) {
+    Require(std::abs(a) <= 180, "--tool-rotation-deg", "each angle must be in [-180, 180] deg", a);
+  }
+  // About the fixed flange axes x, then y, then z: R = Rz(RZ) Ry(RY) Rx(RX).
+  const Eigen::Quaterniond tool_rotation =
+      Eigen::AngleAxisd(o.tool_rotation_deg[2] * kDegToRad, Eigen::Vector3d::UnitZ()) *
+      Eigen::AngleAxisd(o.tool_rotation_deg[1] * kDegToRad, Eigen::Vector3d::UnitY()) *
+      Eigen::AngleAxisd(o.tool_rotation_deg[0] * kDegToRad, Eigen::Vector3d::UnitX());
   s.cell.gt_flange_from_tool =
-      Rigid3::Translation(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
+      Rigid3(tool_rotation.normalized(), Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
   s.bump_translation_mm = Eigen::Vector3d(o.bump_mm[0], o.bump_mm[1], o.bump_mm[2]);
   s.bump_rotation_x_rad = o.bump_deg * kDegToRad;
-  Marker& marker = s.cell.markers.at(0);
-  if (o.marker == "disk") {
-    marker.type = MarkerType::kDisk;
-    marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
-  } else if (o.marker == "sphere") {
-    marker.type = MarkerType::kSphere;
-    marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
-  } else {
-    throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");
+  s.cell.markers = ToolPresetMarkers(o.tool);
+  if (s.cell.markers.empty()) {
+    throw InputError("--tool: expected one of " + ToolPresetNames() + ", got '" + o.tool + "'");
+  }
+  if (o.tool != "disk" && o.marker != "disk") {
+    throw InputError("--marker: only with --tool disk (the default); --tool " + o.tool +
+                     " brings its own targets");
+  }
+  if (o.tool != "disk" && o.marker_diameter_mm != 0.0) {
+    throw InputError("--marker-diameter-mm: only with --tool disk (the default); --tool " + o.tool +
+                     " brings its own targets");
   }
   Require(std::isfinite(o.marker_diameter_mm) && o.marker_diameter_mm >= 0, "--marker-diameter-mm",
           "must be > 0 mm", o.marker_diameter_mm);
+  if (o.tool == "disk") {
+    Marker& marker = s.cell.markers.at(0);
+    if (o.marker == "disk") {
+      marker.type = MarkerType::kDisk;
+      marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
+    } else if (o.marker == "sphere") {
+      marker.type = MarkerType::kSphere;
+      marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
+    } else {
+      throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");
+    }
+  }
 
   s.trajectory.num_translations = o.translations;
   s.trajectory.translation_step_mm = o.step_mm;
@@ -200,6 +225,18 @@ void RegisterSimulate(CLI::App& app, RunFn& run) {
       ->capture_default_str();
   cmd->add_option("--bump-deg", o->bump_deg,
                   "with the bump, turn the true tool frame about its own x axis, deg")
+      ->capture_default_str();
+  cmd->add_option(
+         "--tool", o->tool,
+         "the tool's targets: disk (one disk at the TCP, --marker and "
+         "--marker-diameter-mm change it), sphere, or three-disks (tip 6 mm at the TCP, a 10 mm at "
+         "(10,17.32,0), b 8 mm at (-10,17.32,0) in the tool frame, mm)")
+      ->capture_default_str();
+  cmd->add_option("--tool-rotation-deg", o->tool_rotation_deg,
+                  "rotation of the true tool frame in the flange frame: RX,RY,RZ, deg, about the "
+                  "fixed flange axes x, then y, then z; the sensor is placed for the rotated tool")
+      ->expected(3)
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--marker", o->marker, "target on the tool tip: disk or sphere")
       ->capture_default_str();
