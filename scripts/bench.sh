@@ -9,6 +9,8 @@ echo "== $build/bench/accuracy --quick --threads 2"
 "$build"/bench/accuracy --quick --threads 2
 echo "== $build/bench/centre_accuracy --quick"
 "$build"/bench/centre_accuracy --quick
+echo "== $build/bench/tool_frame --quick"
+"$build"/bench/tool_frame --quick
 for b in "$build"/bench/*_bench; do
   echo "== $b"
   "$b" --benchmark_min_time=0.3

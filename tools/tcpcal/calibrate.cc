@@ -46,6 +46,7 @@
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tool_data_flags.h"
+#include "tool_frame_output.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -75,6 +76,9 @@ struct CalibrateOptionsCli {
   std::string tool_name;         // empty: the cell file's tool, or "tool" for a new cell
   std::string history_path;      // --history; default beside the cell file
   std::optional<CellFile> cell;  // read from cell_path when it exists
+  // The user's tool-frame convention (tool_frame_output.h); empty: the cell file's, else the
+  // declared frame.
+  std::string tool_z_from, tool_x_toward;
 };
 
 // A re-calibration is refused when the residuals' chi2 per degree of freedom, over every pose
@@ -181,6 +185,10 @@ StatusOr<DatasetCalibration> RecalibrateDataset(const std::string& dir,
   const std::vector<PixelSample> samples = out.dataset.Samples();
   out.results.push_back({TcpMethod::kMaximumLikelihood,
                          RecalibrateTcp(out.dataset.rig, samples, cell.Known(), options.noise)});
+  ToolFrameOptions frame = options.tool_frame;
+  frame.known_sensor_from_base = cell.sensor_from_base;
+  frame.known_sensor_from_base_covariance = cell.sensor_from_base_covariance;
+  AdoptToolFrame(SolveToolFrame(out.dataset, options.noise, frame), &out);
   run->cell_consistency =
       RecalibrateTcp(out.dataset.rig, samples, cell.Known(), options.noise, NoRejection());
   run->recalibration_points = AsPoints(out.dataset.rig, samples, options.noise);
@@ -387,7 +395,8 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
 
 void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
                   const std::vector<std::string>& warnings,
-                  const std::optional<QualityGateResult>& gate, const ToolData& tool_data) {
+                  const std::optional<QualityGateResult>& gate, const ToolData& tool_data,
+                  const std::optional<ToolFrameView>& frame) {
   const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
   const Eigen::Vector3d& t = e.sensor_from_base.translation;
   if (run.results.size() > 1) {
@@ -421,6 +430,11 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
     std::cout << "rejected poses:            ";
     for (const std::string& id : e.rejected_poses) std::cout << " " << id;
     std::cout << "\n";
+  }
+  if (frame) {
+    std::cout << "\ntool frame (all targets in one fit):\n";
+    for (const ReportKeyValue& row : ToolFrameRows(*frame))
+      std::printf("  %-34s %s\n", (row.key + ":").c_str(), row.value.c_str());
   }
   for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
   std::cout << "\ntool data:\n" << ToolDataText(tool_data);
@@ -467,6 +481,30 @@ CalibrationReport BuildReport(const CalibrationRun& run, const CalibrateOptionsC
   return report;
 }
 
+// The tool frame as the outputs show it, when several targets gave one; the convention flags,
+// or the cell file's, applied. InputError for convention flags without a tool frame.
+std::optional<ToolFrameView> FrameView(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  std::string z_from = cli.tool_z_from, x_toward = cli.tool_x_toward;
+  if (z_from.empty() && x_toward.empty() && cli.cell) {
+    z_from = cli.cell->tool.z_from;
+    x_toward = cli.cell->tool.x_toward;
+  }
+  const bool have = run.images && run.images->tool_frame && run.images->tool_frame->ok();
+  if (!have) {
+    if (!cli.tool_z_from.empty() || !cli.tool_x_toward.empty())
+      throw InputError(
+          "--tool-z-from/--tool-x-toward: need a tool frame, i.e. a dataset folder whose "
+          "dataset.json declares two or more targets" +
+          std::string(
+              run.images && run.images->tool_frame
+                  ? " (the tool frame failed: " + run.images->tool_frame->status().message() + ")"
+                  : ""));
+    return std::nullopt;
+  }
+  return MakeToolFrameView(**run.images->tool_frame, run.images->dataset.ToolTargets(), z_from,
+                           x_toward);
+}
+
 // Solves, prints and writes; the exit code.
 int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   const MethodResult& first = run.results.front();
@@ -494,20 +532,29 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
         "the ABB tooldata's load (1 kg at the flange) is a placeholder: pass the tool's current "
         "tooldata with --abb-tooldata to keep its load, or give --mass-kg and --cog-mm");
   const std::optional<QualityGateResult> gate = Gate(cli, e);
-  const ToolData tool_data =
-      FormatToolData(Rigid3::Translation(e.tcp_in_flange), ToToolDataOptions(cli.tool));
-  const nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  const std::optional<ToolFrameView> frame = FrameView(run, cli);
+  const Rigid3 flange_from_tool =
+      frame ? frame->user.flange_from_tool : Rigid3::Translation(e.tcp_in_flange);
+  const ToolData tool_data = FormatToolData(flange_from_tool, ToToolDataOptions(cli.tool));
+  nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  if (frame) {
+    j["flange_from_tool"]["rotation_wxyz"] =
+        ToolFrameJson(*frame)["flange_from_tool"]["rotation_wxyz"];
+    j["tool_frame"] = ToolFrameJson(*frame);
+  }
   if (cli.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    PrintSummary(run, e, warnings, gate, tool_data);
+    PrintSummary(run, e, warnings, gate, tool_data, frame);
   }
   if (!cli.out_path.empty()) {
     WriteFileAtomically(cli.out_path, j.dump(2) + "\n");
     if (!cli.json) std::cout << "wrote " << cli.out_path << "\n";
   }
   if (!cli.report_path.empty()) {
-    WriteCalibrationReport(cli.report_path, BuildReport(run, cli, warnings, gate, tool_data));
+    CalibrationReport report = BuildReport(run, cli, warnings, gate, tool_data);
+    if (frame) report.tool_frame = ToolFrameRows(*frame);
+    WriteCalibrationReport(cli.report_path, report);
     if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";
   }
   if (gate && !gate->passed) {
@@ -555,8 +602,15 @@ int RefuseMovedCell(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
 // Writes a new cell file after a full calibration, or the re-calibrated tool into the old one.
 void UpdateCellFile(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   const TcpEstimate& e = *run.results.front().estimate;
+  const bool have_frame = run.images && run.images->tool_frame && run.images->tool_frame->ok();
   if (!cli.cell) {
-    WriteCellFile(MakeCellFile(e, run.rig, cli.tool_name, run.source, UtcNow()), cli.cell_path);
+    CellFile cell = MakeCellFile(e, run.rig, cli.tool_name, run.source, UtcNow());
+    if (have_frame) {
+      SetToolFrame(**run.images->tool_frame, &cell.tool);
+      cell.tool.z_from = cli.tool_z_from;
+      cell.tool.x_toward = cli.tool_x_toward;
+    }
+    WriteCellFile(cell, cli.cell_path);
     if (!cli.json) std::cout << "wrote " << cli.cell_path << " (cell and tool)\n";
     return;
   }
@@ -575,6 +629,23 @@ void UpdateCellFile(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   if (!used.empty()) {
     cell.tool.cell_tcp_covariance = RecalibrationCellTcpCovariance(
         used, cell.sensor_from_base, e.tcp_in_flange, cell.sensor_from_base_covariance, Noise(cli));
+  }
+  if (have_frame) {
+    SetToolFrame(**run.images->tool_frame, &cell.tool);
+    if (!cli.tool_z_from.empty() || !cli.tool_x_toward.empty()) {
+      cell.tool.z_from = cli.tool_z_from;
+      cell.tool.x_toward = cli.tool_x_toward;
+    }
+  } else if (cell.tool.frame != "position") {
+    // The stored orientation belongs to the tool before this re-calibration: drop it rather
+    // than keep a stale one beside a new TCP.
+    cell.tool.frame = "position";
+    cell.tool.flange_from_tool.rotation = Eigen::Quaterniond::Identity();
+    cell.tool.flange_from_tool_covariance.setZero();
+    if (!cli.json)
+      std::cout << "note: this re-calibration has no tool frame (one target): the orientation "
+                   "stored in "
+                << cli.cell_path << " is dropped\n";
   }
   cell.tool.method = "recalibration";
   cell.tool.calibrated_utc = UtcNow();
@@ -722,6 +793,12 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
                   "cell.json: written by a full calibration when missing; when present, "
                   "re-calibrate the tool with its sensor_from_base fixed (orientation poses "
                   "suffice), refused when the sensor or base has moved (docs/formats.md)");
+  cmd->add_option("--tool-z-from", o->tool_z_from,
+                  "tool frame convention: tool +z points from this target to the TCP (several "
+                  "targets; default: as dataset.json declares them, or the cell file's)");
+  cmd->add_option("--tool-x-toward", o->tool_x_toward,
+                  "tool frame convention: tool +x points from the TCP toward this target, made "
+                  "perpendicular to z");
   cmd->add_option("--tool-name", o->tool_name,
                   "the tool's name in cell.json and the history (default: the cell file's, or "
                   "\"tool\")");

@@ -629,7 +629,10 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   out.flange_from_tool = current.flange_from_tool;
   out.sensor_from_base = current.sensor_from_base;
   out.sensor_from_base_fixed = known;
-  out.axis_in_tool = line.direction;
+  // The axis the estimate is about: the targets' line, or for the full frame the tool z axis
+  // (the one tool data and the check speak of).
+  out.axis_in_tool =
+      *observability == ToolFrameObservability::kAxis ? line.direction : Eigen::Vector3d::UnitZ();
   out.covariance = *cov;
   out.flange_from_tool_covariance = cov->bottomRightCorner<6, 6>();
   const Eigen::Matrix3d tcp_cov = cov->block<3, 3>(kToolTranslationIndex, kToolTranslationIndex);
@@ -640,7 +643,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   for (int j = 0; j < 3; ++j)
     out.tool_axes_sigma_deg(j) = std::sqrt(std::max(phi.trace() - phi(j, j), 0.0)) * kRadToDeg;
   const Eigen::Matrix3d across =
-      Eigen::Matrix3d::Identity() - line.direction * line.direction.transpose();
+      Eigen::Matrix3d::Identity() - out.axis_in_tool * out.axis_in_tool.transpose();
   out.axis_sigma_deg = std::sqrt(std::max((across * phi * across).trace(), 0.0)) * kRadToDeg;
   if (*observability == ToolFrameObservability::kAxis) {
     out.tool_axes_sigma_deg.setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -76,7 +76,7 @@ struct ToolFrameEstimate {
   Rigid3 flange_from_tool;  // translation: the TCP in the flange, mm
   Rigid3 sensor_from_base;
   bool sensor_from_base_fixed = false;
-  // kAxis: the targets' line in the tool frame (unit), the axis the estimate determines.
+  // The axis the estimate is about (unit, tool frame): kAxis the targets' line, kFull tool z.
   Eigen::Vector3d axis_in_tool = Eigen::Vector3d::UnitZ();
 
   Matrix12d covariance = Matrix12d::Zero();  // order above; unobservable/fixed rows are 0

@@ -461,6 +461,15 @@ std::string RenderCalibrationReportHtml(const CalibrationReport& report) {
     o << "</ul></div>\n";
   }
 
+  // Tool frame.
+  if (!report.tool_frame.empty()) {
+    o << "<h2>Tool frame</h2><p class=\"note\">The tool's orientation in the flange from "
+         "several targets in one maximum-likelihood fit; the tool data below use it.</p><table>";
+    h.Row({"item", "value"}, {}, "", true);
+    for (const ReportKeyValue& kv : report.tool_frame) h.Row({E(kv.key), E(kv.value)}, {});
+    o << "</table>\n";
+  }
+
   // Tool data.
   if (!report.tool_data.empty()) {
     o << "<h2>Tool data for the controller</h2><p class=\"note\">The result above in each "

@@ -60,6 +60,30 @@ void DatasetCalibrationOptions::Check() const {
   ml.Check();
   paper.Check();
   linear.Check();
+  tool_frame.Check();
+}
+
+std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& dataset,
+                                                          const NoiseModel& noise,
+                                                          const ToolFrameOptions& options) {
+  if (dataset.targets.size() < 2) return std::nullopt;
+  std::vector<ToolPixelSample> samples = dataset.ToolSamples();
+  return EstimateToolFrame(dataset.rig, dataset.ToolTargets(), samples, noise, options);
+}
+
+void AdoptToolFrame(std::optional<StatusOr<ToolFrameEstimate>> frame,
+                    DatasetCalibration* calibration) {
+  calibration->tool_frame = std::move(frame);
+  if (!calibration->tool_frame) return;
+  const StatusOr<ToolFrameEstimate>& f = *calibration->tool_frame;
+  if (!f.ok()) {
+    calibration->dataset.notes.push_back(
+        "tool frame: " + f.status().message() +
+        "; the TCP is from the TCP target alone and the tool's orientation is not calibrated");
+    return;
+  }
+  MethodResult& first = calibration->results.front();
+  if (first.method == TcpMethod::kMaximumLikelihood) first.estimate = AsTcpEstimate(*f);
 }
 
 const TcpEstimate& DatasetCalibration::Result() const {
@@ -76,6 +100,7 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
   for (TcpMethod method : options.methods) {
     out.results.push_back({method, Solve(method, out.dataset.rig, samples, options)});
   }
+  AdoptToolFrame(SolveToolFrame(out.dataset, options.noise, options.tool_frame), &out);
   const Status& first = out.results.front().estimate.status();
   if (!first.ok()) {
     std::ostringstream os;

@@ -13,6 +13,7 @@
 #include "tcpcal/calib/maximum_likelihood.h"
 #include "tcpcal/calib/paper_method.h"
 #include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/report/calibration_report.h"
 #include "tcpcal/util/status.h"
@@ -30,6 +31,10 @@ struct DatasetCalibrationOptions {
   MaximumLikelihoodOptions ml;
   PaperMethodOptions paper;
   LinearMethodOptions linear;
+  // Several targets (issue G): the tool frame by EstimateToolFrame. When it succeeds and ml is
+  // the first method, the ml result is the tool frame's (all targets in one cost), and
+  // paper/linear run on the TCP target alone.
+  ToolFrameOptions tool_frame;
   void Check() const;
 };
 
@@ -43,6 +48,9 @@ struct MethodResult {
 struct DatasetCalibration {
   ImageDataset dataset;
   std::vector<MethodResult> results;  // in options.methods order
+  // Several targets: the tool frame, or why it could not be had (then the ml result is the TCP
+  // target's alone, and a dataset note says so). nullopt for a one-target dataset.
+  std::optional<StatusOr<ToolFrameEstimate>> tool_frame;
 
   // The first method's estimate (CHECKs it succeeded).
   const TcpEstimate& Result() const;
@@ -55,6 +63,17 @@ struct DatasetCalibration {
 // then also lists the skipped poses. Other methods' failures stay in their MethodResult.
 StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
                                               const DatasetCalibrationOptions& options);
+
+// The tool frame of a loaded multi-target dataset (nullopt for one target): EstimateToolFrame on
+// ToolTargets()/ToolSamples() with options.tool_frame (which may hold a known cell).
+std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& dataset,
+                                                          const NoiseModel& noise,
+                                                          const ToolFrameOptions& options);
+
+// Puts a tool frame into a calibration: the ml result becomes AsTcpEstimate(frame) when ml is
+// the first method and the frame succeeded; a failed frame becomes a dataset note.
+void AdoptToolFrame(std::optional<StatusOr<ToolFrameEstimate>> frame,
+                    DatasetCalibration* calibration);
 
 // The report input for a calibration: every pose with its crops and detections, the
 // successful estimates (the first method first), the rig; the caller adds tool data, the
