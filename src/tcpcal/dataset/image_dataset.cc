@@ -239,8 +239,26 @@ void CorrectBias(const StereoRig& rig, const Marker& marker, TargetDetection* t)
   t->normal_in_sensor = (cl.normal_in_cam + right_normal_in_sensor).normalized();
 }
 
-// Several targets: the diameter a named target must have for its triangulated distance to
-// agree with its left ellipse (the conic's distance scales with the assumed radius).
+// The diameter (mm) a target of `type` must have for its left ellipse to lie at the distance
+// of p_in_sensor: the conic's pose for a radius r is at a distance proportional to r.
+std::optional<double> StereoDiameterMm(const StereoRig& rig, const CircularTarget& left,
+                                       MarkerType type, const Eigen::Vector3d& p_in_sensor) {
+  const Eigen::Matrix3d ql = NormalizedConic(left.conic, rig.left);
+  constexpr double kUnitRadiusMm = 0.5;  // a 1 mm target
+  std::optional<Eigen::Vector3d> center_in_cam;
+  if (type == MarkerType::kSphere) {
+    auto sphere = SphereCentreFromConic(ql, kUnitRadiusMm);
+    if (sphere.ok()) center_in_cam = sphere->center_in_cam;
+  } else {
+    auto disk = DiskPosesFromConic(ql, kUnitRadiusMm);
+    // Both candidates have the same distance to first order.
+    if (disk.ok()) center_in_cam = (*disk)[0].center_in_cam;
+  }
+  if (!center_in_cam || !(center_in_cam->norm() > 0.0)) return std::nullopt;
+  return p_in_sensor.norm() / center_in_cam->norm();
+}
+
+// Several targets: the named target's stereo diameter must be the declared one.
 void CheckAcrossCameras(const StereoRig& rig, const Marker& marker,
                         const ImageDatasetOptions& options, TargetDetection* t) {
   auto point = TriangulateLinear(rig, t->left.center_px, t->right.center_px);
@@ -249,27 +267,13 @@ void CheckAcrossCameras(const StereoRig& rig, const Marker& marker,
         "target " + marker.id + ": left and right do not triangulate: " + point.status().message();
     return;
   }
-  const Eigen::Matrix3d ql = NormalizedConic(t->left.target.conic, rig.left);
-  const double radius_mm = 0.5 * marker.diameter_mm;
-  std::optional<Eigen::Vector3d> center_in_cam;
-  if (marker.type == MarkerType::kSphere) {
-    auto sphere = SphereCentreFromConic(ql, radius_mm);
-    if (sphere.ok()) center_in_cam = sphere->center_in_cam;
-  } else {
-    auto disk = DiskPosesFromConic(ql, radius_mm);
-    if (disk.ok()) {
-      // Both candidates have the same distance to first order; take the one nearer the point.
-      const auto& a = (*disk)[0].center_in_cam;
-      const auto& b = (*disk)[1].center_in_cam;
-      center_in_cam =
-          ((*a - point->p_in_sensor).norm() <= (*b - point->p_in_sensor).norm()) ? a : b;
-    }
-  }
-  if (!center_in_cam || !(center_in_cam->norm() > 0.0)) {
+  const std::optional<double> diameter =
+      StereoDiameterMm(rig, t->left.target, marker.type, point->p_in_sensor);
+  if (!diameter) {
     t->skip_reason = "target " + marker.id + ": its left ellipse gives no distance";
     return;
   }
-  t->measured_diameter_mm = marker.diameter_mm * point->p_in_sensor.norm() / center_in_cam->norm();
+  t->measured_diameter_mm = *diameter;
   if (std::abs(t->measured_diameter_mm / marker.diameter_mm - 1.0) >
       options.max_diameter_mismatch) {
     std::ostringstream m;
@@ -309,38 +313,52 @@ std::string TooSimilarDiameters(const std::vector<Marker>& targets, double min_d
   return {};
 }
 
-// Every declared target in one image, named by size: the k-th largest ellipse (semi-major
-// axis, undistorted px) is the target with the k-th largest diameter. Empty + reason when the
-// image does not show exactly as many targets as declared.
-std::vector<CameraDetection> DetectNamed(const cv::Mat& image, const Camera& camera,
-                                         const std::vector<Marker>& targets,
-                                         const ImageDatasetOptions& options,
-                                         const std::string& name, std::string* reason) {
-  auto found = DetectCircularTargets(image, &camera, options.detector);
-  if (!found.ok()) {
-    *reason = name + ": " + found.status().message();
-    return {};
-  }
-  if (found->size() != targets.size()) {
-    std::ostringstream m;
-    m << name << ": " << found->size() << " target" << (found->size() == 1 ? "" : "s") << " found, "
-      << targets.size() << " declared (" << DescribeTargets(targets)
-      << "): cannot name them by size";
-    *reason = m.str();
-    return {};
-  }
-  std::vector<size_t> by_image_size(found->size());
+// The k-th largest ellipse (semi-major axis, undistorted px) is the target with the k-th
+// largest diameter. found.size() == targets.size().
+std::vector<int> NameBySize(const std::vector<CircularTarget>& found,
+                            const std::vector<Marker>& targets) {
+  std::vector<size_t> by_image_size(found.size());
   std::vector<size_t> by_diameter(targets.size());
-  for (size_t i = 0; i < found->size(); ++i) by_image_size[i] = by_diameter[i] = i;
+  for (size_t i = 0; i < found.size(); ++i) by_image_size[i] = by_diameter[i] = i;
   std::stable_sort(by_image_size.begin(), by_image_size.end(), [&](size_t a, size_t b) {
-    return (*found)[a].ellipse.semi_major > (*found)[b].ellipse.semi_major;
+    return found[a].ellipse.semi_major > found[b].ellipse.semi_major;
   });
   std::stable_sort(by_diameter.begin(), by_diameter.end(), [&](size_t a, size_t b) {
     return targets[a].diameter_mm > targets[b].diameter_mm;
   });
-  std::vector<CameraDetection> named(targets.size());
+  std::vector<int> named(targets.size());
   for (size_t k = 0; k < targets.size(); ++k) {
-    named[by_diameter[k]] = FromTarget((*found)[by_image_size[k]], image, camera, options);
+    named[by_diameter[k]] = static_cast<int>(by_image_size[k]);
+  }
+  return named;
+}
+
+// When an image shows another count of targets than declared (one hidden, a reflection), size
+// order means nothing. Each declared target is then the one left/right pair of ellipses that
+// triangulates (raw centres, max_pair_residual_px) to a point whose stereo diameter is its
+// declared one (max_diameter_mismatch); -1 when no pair or several pairs qualify.
+constexpr double kMaxPairResidualPx = 2.0;  // raw centres carry up to ~0.4 px of bias
+std::vector<std::pair<int, int>> NameByStereo(const StereoRig& rig,
+                                              const std::vector<CircularTarget>& left,
+                                              const std::vector<CircularTarget>& right,
+                                              const std::vector<Marker>& targets,
+                                              const ImageDatasetOptions& options) {
+  std::vector<std::pair<int, int>> named(targets.size(), {-1, -1});
+  for (size_t k = 0; k < targets.size(); ++k) {
+    int matches = 0;
+    for (size_t i = 0; i < left.size(); ++i) {
+      for (size_t j = 0; j < right.size(); ++j) {
+        auto point = TriangulateLinear(rig, left[i].center_px, right[j].center_px);
+        if (!point.ok() || point->residual_px.maxCoeff() > kMaxPairResidualPx) continue;
+        const auto d = StereoDiameterMm(rig, left[i], targets[k].type, point->p_in_sensor);
+        if (!d || std::abs(*d / targets[k].diameter_mm - 1.0) > options.max_diameter_mismatch) {
+          continue;
+        }
+        ++matches;
+        named[k] = {static_cast<int>(i), static_cast<int>(j)};
+      }
+    }
+    if (matches != 1) named[k] = {-1, -1};
   }
   return named;
 }
@@ -381,37 +399,56 @@ void LoadSingleTarget(const ImageDataset& ds, const cv::Mat& left, const cv::Mat
 void LoadSeveralTargets(const ImageDataset& ds, const cv::Mat& left, const cv::Mat& right,
                         const std::string& name, const ImageDatasetOptions& options,
                         DatasetPose* pose) {
-  std::string reason;
-  std::vector<CameraDetection> l =
-      DetectNamed(left, ds.rig.left, ds.targets, options, "left/" + name, &reason);
-  std::vector<CameraDetection> r =
-      l.empty() ? std::vector<CameraDetection>()
-                : DetectNamed(right, ds.rig.right, ds.targets, options, "right/" + name, &reason);
+  const size_t n = ds.targets.size();
   pose->targets.clear();
-  for (size_t k = 0; k < ds.targets.size(); ++k) {
+  for (const Marker& m : ds.targets) {
     TargetDetection t;
-    t.target_id = ds.targets[k].id;
-    if (r.empty()) {
-      t.skip_reason = reason;
-    } else {
-      t.left = std::move(l[k]);
-      t.right = std::move(r[k]);
-      if (options.correct_bias) CorrectBias(ds.rig, ds.targets[k], &t);
-      if (t.used()) CheckAcrossCameras(ds.rig, ds.targets[k], options, &t);
-    }
+    t.target_id = m.id;
     pose->targets.push_back(std::move(t));
   }
-  if (r.empty()) {
-    pose->skip_reason = reason;
+  auto found_left = DetectCircularTargets(left, &ds.rig.left, options.detector);
+  auto found_right = found_left.ok() ? DetectCircularTargets(right, &ds.rig.right, options.detector)
+                                     : StatusOr<std::vector<CircularTarget>>(found_left.status());
+  if (!found_left.ok() || !found_right.ok()) {
+    pose->skip_reason = (found_left.ok() ? "right/" : "left/") + name + ": " +
+                        (found_left.ok() ? found_right : found_left).status().message();
+    for (TargetDetection& t : pose->targets) t.skip_reason = pose->skip_reason;
     return;
+  }
+  // (left index, right index) of each declared target, -1 when not named.
+  std::vector<std::pair<int, int>> named(n, {-1, -1});
+  std::string unnamed_reason;
+  if (found_left->size() == n && found_right->size() == n) {
+    const std::vector<int> l = NameBySize(*found_left, ds.targets);
+    const std::vector<int> r = NameBySize(*found_right, ds.targets);
+    for (size_t k = 0; k < n; ++k) named[k] = {l[k], r[k]};
+  } else {
+    named = NameByStereo(ds.rig, *found_left, *found_right, ds.targets, options);
+    std::ostringstream m;
+    m << "not found in both images (left/" << name << ": " << found_left->size() << ", right/"
+      << name << ": " << found_right->size() << " targets, " << n
+      << " declared: " << DescribeTargets(ds.targets)
+      << "; named by stereo size, this one matched no single left/right pair)";
+    unnamed_reason = m.str();
+  }
+  bool any = false;
+  for (size_t k = 0; k < n; ++k) {
+    TargetDetection& t = pose->targets[k];
+    if (named[k].first < 0) {
+      t.skip_reason = "target " + t.target_id + ": " + unnamed_reason;
+      continue;
+    }
+    t.left = FromTarget((*found_left)[named[k].first], left, ds.rig.left, options);
+    t.right = FromTarget((*found_right)[named[k].second], right, ds.rig.right, options);
+    if (options.correct_bias) CorrectBias(ds.rig, ds.targets[k], &t);
+    if (t.used()) CheckAcrossCameras(ds.rig, ds.targets[k], options, &t);
+    any = any || t.used();
   }
   const TargetDetection& tcp = pose->targets[0];
   pose->left = tcp.left;
   pose->right = tcp.right;
   pose->tilt_deg = tcp.tilt_deg;
   pose->normal_in_sensor = tcp.normal_in_sensor;
-  bool any = false;
-  for (const TargetDetection& t : pose->targets) any = any || t.used();
   if (!any) pose->skip_reason = "no target usable: " + tcp.skip_reason;
 }
 

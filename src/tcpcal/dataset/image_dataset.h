@@ -16,12 +16,15 @@
 // targets"): every target is detected in each image and named by size: the k-th largest image
 // ellipse is the target with the k-th largest declared diameter. Declared diameters closer than
 // ImageDatasetOptions::min_diameter_difference cannot be told apart (every pose is skipped,
-// named), and an image with more or fewer targets than declared is skipped for that pose. Each
-// named target is then checked across the cameras: triangulated, its distance must agree with
-// the distance its ellipse implies for the declared diameter, within max_diameter_mismatch (a
-// wrong left/right pairing or a wrong declaration shows as a wrong size); a target that fails
-// is left out of that pose only. The first target is the TCP target: Samples() gives it alone,
-// exactly as for a one-target dataset; ToolSamples() gives every target.
+// named). When an image shows another count than declared (a target hidden, a reflection), each
+// declared target is instead the one left/right pair of ellipses whose triangulated distance
+// makes it the declared size; a target no single pair matches is left out of that pose only.
+// Each named target is then checked across the cameras: triangulated, its distance must agree
+// with the distance its ellipse implies for the declared diameter, within
+// max_diameter_mismatch (a wrong pairing or a wrong declaration shows as a wrong size); a
+// target that fails is left out of that pose only. The first target is the TCP target:
+// Samples() gives it alone, exactly as for a one-target dataset; ToolSamples() gives every
+// target.
 #pragma once
 
 #include <Eigen/Core>

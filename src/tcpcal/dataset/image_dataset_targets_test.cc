@@ -184,21 +184,63 @@ TEST(ImageDatasetTargets, MislabelledDiametersFailTheStereoSizeCheck) {
   fs::remove_all(dir);
 }
 
-TEST(ImageDatasetTargets, AnImageWithAnotherCountOfTargetsSkipsThePose) {
-  const fs::path dir = WriteSmallThreeDiskDataset("count");
+// Another count in an image than declared: the targets are named by their stereo size instead
+// of their order. An undeclared disk in the images is ignored...
+TEST(ImageDatasetTargets, AnUndeclaredTargetInTheImagesIsIgnored) {
+  const fs::path dir = WriteSmallThreeDiskDataset("extra");
   json meta = ReadJson(dir / "dataset.json");
   meta["targets"].erase(2);  // b is in the images but not declared
   WriteJson(dir / "dataset.json", meta);
   const ImageDataset ds = LoadImageDataset(dir);
   ASSERT_EQ(ds.poses.size(), 2u);
   for (const DatasetPose& p : ds.poses) {
-    EXPECT_FALSE(p.used());
-    EXPECT_TRUE(Contains(p.skip_reason, "left/" + p.pose.id + ".png: 3 targets found, 2 declared"))
-        << p.skip_reason;
+    SCOPED_TRACE(p.pose.id);
+    EXPECT_TRUE(p.used()) << p.skip_reason;
     ASSERT_EQ(p.targets.size(), 2u);
-    EXPECT_FALSE(p.targets[1].used());
+    for (const TargetDetection& t : p.targets) EXPECT_TRUE(t.used()) << t.skip_reason;
   }
+  EXPECT_EQ(ds.ToolSamples().size(), 2u);
   fs::remove_all(dir);
+}
+
+// ... and a declared one missing from the images is left out of that pose only.
+TEST(ImageDatasetTargets, AMissingTargetIsLeftOutOfThePoseOnly) {
+  SimulationOptions options = ThreeDiskOptions(16);
+  options.trajectory.num_translations = 2;
+  options.trajectory.num_orientations = 2;
+  options.cell.markers.pop_back();  // b is not on the simulated tool
+  const SimulatedDataset sim = SimulateOrDie(options);
+  const fs::path dir = FreshDir("missing");
+  WriteDataset(sim, dir);
+  json meta = ReadJson(dir / "dataset.json");
+  const Marker b = ThreeDiskToolMarkers()[2];
+  meta["targets"].push_back(
+      {{"id", b.id},
+       {"type", "disk"},
+       {"diameter_mm", b.diameter_mm},
+       {"position_in_tool_mm", {b.center_in_tool.x(), b.center_in_tool.y(), 0.0}}});
+  WriteJson(dir / "dataset.json", meta);
+  const ImageDataset ds = LoadImageDataset(dir);
+  fs::remove_all(dir);
+  ASSERT_EQ(ds.poses.size(), 4u);
+  for (size_t i = 0; i < ds.poses.size(); ++i) {
+    const DatasetPose& p = ds.poses[i];
+    SCOPED_TRACE(p.pose.id);
+    EXPECT_TRUE(p.used()) << p.skip_reason;
+    ASSERT_EQ(p.targets.size(), 3u);
+    for (int k : {0, 1}) {
+      ASSERT_TRUE(p.targets[k].used()) << p.targets[k].skip_reason;
+      EXPECT_LT((p.targets[k].left.center_px - sim.poses[i].gt_targets[k].gt_uv_left).norm(), 0.1);
+      EXPECT_LT((p.targets[k].right.center_px - sim.poses[i].gt_targets[k].gt_uv_right).norm(),
+                0.1);
+    }
+    EXPECT_TRUE(Contains(p.targets[2].skip_reason, "target b: not found in both images"))
+        << p.targets[2].skip_reason;
+  }
+  const auto samples = ds.ToolSamples();
+  ASSERT_EQ(samples.size(), 4u);
+  EXPECT_EQ(samples[0].targets.size(), 2u);
+  EXPECT_EQ(ds.Samples().size(), 4u);
 }
 
 TEST(ImageDatasetTargets, TargetsRoundTripThroughDatasetJson) {
