@@ -18,7 +18,7 @@ if(TCPCAL_BUILD_TESTS)
   target_compile_options(cli_test PRIVATE ${TCPCAL_WARNINGS})
   target_compile_definitions(cli_test PRIVATE TCPCAL_CLI="$<TARGET_FILE:tcpcal_cli>"
     TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+  target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen GTest::gtest
     GTest::gtest_main)
   add_dependencies(cli_test tcpcal_cli)
   gtest_discover_tests(cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120

@@ -27,22 +27,8 @@ namespace fs = std::filesystem;
 
 using namespace tcpcal::cli::testing;  // NOLINT: the shared harness
 
-// A simulated dataset, written once per build and renamed into place (parallel-safe).
 fs::path Dataset(const std::string& name, const std::string& simulate_args) {
-  static std::map<std::string, fs::path> cache;
-  if (auto it = cache.find(name); it != cache.end()) return it->second;
-  const fs::path final_dir = fs::path(TCPCAL_BINARY_DIR) / "cli_test_data" / ("ac_" + name);
-  if (!fs::exists(final_dir / "truth.json")) {
-    const fs::path tmp = final_dir.string() + ".tmp" + std::to_string(::getpid());
-    fs::remove_all(tmp);
-    fs::create_directories(tmp.parent_path());
-    const Result r = Tcpcal("simulate --out " + tmp.string() + " " + simulate_args);
-    EXPECT_EQ(r.exit_code, 0) << Describe(r);
-    std::error_code ec;
-    fs::rename(tmp, final_dir, ec);
-    if (ec) fs::remove_all(tmp);
-  }
-  return cache[name] = final_dir;
+  return SimulatedDataset("ac_" + name, simulate_args);
 }
 
 fs::path Reference() { return Dataset("reference", "--seed 5"); }

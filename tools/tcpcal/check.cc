@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@
 #include "subcommand.h"
 #include "tcpcal/calib/recalibration.h"
 #include "tcpcal/calib/tcp_deviation.h"
+#include "tcpcal/calib/tool_axis_deviation.h"
+#include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
 #include "tcpcal/dataset/image_dataset.h"
@@ -25,6 +28,7 @@
 #include "tcpcal/report/tool_data.h"
 #include "tcpcal/util/input_error.h"
 #include "tool_data_flags.h"
+#include "tool_frame_output.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -34,6 +38,7 @@ struct CheckOptionsCli {
   std::string cell_path;
   std::string poses_path, pose_format, observations_path, points_path;
   double tolerance_mm = TcpDeviationOptions{}.tolerance_mm;
+  double tolerance_deg = ToolAxisDeviationOptions{}.tolerance_deg;
   double significance = TcpDeviationOptions{}.significance;
   double sigma_px = NoiseModel{}.sigma_px;
   double point_sigma_mm = NoiseModel{}.point_sigma_mm;
@@ -57,9 +62,17 @@ struct PoseCheck {
   Rigid3 base_from_flange;
 };
 
+// The axis part of a check (several targets and a cell with a calibrated orientation).
+struct AxisCheck {
+  ToolFrameEstimate now;  // the tool frame from the check poses, the cell held fixed
+  ToolAxisDeviation deviation;
+  std::vector<ToolTarget> targets;
+};
+
 // The per-pose checks of the measurements, however they were given.
 std::vector<PoseCheck> CheckPoses(const CheckOptionsCli& cli, const CellFile& cell,
-                                  const NoiseModel& noise, std::vector<std::string>* notes) {
+                                  const NoiseModel& noise, std::vector<std::string>* notes,
+                                  std::optional<ImageDataset>* images) {
   const TcpEstimate reference = cell.Estimate();
   std::vector<PoseCheck> out;
   auto add = [&](const std::string& id, const Rigid3& pose, const StatusOr<TcpCheck>& check) {
@@ -81,6 +94,7 @@ std::vector<PoseCheck> CheckPoses(const CheckOptionsCli& cli, const CellFile& ce
     for (const std::string& s : dataset.SkippedPoses()) notes->push_back("skipped " + s);
     for (const PixelSample& s : dataset.Samples())
       add(s.id, s.base_from_flange, CheckTcp(dataset.rig, s, reference, noise));
+    *images = dataset;
     return out;
   }
   if (cli.poses_path.empty() || cli.observations_path.empty() == cli.points_path.empty())
@@ -107,6 +121,44 @@ std::vector<PoseCheck> CheckPoses(const CheckOptionsCli& cli, const CellFile& ce
   return out;
 }
 
+// The turn of the tool axis from the stored one (tool_axis_deviation.h), when the dataset has
+// several targets and the cell a calibrated orientation; notes say why not otherwise.
+std::optional<AxisCheck> CheckAxis(const std::optional<ImageDataset>& images, const CellFile& cell,
+                                   const NoiseModel& noise, const ToolAxisDeviationOptions& options,
+                                   std::vector<std::string>* notes) {
+  const bool several = images && images->targets.size() >= 2;
+  if (cell.tool.frame == "position") {
+    if (several)
+      notes->push_back(
+          "the cell file stores the TCP only (its calibration had one target): the "
+          "tool axis is not checked; re-calibrate with the targets for that");
+    return std::nullopt;
+  }
+  if (!several) {
+    notes->push_back(
+        "the check data have one target: the tool axis stored in the cell file is "
+        "not checked (a dataset folder with the tool's targets checks it)");
+    return std::nullopt;
+  }
+  ToolFrameOptions frame;
+  frame.known_sensor_from_base = cell.sensor_from_base;
+  frame.known_sensor_from_base_covariance = cell.sensor_from_base_covariance;
+  AxisCheck out;
+  out.targets = images->ToolTargets();
+  const StatusOr<ToolFrameEstimate> now =
+      EstimateToolFrame(images->rig, out.targets, images->ToolSamples(), noise, frame);
+  if (!now.ok()) {
+    notes->push_back("the tool axis gives no check: " + now.status().message());
+    return std::nullopt;
+  }
+  out.now = *now;
+  out.deviation = CompareToolAxis(now->flange_from_tool, now->flange_from_tool_covariance,
+                                  cell.tool.flange_from_tool, cell.tool.flange_from_tool_covariance,
+                                  cell.tool.axis_in_tool, options);
+  if (!out.deviation.warning.empty()) notes->push_back(out.deviation.warning);
+  return out;
+}
+
 void CheckNumber(const std::string& flag, double value, bool allow_zero) {
   if (!std::isfinite(value) || value < 0.0 || (!allow_zero && value == 0.0))
     throw InputError(flag + ": must be a " + (allow_zero ? "non-negative" : "positive") +
@@ -115,6 +167,7 @@ void CheckNumber(const std::string& flag, double value, bool allow_zero) {
 
 int RunCheck(const CheckOptionsCli& cli) {
   CheckNumber("--tolerance-mm", cli.tolerance_mm, true);
+  CheckNumber("--tolerance-deg", cli.tolerance_deg, true);
   if (!(cli.significance > 0.0 && cli.significance < 1.0))
     throw InputError("--significance: must be in (0, 1), got " + std::to_string(cli.significance));
   CheckNumber("--sigma-px", cli.sigma_px, false);
@@ -131,7 +184,8 @@ int RunCheck(const CheckOptionsCli& cli) {
   noise.robot_sigma_deg = cli.robot_sigma_deg;
 
   std::vector<std::string> notes;
-  const std::vector<PoseCheck> poses = CheckPoses(cli, cell, noise, &notes);
+  std::optional<ImageDataset> images;
+  const std::vector<PoseCheck> poses = CheckPoses(cli, cell, noise, &notes, &images);
   if (poses.empty()) {
     std::cerr << "tcpcal: check: no pose gives a check";
     for (const std::string& n : notes) std::cerr << "; " << n;
@@ -144,12 +198,30 @@ int RunCheck(const CheckOptionsCli& cli) {
     checks.push_back(p.check);
     base_from_flange.push_back(p.base_from_flange);
   }
+  // With the axis tested too, each test gets half the significance (Bonferroni), so that an
+  // unchanged tool fails with probability <= --significance overall.
+  const bool axis_possible = cell.tool.frame != "position" && images && images->targets.size() >= 2;
+  const double per_test = axis_possible ? cli.significance / 2.0 : cli.significance;
   TcpDeviationOptions options;
   options.tolerance_mm = cli.tolerance_mm;
-  options.significance = cli.significance;
+  options.significance = per_test;
   const TcpDeviation d = CombineTcpChecks(checks, base_from_flange, cell.Estimate(), options);
   if (!d.warning.empty()) notes.push_back(d.warning);
-  const ToolData tool_data = FormatToolData(Rigid3::Translation(d.current_tcp_mm), tool_options);
+  ToolAxisDeviationOptions axis_options;
+  axis_options.tolerance_deg = cli.tolerance_deg;
+  axis_options.significance = per_test;
+  const std::optional<AxisCheck> axis = CheckAxis(images, cell, noise, axis_options, &notes);
+  const bool passed = d.passed && (!axis || axis->deviation.passed);
+  // The corrected tool: the current TCP, and with an axis check the current orientation, in
+  // the cell's convention.
+  Rigid3 corrected = Rigid3::Translation(d.current_tcp_mm);
+  if (axis) {
+    ToolFrameEstimate now = axis->now;
+    now.flange_from_tool.translation = d.current_tcp_mm;
+    corrected = MakeToolFrameView(now, axis->targets, cell.tool.z_from, cell.tool.x_toward)
+                    .user.flange_from_tool;
+  }
+  const ToolData tool_data = FormatToolData(corrected, tool_options);
 
   HistoryRecord record;
   record.time_utc = UtcTimestamp();
@@ -160,7 +232,7 @@ int RunCheck(const CheckOptionsCli& cli) {
   record.tcp_sigma_mm = d.sigma_mm;
   record.deviation_mm = d.deviation_mm;
   record.tolerance_mm = cli.tolerance_mm;
-  record.status = d.passed ? "pass" : "fail";
+  record.status = passed ? "pass" : "fail";
   const std::string input = !cli.dataset_dir.empty()   ? cli.dataset_dir
                             : !cli.points_path.empty() ? cli.points_path
                                                        : cli.observations_path;
@@ -174,8 +246,8 @@ int RunCheck(const CheckOptionsCli& cli) {
 
   if (cli.json) {
     nlohmann::ordered_json j;
-    j["status"] = d.passed ? "pass" : "fail";
-    j["verdict"] = d.verdict;
+    j["status"] = passed ? "pass" : "fail";
+    j["verdict"] = d.verdict + (axis ? "; " + axis->deviation.verdict : "");
     j["tool"] = cell.tool.name;
     j["cell"] = cli.cell_path;
     j["tolerance_mm"] = cli.tolerance_mm;
@@ -198,7 +270,24 @@ int RunCheck(const CheckOptionsCli& cli) {
                           {"p_value", c.p_value}});
     }
     j["poses"] = per_pose;
-    if (!d.passed) j["tool_data"] = ToolDataJson(tool_data);
+    if (axis) {
+      const ToolAxisDeviation& a = axis->deviation;
+      j["axis"] = {{"passed", a.passed},
+                   {"verdict", a.verdict},
+                   {"tolerance_deg", cli.tolerance_deg},
+                   {"angle_deg", a.angle_deg},
+                   {"sigma_along_deviation_deg", a.sigma_along_deviation_deg},
+                   {"mahalanobis", a.mahalanobis},
+                   {"p_value", a.p_value},
+                   {"detectable_deg", a.detectable_deg},
+                   {"axis_in_tool", Json3(a.axis_in_tool)},
+                   {"reference_axis_in_flange", Json3(a.reference_axis_in_flange)},
+                   {"current_axis_in_flange", Json3(a.current_axis_in_flange)}};
+    } else {
+      j["axis"] = nullptr;
+    }
+    j["significance_per_test"] = per_test;
+    if (!passed) j["tool_data"] = ToolDataJson(tool_data);
     j["warnings"] = notes;
     j["history"] = history;
     j["history_record"] = written.id;
@@ -219,17 +308,27 @@ int RunCheck(const CheckOptionsCli& cli) {
               << Fixed(d.sigma_along_deviation_mm, 4) << " mm along it, p = " << Sci(d.p_value)
               << " (chi-square, 3 dof)\n"
               << "tolerance:               " << Fixed(cli.tolerance_mm, 4)
-              << " mm; FAIL needs |deviation| > tolerance and p < " << Sci(cli.significance)
-              << "\n";
+              << " mm; FAIL needs |deviation| > tolerance and p < " << Sci(per_test) << "\n";
+    if (axis) {
+      const ToolAxisDeviation& a = axis->deviation;
+      std::cout << "stored tool axis (flange): " << Vec(a.reference_axis_in_flange, 6) << "\n"
+                << "current tool axis:         " << Vec(a.current_axis_in_flange, 6) << "\n"
+                << "axis turn:                 " << Fixed(a.angle_deg, 4) << " deg, sigma "
+                << Fixed(a.sigma_along_deviation_deg, 4) << " deg along it, p = " << Sci(a.p_value)
+                << " (chi-square, 2 dof)\n"
+                << "angle tolerance:           " << Fixed(cli.tolerance_deg, 4)
+                << " deg; FAIL needs turn > tolerance and p < " << Sci(per_test) << "\n";
+    }
     for (const std::string& n : notes) std::cout << "warning: " << n << "\n";
     std::cout << "history: record " << written.id << " in " << history << "\n";
-    std::cout << (d.passed ? "PASS: " : "FAIL: ") << d.verdict << "\n";
-    if (!d.passed)
+    std::cout << (passed ? "PASS: " : "FAIL: ") << d.verdict
+              << (axis ? "; " + axis->deviation.verdict : "") << "\n";
+    if (!passed)
       std::cout << "\ncorrected tool data (re-calibrate with calibrate --cell for the full "
                    "result):\n"
                 << ToolDataText(tool_data);
   }
-  return d.passed ? 0 : 1;
+  return passed ? 0 : 1;
 }
 
 void RegisterCheck(CLI::App& app, RunFn& run) {
@@ -247,6 +346,10 @@ void RegisterCheck(CLI::App& app, RunFn& run) {
                   "observations.csv: id,u_left,v_left,u_right,v_right (px); the cell's rig");
   cmd->add_option("--points", o->points_path, "points.csv: id,x_mm,y_mm,z_mm (sensor frame)");
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "largest harmless TCP change |deviation|, mm")
+      ->capture_default_str();
+  cmd->add_option("--tolerance-deg", o->tolerance_deg,
+                  "largest harmless turn of the tool axis, deg (checked when the tool has "
+                  "several targets and the cell file its orientation)")
       ->capture_default_str();
   cmd->add_option("--significance", o->significance,
                   "false-alarm probability of the chi-square test of an unchanged tool")

@@ -2,12 +2,14 @@
 // its exit code, stdout and stderr, and a scratch folder per test process.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -59,6 +61,28 @@ inline Result Tcpcal(const std::string& args) {
 inline std::string Describe(const Result& r) {
   return "exit " + std::to_string(r.exit_code) + "\n--- stdout\n" + r.out + "\n--- stderr\n" +
          r.err;
+}
+
+// A dataset `tcpcal simulate SIMULATE_ARGS` writes, once per build, into
+// <build>/cli_test_data/<name>: simulated into a folder of its own and renamed into place, so
+// parallel test processes share it safely. Expects the simulation to succeed.
+inline std::filesystem::path SimulatedDataset(const std::string& name,
+                                              const std::string& simulate_args) {
+  namespace fs = std::filesystem;
+  static std::map<std::string, fs::path> cache;
+  if (auto it = cache.find(name); it != cache.end()) return it->second;
+  const fs::path final_dir = fs::path(TCPCAL_BINARY_DIR) / "cli_test_data" / name;
+  if (!fs::exists(final_dir / "truth.json")) {
+    const fs::path tmp = final_dir.string() + ".tmp" + std::to_string(::getpid());
+    fs::remove_all(tmp);
+    fs::create_directories(tmp.parent_path());
+    const Result r = Tcpcal("simulate --out " + tmp.string() + " " + simulate_args);
+    EXPECT_EQ(r.exit_code, 0) << Describe(r);
+    std::error_code ec;
+    fs::rename(tmp, final_dir, ec);  // fails harmlessly when another process was first
+    if (ec) fs::remove_all(tmp);
+  }
+  return cache[name] = final_dir;
 }
 
 }  // namespace tcpcal::cli::testing
