@@ -1,0 +1,10 @@
+# GigE Vision capture (Aravis 0.8, Debian's libaravis-dev) and the robot link server.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
+tcpcal_layer(capture DEPS tcpcal_report tcpcal_plan LIBS PkgConfig::ARAVIS TEST_DEPS tcpcal_sim)
+if(TARGET capture_test)
+  # The in-process fake GigE Vision cell of the tests (two Aravis fake cameras on loopback
+  # addresses, serving images rendered by the simulator); not part of the library.
+  target_sources(capture_test PRIVATE testing/fake_gige_cell.cc testing/loopback_aliases.cc)
+  target_link_libraries(capture_test PRIVATE ${CMAKE_DL_LIBS})
+endif()

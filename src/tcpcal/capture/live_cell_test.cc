@@ -1,0 +1,398 @@
+// The live cell end to end on loopback, with real protocol peers: two Aravis fake GigE Vision
+// cameras (testing/fake_gige_cell.h) serving the simulator's images for the pose the simulated
+// robot is at, the capture session and robot link server of `tcpcal serve`, and a simulated
+// controller that sends exactly the lines the generated RAPID program sends
+// (FormatRobotLinkPose, which robot_program_test.cc checks against the program text).
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "tcpcal/capture/capture_session.h"
+#include "tcpcal/capture/gige_camera.h"
+#include "tcpcal/capture/robot_link_server.h"
+#include "tcpcal/capture/testing/fake_gige_cell.h"
+#include "tcpcal/dataset/pose_file.h"
+#include "tcpcal/plan/robot_link.h"
+#include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/atomic_file.h"
+#include "tcpcal/util/input_error.h"
+
+namespace tcpcal {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::FakeGigeCamera;
+
+// The paper's design (6 translations + 6 tilts), rendered once per test process.
+const SimulatedDataset& Cell() {
+  static const SimulatedDataset dataset = [] {
+    SimulationOptions options;
+    options.seed = 1;
+    StatusOr<SimulatedDataset> d = Simulate(options);
+    TCPCAL_CHECK_MSG(d.ok(), d.status().ToString());
+    return std::move(d).value();
+  }();
+  return dataset;
+}
+
+// The robot controller's side of the link: a TCP client that sends lines and reads replies.
+class SimulatedController {
+ public:
+  explicit SimulatedController(int port) {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &address.sin_addr);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
+  }
+  ~SimulatedController() { Close(); }
+  bool connected() const { return connected_; }
+  void SendRaw(const std::string& bytes) {
+    ASSERT_EQ(send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(bytes.size()));
+  }
+  // Sends `line` (which ends in "\n") and returns the reply without its "\n" ("" when the
+  // server closed the connection).
+  std::string Request(const std::string& line) {
+    SendRaw(line);
+    std::string reply;
+    char c = 0;
+    while (recv(fd_, &c, 1, 0) == 1 && c != '\n') reply += c;
+    return reply;
+  }
+  void Close() {
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false;
+};
+
+class LiveCellTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("tcpcal_live_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    const StereoRig& rig = Cell().cell.rig;
+    // A free pair of loopback addresses (another test process may hold one).
+    for (int host = 2; host + 1 <= 17 && left_ == nullptr; host += 2) {
+      const std::string serial = std::to_string(getpid()) + "-" + std::to_string(host);
+      auto left = std::make_unique<FakeGigeCamera>("127.0.0." + std::to_string(host), "L" + serial,
+                                                   rig.left.width, rig.left.height);
+      auto right = std::make_unique<FakeGigeCamera>(
+          "127.0.0." + std::to_string(host + 1), "R" + serial, rig.right.width, rig.right.height);
+      if (left->running() && right->running()) {
+        left_address_ = "127.0.0." + std::to_string(host);
+        right_address_ = "127.0.0." + std::to_string(host + 1);
+        right_serial_ = "R" + serial;
+        left_ = std::move(left);
+        right_ = std::move(right);
+      }
+    }
+    ASSERT_NE(left_, nullptr) << "no free pair of loopback addresses for the fake cameras";
+    MoveRobotTo(0);
+  }
+
+  void TearDown() override {
+    StopServer();
+    cameras_.reset();
+    left_.reset();
+    right_.reset();
+    fs::remove_all(dir_);
+  }
+
+  // The simulated robot stands at pose i: the cameras see its rendering.
+  void MoveRobotTo(size_t i) {
+    left_->SetImage(Cell().poses[i].left_image);
+    right_->SetImage(Cell().poses[i].right_image);
+  }
+
+  GigeStereoOptions CameraOptions() const {
+    GigeStereoOptions o;
+    o.left.id = left_address_;
+    o.right.id = right_serial_;  // one by IP address, one by serial number
+    o.left.packet_size_bytes = o.right.packet_size_bytes = 8192;  // loopback MTU is 64 KiB
+    o.timeout_s = 1.0;
+    return o;
+  }
+
+  void StartServer(const GigeStereoOptions& camera_options = {}) {
+    StatusOr<std::unique_ptr<GigeStereoCamera>> cameras =
+        GigeStereoCamera::Open(camera_options.left.id.empty() ? CameraOptions() : camera_options);
+    ASSERT_TRUE(cameras.ok()) << cameras.status().ToString();
+    cameras_ = std::move(cameras).value();
+    CaptureSessionOptions o;
+    o.out_dir = dir_;
+    o.rig = Cell().cell.rig;
+    o.marker_diameter_mm = Cell().cell.markers.front().diameter_mm;
+    o.calibration.noise.robot_sigma_mm = 0.02;
+    o.calibration.noise.robot_sigma_deg = 0.002;
+    session_ = std::make_unique<CaptureSession>(o, cameras_.get());
+    RobotLinkServerOptions so;
+    so.host = "127.0.0.1";
+    so.port = 0;
+    so.log = [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(log_mutex_);
+      log_ += line + "\n";
+    };
+    server_ = std::make_unique<RobotLinkServer>(so, session_.get());
+    thread_ = std::thread([this] { server_->Serve(); });
+  }
+
+  void StopServer() {
+    if (!server_) return;
+    server_->Stop();
+    thread_.join();
+    server_.reset();
+  }
+
+  std::string Log() {
+    std::lock_guard<std::mutex> lock(log_mutex_);
+    return log_;
+  }
+
+  // Poses [first, last) as the RAPID program sends them, each answered OK.
+  void RunPoses(SimulatedController* robot, size_t first, size_t last) {
+    for (size_t i = first; i < last; ++i) {
+      const SimulatedPose& p = Cell().poses[i];
+      MoveRobotTo(i);
+      const int index = static_cast<int>(i) + 1;
+      EXPECT_EQ(robot->Request(
+                    FormatRobotLinkPose(index, p.id, p.base_from_flange, PoseConvention::kAbb)),
+                "OK " + std::to_string(index) + " " + p.id)
+          << Log();
+    }
+  }
+
+  int PosesOnDisk() const {
+    if (!fs::exists(dir_ / "poses.csv")) return 0;
+    return static_cast<int>(ReadPoseFile(dir_ / "poses.csv", PoseFileFormat{}).size());
+  }
+
+  fs::path dir_;
+  std::string left_address_, right_address_, right_serial_;
+  std::unique_ptr<FakeGigeCamera> left_, right_;
+  std::unique_ptr<GigeStereoCamera> cameras_;
+  std::unique_ptr<CaptureSession> session_;
+  std::unique_ptr<RobotLinkServer> server_;
+  std::thread thread_;
+  std::mutex log_mutex_;
+  std::string log_;
+};
+
+// "TCP [x,y,z] SIGMA [sx,sy,sz]" -> the six numbers.
+bool ParseToolReply(const std::string& reply, Eigen::Vector3d* tcp, Eigen::Vector3d* sigma) {
+  return std::sscanf(reply.c_str(), "TCP [%lf,%lf,%lf] SIGMA [%lf,%lf,%lf]", &tcp->x(), &tcp->y(),
+                     &tcp->z(), &sigma->x(), &sigma->y(), &sigma->z()) == 6;
+}
+
+TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTruth) {
+  StartServer();
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  const int n = static_cast<int>(Cell().poses.size());
+  ASSERT_EQ(robot.Request(FormatRobotLinkHello(n, PoseConvention::kAbb)), "OK HELLO 1");
+  RunPoses(&robot, 0, Cell().poses.size());
+  const std::string reply = robot.Request("DONE\n");
+  Eigen::Vector3d tcp, sigma;
+  ASSERT_TRUE(ParseToolReply(reply, &tcp, &sigma)) << reply << "\n" << Log();
+  EXPECT_LE(reply.size(), kRobotLinkMaxReplyChars);
+  const Eigen::Vector3d truth = Cell().cell.gt_flange_from_tool.translation;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(sigma[k], 0.0);
+    EXPECT_LT(std::abs(tcp[k] - truth[k]), 3.0 * sigma[k])
+        << "component " << k << ": " << tcp[k] << " vs truth " << truth[k] << ", sigma "
+        << sigma[k];
+  }
+  // The folder is a dataset `tcpcal calibrate DIR` reads: the same answer from it again.
+  ASSERT_TRUE(server_->calibration().has_value());
+  EXPECT_EQ(static_cast<int>(server_->calibration()->dataset.poses.size()), n);
+  StatusOr<DatasetCalibration> again = CalibrateDataset(dir_, session_->options().calibration);
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_NEAR((again->Result().tcp_in_flange - tcp).norm(), 0.0, 1e-4);
+  // The images stored are the frames the cameras sent, bit for bit.
+  const cv::Mat stored = cv::imread((dir_ / "left" / "o03.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(stored.empty());
+  EXPECT_EQ(cv::norm(stored, Cell().poses[8].left_image, cv::NORM_INF), 0.0);
+}
+
+TEST_F(LiveCellTest, MalformedLinesAndOutOfOrderPosesAreAnsweredAndTheServerKeepsServing) {
+  StartServer();
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  EXPECT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 1");
+  EXPECT_EQ(robot.Request("FOO bar\n"),
+            "ERR 0 unknown request 'FOO' (expected HELLO, POSE or DONE)");
+  EXPECT_EQ(robot.Request("POSE 1 t01 1052.5 0 1384.2 0.38 0 0.92\n"),
+            "ERR 0 POSE: expected 7 numbers (abb: x y z q1 q2 q3 q4), got 6");
+  EXPECT_EQ(robot.Request("POSE 1 t01 1052.5 0 1384.2 0.38 0 zero 0\n"),
+            "ERR 0 POSE: field q3: 'zero' is not a number");
+  EXPECT_EQ(robot.Request("POSE x t01 1 2 3 1 0 0 0\n").rfind("ERR 0 POSE: index 'x'", 0), 0u);
+  const std::string not_unit = robot.Request("POSE 1 t01 1052.5 0 1384.2 0.5 0 0.5 0\n");
+  EXPECT_EQ(not_unit.rfind("ERR 0 POSE", 0), 0u) << not_unit;
+  const std::string long_line = robot.Request(std::string(600, 'x') + "\n");
+  EXPECT_EQ(long_line, "ERR 0 line longer than 512 characters");
+  // Out of order: pose 2 before pose 1.
+  const SimulatedPose& p2 = Cell().poses[1];
+  EXPECT_EQ(robot.Request(FormatRobotLinkPose(2, p2.id, p2.base_from_flange, PoseConvention::kAbb)),
+            "ERR 2 out of order: got pose 2, expected 1");
+  EXPECT_EQ(PosesOnDisk(), 0);
+  // Still serving, on the same connection.
+  RunPoses(&robot, 0, 2);
+  // Pose 1 again with another id; pose 1 again with its id is passed through.
+  EXPECT_EQ(robot.Request(FormatRobotLinkPose(1, "o01", p2.base_from_flange, PoseConvention::kAbb)),
+            "ERR 1 pose 1 is already t01, not o01; next is 3");
+  EXPECT_EQ(robot.Request(FormatRobotLinkPose(1, "t01", p2.base_from_flange, PoseConvention::kAbb)),
+            "OK 1 t01");
+  EXPECT_EQ(robot.Request("DONE now\n"), "ERR 0 DONE takes no fields");
+  EXPECT_EQ(PosesOnDisk(), 2);
+  EXPECT_NE(Log().find("malformed request 'FOO bar'"), std::string::npos) << Log();
+}
+
+TEST_F(LiveCellTest, ACameraThatStopsAnsweringIsReportedAndTheServerStaysUp) {
+  StartServer();
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  ASSERT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 1");
+  RunPoses(&robot, 0, 2);
+  right_->Stop();  // the right camera's cable is pulled
+  const SimulatedPose& p = Cell().poses[2];
+  MoveRobotTo(2);
+  const std::string reply =
+      robot.Request(FormatRobotLinkPose(3, p.id, p.base_from_flange, PoseConvention::kAbb));
+  EXPECT_EQ(reply.rfind("ERR 3 right camera " + right_address_, 0), 0u) << reply;
+  EXPECT_LE(reply.size(), kRobotLinkMaxReplyChars);
+  EXPECT_NE(Log().find("right camera " + right_address_), std::string::npos) << Log();
+  EXPECT_EQ(PosesOnDisk(), 2);
+  // The server still answers, and the poses so far are kept.
+  EXPECT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 3");
+  // The camera comes back (power-cycled: its settings are gone); the server opens both
+  // cameras again and the same pose goes through.
+  right_ = std::make_unique<FakeGigeCamera>(
+      right_address_, right_serial_, Cell().cell.rig.right.width, Cell().cell.rig.right.height);
+  ASSERT_TRUE(right_->running());
+  MoveRobotTo(2);
+  EXPECT_EQ(robot.Request(FormatRobotLinkPose(3, p.id, p.base_from_flange, PoseConvention::kAbb)),
+            "OK 3 " + p.id)
+      << Log();
+  EXPECT_EQ(PosesOnDisk(), 3);
+  EXPECT_NE(Log().find("cameras opened again after a failure"), std::string::npos) << Log();
+}
+
+TEST_F(LiveCellTest, AClientThatDisconnectsMidRunLosesNoAcceptedPoseAndANewClientFinishes) {
+  StartServer();
+  const size_t n = Cell().poses.size();
+  {
+    SimulatedController robot(server_->port());
+    ASSERT_TRUE(robot.connected());
+    ASSERT_EQ(robot.Request(FormatRobotLinkHello(static_cast<int>(n), PoseConvention::kAbb)),
+              "OK HELLO 1");
+    RunPoses(&robot, 0, 5);
+    robot.SendRaw("POSE 6 o0");  // the connection drops in the middle of a line
+  }
+  // Every pose answered OK is on disk, images included, and nothing else.
+  for (int attempt = 0; attempt < 200 && Log().find("disconnected") == std::string::npos;
+       ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_NE(Log().find("disconnected in the middle of a line (dropped); 5 accepted poses kept"),
+            std::string::npos)
+      << Log();
+  EXPECT_EQ(PosesOnDisk(), 5);
+  for (size_t i = 0; i < 5; ++i) {
+    EXPECT_TRUE(fs::exists(dir_ / "left" / (Cell().poses[i].id + ".png")));
+    EXPECT_TRUE(fs::exists(dir_ / "right" / (Cell().poses[i].id + ".png")));
+  }
+  // A new connection (the program restarted from the top) continues where the first stopped.
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  ASSERT_EQ(robot.Request(FormatRobotLinkHello(static_cast<int>(n), PoseConvention::kAbb)),
+            "OK HELLO 6");
+  RunPoses(&robot, 0, n);  // poses 1-5 pass through (kept), 6-12 are captured
+  EXPECT_NE(Log().find("pose 3 t03: accepted before, kept"), std::string::npos) << Log();
+  Eigen::Vector3d tcp, sigma;
+  const std::string reply = robot.Request("DONE\n");
+  ASSERT_TRUE(ParseToolReply(reply, &tcp, &sigma)) << reply << "\n" << Log();
+  EXPECT_EQ(PosesOnDisk(), static_cast<int>(n));
+  // A server restarted on the folder continues it too.
+  StopServer();
+  session_.reset();
+  CaptureSessionOptions o;
+  o.out_dir = dir_;
+  o.rig = Cell().cell.rig;
+  CaptureSession reopened(o, cameras_.get());
+  EXPECT_EQ(reopened.NextIndex(), static_cast<int>(n) + 1);
+}
+
+TEST_F(LiveCellTest, IncompleteFramesFromPacketLossAreDroppedReportedAndRetried) {
+  // 2 % of the right camera's GVSP packets are lost and the fake camera does not resend: about
+  // 0.98^161 = 4 % of its 1280x1024 frames in 8 KiB packets arrive complete... too few; with
+  // 32 KiB packets (41 per frame) 44 % do. Enough retries make every grab succeed.
+  GigeStereoOptions o = CameraOptions();
+  o.left.packet_size_bytes = o.right.packet_size_bytes = 32768;
+  o.retries = 40;
+  o.timeout_s = 0.5;
+  right_->SetLostPacketRatio(0.02);
+  StartServer(o);
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  ASSERT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 1");
+  RunPoses(&robot, 0, 8);
+  EXPECT_EQ(PosesOnDisk(), 8);
+  // P(no frame of 8 incomplete) = 0.44^8 < 0.2 %.
+  EXPECT_GT(cameras_->counters().incomplete_frames, 0) << Log();
+  EXPECT_NE(Log().find("right: frame"), std::string::npos) << Log();
+  EXPECT_NE(Log().find("incomplete"), std::string::npos) << Log();
+  // What was stored is the complete frame, never a partial one.
+  for (size_t i = 0; i < 8; ++i) {
+    const cv::Mat stored =
+        cv::imread((dir_ / "right" / (Cell().poses[i].id + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(stored.empty());
+    EXPECT_EQ(cv::norm(stored, Cell().poses[i].right_image, cv::NORM_INF), 0.0) << i;
+  }
+}
+
+TEST_F(LiveCellTest, OpeningAnUnknownCameraNamesItAndListsTheCamerasSeen) {
+  GigeStereoOptions o = CameraOptions();
+  o.right.id = "no-such-serial";
+  StatusOr<std::unique_ptr<GigeStereoCamera>> cameras = GigeStereoCamera::Open(o);
+  ASSERT_FALSE(cameras.ok());
+  EXPECT_EQ(cameras.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(cameras.status().message().find("right camera 'no-such-serial' not found"),
+            std::string::npos)
+      << cameras.status().message();
+  EXPECT_NE(cameras.status().message().find(right_serial_), std::string::npos)
+      << cameras.status().message();
+}
+
+TEST_F(LiveCellTest, ANonDatasetFolderIsRefused) {
+  fs::create_directories(dir_);
+  WriteFileAtomically(dir_ / "notes.txt", "mine");
+  StatusOr<std::unique_ptr<GigeStereoCamera>> cameras = GigeStereoCamera::Open(CameraOptions());
+  ASSERT_TRUE(cameras.ok()) << cameras.status().ToString();
+  CaptureSessionOptions o;
+  o.out_dir = dir_;
+  o.rig = Cell().cell.rig;
+  EXPECT_THROW(CaptureSession(o, cameras.value().get()), InputError);
+}
+
+}  // namespace
+}  // namespace tcpcal

@@ -1,0 +1,342 @@
+#include "tcpcal/capture/robot_link_server.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "tcpcal/util/check.h"
+#include "tcpcal/util/input_error.h"
+
+namespace tcpcal {
+namespace {
+
+std::vector<std::string_view> Split(std::string_view line, bool commas) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  auto separator = [&](char c) { return c == ' ' || c == '\t' || (commas && c == ','); };
+  while (i < line.size()) {
+    while (i < line.size() && separator(line[i])) ++i;
+    size_t j = i;
+    while (j < line.size() && !separator(line[j])) ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+bool ParseInt(std::string_view text, int* value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return error == std::errc() && end == text.data() + text.size();
+}
+
+bool ParseDouble(std::string_view text, double* value) {
+  const std::string s(text);
+  char* end = nullptr;
+  errno = 0;
+  *value = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && errno == 0 && std::isfinite(*value);
+}
+
+std::string Fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  return "[" + Fixed(v.x(), kRobotLinkToolDecimals) + "," + Fixed(v.y(), kRobotLinkToolDecimals) +
+         "," + Fixed(v.z(), kRobotLinkToolDecimals) + "]";
+}
+
+bool SendAll(int fd, const std::string& data) {
+  size_t sent = 0;
+  while (sent < data.size()) {
+    const ssize_t n = send(fd, data.data() + sent, data.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    sent += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+StatusOr<RobotLinkRequest> ParseRobotLinkRequest(std::string_view line, PoseConvention convention) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  const std::vector<std::string_view> head = Split(line, false);
+  if (head.empty()) return InvalidArgument("empty line (expected HELLO, POSE or DONE)");
+  RobotLinkRequest r;
+  const std::string_view keyword = head[0];
+  if (keyword == "DONE") {
+    if (head.size() != 1) return InvalidArgument("DONE takes no fields");
+    r.kind = RobotLinkRequest::Kind::kDone;
+    return r;
+  }
+  if (keyword == "HELLO") {
+    if (head.size() != 3) return InvalidArgument("HELLO: expected HELLO <n> <abb|ur>");
+    r.kind = RobotLinkRequest::Kind::kHello;
+    if (!ParseInt(head[1], &r.num_poses) || r.num_poses < 1) {
+      return InvalidArgument("HELLO: pose count '" + std::string(head[1]) + "' is not >= 1");
+    }
+    if (head[2] == "abb") {
+      r.convention = PoseConvention::kAbb;
+    } else if (head[2] == "ur") {
+      r.convention = PoseConvention::kUr;
+    } else {
+      return InvalidArgument("HELLO: convention '" + std::string(head[2]) +
+                             "' (expected abb or ur)");
+    }
+    return r;
+  }
+  if (keyword != "POSE") {
+    return InvalidArgument("unknown request '" + std::string(keyword.substr(0, 20)) +
+                           "' (expected HELLO, POSE or DONE)");
+  }
+  r.kind = RobotLinkRequest::Kind::kPose;
+  if (head.size() < 3) return InvalidArgument("POSE: expected POSE <index> <id> <pose>");
+  if (!ParseInt(head[1], &r.index) || r.index < 1) {
+    return InvalidArgument("POSE: index '" + std::string(head[1].substr(0, 20)) +
+                           "' is not an integer >= 1");
+  }
+  r.id = std::string(head[2]);
+  // The pose: everything after the id, with UR's "p[...]" wrapper removed.
+  const size_t start = head[2].data() + head[2].size() - line.data();
+  std::string numbers(line.substr(start));
+  for (char& c : numbers) {
+    if (c == '[' || c == ']') c = ' ';
+  }
+  const size_t p = numbers.find_first_not_of(' ');
+  if (p != std::string::npos && numbers[p] == 'p') numbers[p] = ' ';
+  const std::vector<std::string_view> fields = Split(numbers, true);
+  const std::vector<std::string>& names = VendorPoseFieldNames(convention);
+  if (fields.size() != names.size()) {
+    std::string expected;
+    for (const std::string& n : names) expected += (expected.empty() ? "" : " ") + n;
+    return InvalidArgument("POSE: expected " + std::to_string(names.size()) + " numbers (" +
+                           PoseConventionName(convention) + ": " + expected + "), got " +
+                           std::to_string(fields.size()));
+  }
+  std::vector<double> values(fields.size());
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (!ParseDouble(fields[i], &values[i])) {
+      return InvalidArgument("POSE: field " + names[i] + ": '" +
+                             std::string(fields[i].substr(0, 20)) + "' is not a number");
+    }
+  }
+  try {
+    r.base_from_flange = FromVendorPoseNumbers(convention, values, "POSE");
+  } catch (const InputError& e) {
+    return InvalidArgument(e.what());
+  }
+  return r;
+}
+
+std::string FitRobotLinkReply(std::string reply) {
+  for (char& c : reply) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  if (reply.size() > kRobotLinkMaxReplyChars) {
+    reply.resize(kRobotLinkMaxReplyChars - 3);
+    reply += "...";
+  }
+  return reply;
+}
+
+void RobotLinkServerOptions::Check() const {
+  TCPCAL_CHECK_MSG(port >= 0 && port <= 65535, "port=" << port);
+  TCPCAL_CHECK_MSG(max_line_chars >= 80, "max_line_chars=" << max_line_chars);
+}
+
+RobotLinkServer::RobotLinkServer(const RobotLinkServerOptions& options, CaptureSession* session)
+    : options_(options), session_(session) {
+  options_.Check();
+  TCPCAL_CHECK(session_ != nullptr);
+  const std::string where = options_.host + ":" + std::to_string(options_.port);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(options_.port));
+  if (inet_pton(AF_INET, options_.host.c_str(), &address.sin_addr) != 1) {
+    throw InputError("--host: '" + options_.host + "' is not an IPv4 address");
+  }
+  listen_fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (listen_fd_ < 0) throw InputError(where + ": socket: " + std::strerror(errno));
+  const int yes = 1;
+  setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  if (bind(listen_fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0 ||
+      listen(listen_fd_, 4) != 0) {
+    const std::string reason = std::strerror(errno);
+    close(listen_fd_);
+    listen_fd_ = -1;
+    throw InputError(where + ": cannot listen: " + reason);
+  }
+  socklen_t length = sizeof(address);
+  getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&address), &length);
+  port_ = ntohs(address.sin_port);
+  TCPCAL_CHECK(pipe2(stop_pipe_, O_CLOEXEC | O_NONBLOCK) == 0);
+}
+
+RobotLinkServer::~RobotLinkServer() {
+  if (listen_fd_ >= 0) close(listen_fd_);
+  for (int fd : stop_pipe_) {
+    if (fd >= 0) close(fd);
+  }
+}
+
+void RobotLinkServer::Stop() {
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t n = write(stop_pipe_[1], &byte, 1);
+}
+
+void RobotLinkServer::Log(const std::string& line) const {
+  if (options_.log) options_.log(line);
+}
+
+std::string RobotLinkServer::HandleLine(std::string_view line, PoseConvention* convention) {
+  const StatusOr<RobotLinkRequest> request = ParseRobotLinkRequest(line, *convention);
+  if (!request.ok()) {
+    const std::string reply = FitRobotLinkReply("ERR 0 " + request.status().message());
+    Log("malformed request '" + std::string(line.substr(0, 120)) +
+        "': " + request.status().message());
+    return reply;
+  }
+  const RobotLinkRequest& r = request.value();
+  switch (r.kind) {
+    case RobotLinkRequest::Kind::kHello: {
+      *convention = r.convention;
+      const int next = session_->NextIndex();
+      Log("HELLO: " + std::to_string(r.num_poses) + " poses, " + PoseConventionName(r.convention) +
+          " convention; " + std::to_string(next - 1) + " already accepted, next is " +
+          std::to_string(next));
+      return "OK HELLO " + std::to_string(next);
+    }
+    case RobotLinkRequest::Kind::kPose: {
+      const PoseOutcome outcome = session_->AddPose(r.index, r.id, r.base_from_flange);
+      for (const std::string& note : outcome.notes) Log("  grab: " + note);
+      const std::string tag = std::to_string(r.index) + " " + r.id;
+      if (!outcome.status.ok()) {
+        Log("pose " + tag + ": ERR " + outcome.status.ToString());
+        return FitRobotLinkReply("ERR " + std::to_string(r.index) + " " + outcome.status.message());
+      }
+      if (outcome.repeated) {
+        Log("pose " + tag + ": accepted before, kept");
+      } else {
+        Log("pose " + tag + ": OK, " + outcome.quality.Line());
+      }
+      return "OK " + tag;
+    }
+    case RobotLinkRequest::Kind::kDone: {
+      Log("DONE after " + std::to_string(session_->accepted().size()) + " poses: calibrating " +
+          session_->options().out_dir.string());
+      StatusOr<DatasetCalibration> calibration = session_->Calibrate();
+      if (!calibration.ok()) {
+        Log("calibration failed: " + calibration.status().ToString());
+        return FitRobotLinkReply("ERR 0 calibration failed: " + calibration.status().message());
+      }
+      const TcpEstimate& e = calibration.value().Result();
+      Log(e.BriefReport());
+      calibration_ = std::move(calibration.value());
+      done_ = true;
+      return FitRobotLinkReply("TCP " + Vec(e.tcp_in_flange) + " SIGMA " + Vec(e.tcp_sigma_mm));
+    }
+  }
+  return "ERR 0 internal error";
+}
+
+void RobotLinkServer::ServeClient(int fd, const std::string& peer) {
+  Log("client " + peer + " connected");
+  PoseConvention convention = PoseConvention::kAbb;
+  std::string pending;
+  bool skipping = false;  // inside an over-long line, up to its "\n"
+  char buffer[4096];
+  while (true) {
+    pollfd fds[2] = {{fd, POLLIN, 0}, {stop_pipe_[0], POLLIN, 0}};
+    if (poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if ((fds[1].revents & POLLIN) != 0) break;
+    const ssize_t n = recv(fd, buffer, sizeof(buffer), 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      Log("client " + peer + " disconnected" +
+          (pending.empty() ? std::string() : " in the middle of a line (dropped)") + "; " +
+          std::to_string(session_->accepted().size()) + " accepted poses kept in " +
+          session_->options().out_dir.string());
+      break;
+    }
+    pending.append(buffer, static_cast<size_t>(n));
+    size_t newline;
+    while ((newline = pending.find('\n')) != std::string::npos) {
+      const std::string line = pending.substr(0, newline);
+      pending.erase(0, newline + 1);
+      if (skipping) {
+        skipping = false;
+        continue;
+      }
+      const std::string reply =
+          line.size() > static_cast<size_t>(options_.max_line_chars)
+              ? FitRobotLinkReply("ERR 0 line longer than " +
+                                  std::to_string(options_.max_line_chars) + " characters")
+              : HandleLine(line, &convention);
+      if (line.size() > static_cast<size_t>(options_.max_line_chars)) {
+        Log("client " + peer + ": line longer than " + std::to_string(options_.max_line_chars) +
+            " characters, skipped");
+      }
+      if (!SendAll(fd, reply + "\n")) {
+        Log("client " + peer + ": reply not delivered (" + std::strerror(errno) + ")");
+        close(fd);
+        return;
+      }
+      if (done_ && options_.stop_after_done) {
+        close(fd);
+        return;
+      }
+    }
+    if (!skipping && pending.size() > static_cast<size_t>(options_.max_line_chars)) {
+      Log("client " + peer + ": line longer than " + std::to_string(options_.max_line_chars) +
+          " characters, skipped");
+      pending.clear();
+      skipping = true;
+      if (!SendAll(fd, FitRobotLinkReply("ERR 0 line longer than " +
+                                         std::to_string(options_.max_line_chars) + " characters") +
+                           "\n")) {
+        break;
+      }
+    } else if (skipping) {
+      pending.clear();
+    }
+  }
+  close(fd);
+}
+
+void RobotLinkServer::Serve() {
+  Log("listening on " + options_.host + ":" + std::to_string(port_));
+  while (!(done_ && options_.stop_after_done)) {
+    pollfd fds[2] = {{listen_fd_, POLLIN, 0}, {stop_pipe_[0], POLLIN, 0}};
+    if (poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if ((fds[1].revents & POLLIN) != 0) break;
+    sockaddr_in peer{};
+    socklen_t length = sizeof(peer);
+    const int fd = accept4(listen_fd_, reinterpret_cast<sockaddr*>(&peer), &length, SOCK_CLOEXEC);
+    if (fd < 0) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &peer.sin_addr, text, sizeof(text));
+    ServeClient(fd, std::string(text) + ":" + std::to_string(ntohs(peer.sin_port)));
+  }
+  Log("server stopped");
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,43 @@
+// Test support: a stereo cell on loopback made of two Aravis fake GigE Vision cameras
+// (arv_gv_fake_camera_new, in this process, real GVCP/GVSP over UDP), each serving the image
+// the test sets (e.g. the simulator's rendering for the pose the simulated robot is at).
+// Needs loopback_aliases.cc linked into the test executable for addresses other than
+// 127.0.0.1.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace tcpcal::testing {
+
+class FakeGigeCamera {
+ public:
+  // Starts a fake camera answering GVCP on `address`:3956 with serial `serial`, its image size
+  // set to width x height (Mono8). running() tells whether it could bind.
+  FakeGigeCamera(const std::string& address, const std::string& serial, int width, int height);
+  ~FakeGigeCamera();
+  FakeGigeCamera(const FakeGigeCamera&) = delete;
+  FakeGigeCamera& operator=(const FakeGigeCamera&) = delete;
+
+  bool running() const;
+  // The image of every following frame (CV_8UC1 of the camera's size; black until set).
+  void SetImage(const cv::Mat& image);
+  // Fraction of GVSP packets the camera drops (its "gvsp-lost-ratio" property), 0..1.
+  void SetLostPacketRatio(double ratio);
+  // Stops answering: the camera is destroyed (its thread ends, its sockets close), as if its
+  // cable were pulled.
+  void Stop();
+
+  struct Shared {
+    std::mutex mutex;
+    cv::Mat image;
+  };
+
+ private:
+  void* camera_ = nullptr;  // ArvGvFakeCamera*
+  std::shared_ptr<Shared> shared_;
+};
+
+}  // namespace tcpcal::testing

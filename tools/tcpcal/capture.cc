@@ -1,0 +1,136 @@
+// tcpcal capture: stills from the two GigE Vision cameras, triggered together, e.g. board
+// views for `tcpcal calibrate-rig` or a check that the target is seen. Each pair is written as
+// DIR/left/NNN.png and DIR/right/NNN.png (existing files are never overwritten) with a live
+// quality line: saturation, and with a rig (--rig/--preset) whether the circular target is
+// found, where, and how far from the image centre. `--list` prints the cameras Aravis sees.
+// Exit 0; 2 bad input (a camera not found lists the cameras seen); 1 when a grab failed.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <thread>
+
+#include "camera_flags.h"
+#include "subcommand.h"
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/capture/frame_quality.h"
+#include "tcpcal/capture/gige_camera.h"
+#include "tcpcal/util/atomic_file.h"
+#include "tcpcal/util/input_error.h"
+
+namespace tcpcal::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CaptureOptionsCli {
+  CameraFlags cameras;
+  std::string out_dir;
+  int count = 1;
+  double interval_s = 0.0;  // 0: press Enter before each pair (stdin a terminal), else 1 s
+  std::string preset, rig_path;
+  bool list = false;
+};
+
+std::string Saturation(const cv::Mat& image) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.1f %% saturated",
+                100.0 * cv::countNonZero(image == 255) / static_cast<double>(image.total()));
+  return buffer;
+}
+
+std::string PngBytes(const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw InputError("PNG encoding failed");
+  return std::string(bytes.begin(), bytes.end());
+}
+
+int RunCapture(const CaptureOptionsCli& o) {
+  if (o.list) {
+    const std::vector<GigeCameraInfo> cameras = ListGigeCameras();
+    if (cameras.empty()) std::cout << "no camera found (see README: Running on a real cell)\n";
+    for (const GigeCameraInfo& c : cameras) {
+      std::cout << c.device_id << "  " << c.protocol << "  address " << c.address << "  serial "
+                << c.serial << "  model " << c.model << "\n";
+    }
+    return 0;
+  }
+  if (o.out_dir.empty()) throw InputError("--out is required (or --list)");
+  if (o.count < 1) throw InputError("--count: must be >= 1");
+  CheckPositive("--interval-s", o.interval_s, true);
+  std::optional<StereoRig> rig;
+  if (!o.preset.empty() || !o.rig_path.empty()) rig = SelectStereoRig(o.preset, o.rig_path);
+  StatusOr<std::unique_ptr<GigeStereoCamera>> cameras =
+      GigeStereoCamera::Open(ToGigeStereoOptions(o.cameras));
+  if (!cameras.ok()) throw InputError("cameras: " + cameras.status().message());
+  std::cout << "cameras: " << cameras.value()->Describe() << "\n";
+  for (const char* side : {"left", "right"}) fs::create_directories(fs::path(o.out_dir) / side);
+  const bool interactive = o.interval_s == 0.0 && isatty(STDIN_FILENO) != 0;
+  int next = 1;
+  int failures = 0;
+  for (int k = 0; k < o.count; ++k) {
+    char name[16];
+    while (true) {
+      std::snprintf(name, sizeof(name), "%03d.png", next);
+      if (!fs::exists(fs::path(o.out_dir) / "left" / name) &&
+          !fs::exists(fs::path(o.out_dir) / "right" / name))
+        break;
+      ++next;
+    }
+    if (interactive) {
+      std::cout << "press Enter to grab pair " << (k + 1) << " of " << o.count << std::flush;
+      std::string line;
+      if (!std::getline(std::cin, line)) break;
+    } else if (k > 0) {
+      std::this_thread::sleep_for(
+          std::chrono::duration<double>(o.interval_s > 0.0 ? o.interval_s : 1.0));
+    }
+    StatusOr<StereoFrame> frame = cameras.value()->Grab();
+    if (!frame.ok()) {
+      std::cout << "pair " << (k + 1) << ": grab failed: " << frame.status().message() << "\n";
+      ++failures;
+      continue;
+    }
+    for (const std::string& note : frame.value().notes) std::cout << "  " << note << "\n";
+    WriteFileAtomically(fs::path(o.out_dir) / "left" / name, PngBytes(frame.value().left));
+    WriteFileAtomically(fs::path(o.out_dir) / "right" / name, PngBytes(frame.value().right));
+    std::cout << name << "  ";
+    if (rig) {
+      std::cout << AssessStereoFrame(frame.value(), *rig, FrameQualityOptions{}).Line() << "\n";
+    } else {
+      std::cout << "left: " << Saturation(frame.value().left)
+                << " | right: " << Saturation(frame.value().right) << "\n";
+    }
+    ++next;
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+void RegisterCapture(CLI::App& app, RunFn& run) {
+  auto o = std::make_shared<CaptureOptionsCli>();
+  CLI::App* cmd = app.add_subcommand(
+      "capture",
+      "Grab stills from the two GigE Vision cameras together (e.g. board views for "
+      "calibrate-rig), with a live quality line");
+  AddCameraFlags(cmd, o->cameras, /*required=*/false);
+  cmd->add_option("--out", o->out_dir, "write DIR/left/NNN.png and DIR/right/NNN.png");
+  cmd->add_option("--count", o->count, "pairs to grab")->capture_default_str();
+  cmd->add_option("--interval-s", o->interval_s,
+                  "seconds between pairs (0: press Enter before each when interactive, else 1)")
+      ->capture_default_str();
+  auto* preset = cmd->add_option("--preset", o->preset, "rig for the target check: paper-2015");
+  auto* rig = cmd->add_option("--rig", o->rig_path, "rig for the target check");
+  preset->excludes(rig);
+  cmd->add_flag("--list", o->list, "list the cameras Aravis sees and exit");
+  cmd->callback([o, &run] { run = [o] { return RunCapture(*o); }; });
+}
+
+TCPCAL_SUBCOMMAND("capture", RegisterCapture);
+
+}  // namespace
+}  // namespace tcpcal::cli
