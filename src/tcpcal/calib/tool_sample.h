@@ -25,7 +25,7 @@ struct ToolTarget {
 
 // One target's centre in both images at one pose (OpenCV pixel convention).
 struct TargetPixels {
-  std::string target_id;  // a ToolTarget::id
+  std::string target_id;                               // a ToolTarget::id
   Eigen::Vector2d uv_left = Eigen::Vector2d::Zero();   // px
   Eigen::Vector2d uv_right = Eigen::Vector2d::Zero();  // px
   // Covariance of (u_left, v_left, u_right, v_right), px^2; nullopt: NoiseModel::sigma_px.
