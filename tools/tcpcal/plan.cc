@@ -49,6 +49,7 @@ struct PlanCliOptions {
   std::string out_dir;
   std::string name = "tcpcal_calib";
   std::string capture = "operator";
+  std::string server;  // --capture socket: HOST:PORT of tcpcal serve
   double speed_mm_s = 100.0;
   double settle_s = 0.5;
   bool json = false;
@@ -130,7 +131,24 @@ RobotProgramOptions ToProgramOptions(const PlanCliOptions& o, const std::string&
   Require(std::isfinite(o.settle_s) && o.settle_s >= 0, "--settle-s", "must be >= 0 s");
   const std::optional<CaptureSignal> capture = ParseCaptureSignal(o.capture);
   Require(capture.has_value(), "--capture",
-          "expected operator or handshake, got '" + o.capture + "'");
+          "expected operator, handshake or socket, got '" + o.capture + "'");
+  if (!o.server.empty()) {
+    const size_t colon = o.server.rfind(':');
+    Require(colon != std::string::npos && colon > 0, "--server",
+            "expected HOST:PORT (the address and port of tcpcal serve), got '" + o.server + "'");
+    p.server_host = o.server.substr(0, colon);
+    Require(p.server_host.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                            "0123456789.-") == std::string::npos,
+            "--server", "host '" + p.server_host + "': letters, digits, '.', '-' only");
+    const std::string port = o.server.substr(colon + 1);
+    Require(!port.empty() && port.size() <= 5 &&
+                port.find_first_not_of("0123456789") == std::string::npos && std::stoi(port) >= 1 &&
+                std::stoi(port) <= 65535,
+            "--server", "port '" + port + "': expected 1..65535");
+    p.server_port = std::stoi(port);
+  }
+  Require(o.server.empty() || *capture == CaptureSignal::kSocket, "--server",
+          "needs --capture socket");
   p.name = o.name;
   p.speed_mm_s = o.speed_mm_s;
   p.settle_s = o.settle_s;
@@ -307,9 +325,13 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
                   "write poses.csv, NAME.mod (RAPID), NAME.src (KRL), NAME.script (URScript) here");
   cmd->add_option("--name", o->name, "program/module name")->capture_default_str();
   cmd->add_option("--capture", o->capture,
-                  "capture signal at each stop: operator (confirm on the pendant) or handshake "
-                  "(digital output, wait for an input)")
+                  "capture signal at each stop: operator (confirm on the pendant), handshake "
+                  "(digital output, wait for an input) or socket (RAPID/URScript send the pose "
+                  "to tcpcal serve: docs/robot-link.md)")
       ->capture_default_str();
+  cmd->add_option("--server", o->server,
+                  "--capture socket: HOST:PORT where tcpcal serve listens (default "
+                  "192.168.125.100:50710)");
   cmd->add_option("--speed-mm-s", o->speed_mm_s, "linear speed of the moves, mm/s")
       ->capture_default_str();
   cmd->add_option("--settle-s", o->settle_s, "wait after each stop before the capture, s")

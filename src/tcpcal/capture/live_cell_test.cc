@@ -343,9 +343,9 @@ TEST_F(LiveCellTest, AClientThatDisconnectsMidRunLosesNoAcceptedPoseAndANewClien
 }
 
 TEST_F(LiveCellTest, IncompleteFramesFromPacketLossAreDroppedReportedAndRetried) {
-  // 2 % of the right camera's GVSP packets are lost and the fake camera does not resend: about
-  // 0.98^161 = 4 % of its 1280x1024 frames in 8 KiB packets arrive complete... too few; with
-  // 32 KiB packets (41 per frame) 44 % do. Enough retries make every grab succeed.
+  // 2 % of the right camera's GVSP packets are lost, and the fake camera does not resend: a
+  // 1280x1024 frame in 32 KiB packets (about 42 with leader and trailer) arrives complete
+  // with probability 0.98^42 = 0.43, so most grabs need several triggers.
   GigeStereoOptions o = CameraOptions();
   o.left.packet_size_bytes = o.right.packet_size_bytes = 32768;
   o.retries = 40;

@@ -33,6 +33,71 @@ bool IsPoseId(const std::string& id) {
   return true;
 }
 
+// An IPv4 address or a host name: it is put inside a string literal of every language.
+bool IsHostName(const std::string& host) {
+  if (host.empty() || host.size() > 63) return false;
+  for (char ch : host) {
+    if (std::isalnum(static_cast<unsigned char>(ch)) == 0 && ch != '.' && ch != '-') return false;
+  }
+  return true;
+}
+
+std::string Number(double value);
+
+// RAPID's socket client (plan/robot_link.h): connect and HELLO, one pose, DONE. Every string
+// RAPID builds stays within its 80-character limit: the POSE line is sent in three parts.
+std::string RapidSocketRoutines(const RobotProgramOptions& options, size_t num_poses) {
+  const std::string p = std::to_string(kRobotLinkPositionDecimals);
+  const std::string q = std::to_string(kRobotLinkQuaternionDecimals);
+  std::string out;
+  out += "  PROC tcpcal_connect()\n";
+  out += "    SocketCreate tcpcal_socket;\n";
+  out += "    SocketConnect tcpcal_socket, \"" + options.server_host + "\", " +
+         std::to_string(options.server_port) + ";\n";
+  out +=
+      "    SocketSend tcpcal_socket \\Str:=\"HELLO " + std::to_string(num_poses) + " abb\\0A\";\n";
+  out += "    SocketReceive tcpcal_socket \\Str:=tcpcal_reply \\Time:=30;\n";
+  out += "    TPWrite \"tcpcal: \" + tcpcal_reply;\n";
+  out += "  ENDPROC\n\n";
+  out += "  PROC tcpcal_capture(num index, string id)\n";
+  out += "    VAR robtarget p;\n";
+  out += "    VAR num answer;\n";
+  out += "    WaitTime " + Number(options.settle_s) + ";\n";
+  out += "    WHILE TRUE DO\n";
+  out += "      p := CRobT(\\Tool:=tool0 \\WObj:=wobj0);\n";
+  out +=
+      "      SocketSend tcpcal_socket \\Str:=\"POSE \" + NumToStr(index, 0) + \" \" + id + \" "
+      "\";\n";
+  out += "      SocketSend tcpcal_socket \\Str:=NumToStr(p.trans.x, " + p +
+         ") + \" \" + NumToStr(p.trans.y, " + p + ") + \" \" + NumToStr(p.trans.z, " + p +
+         ") + \" \";\n";
+  out += "      SocketSend tcpcal_socket \\Str:=NumToStr(p.rot.q1, " + q +
+         ") + \" \" + NumToStr(p.rot.q2, " + q + ") + \" \" + NumToStr(p.rot.q3, " + q +
+         ") + \" \" + NumToStr(p.rot.q4, " + q + ") + \"\\0A\";\n";
+  out += "      SocketReceive tcpcal_socket \\Str:=tcpcal_reply \\Time:=60;\n";
+  out += "      IF StrPart(tcpcal_reply, 1, 3) = \"OK \" RETURN;\n";
+  // No "skip": the server takes the poses in order; to give up, stop the program (the poses
+  // accepted so far stay on the server, and a restart continues after them).
+  out += "      TPReadFK answer, tcpcal_reply, stEmpty, stEmpty, stEmpty, stEmpty, \"Retry\";\n";
+  out += "    ENDWHILE\n";
+  out += "  ENDPROC\n\n";
+  out += "  PROC tcpcal_finish()\n";
+  out += "    VAR num close;\n";
+  out += "    SocketSend tcpcal_socket \\Str:=\"DONE\\0A\";\n";
+  out += "    SocketReceive tcpcal_socket \\Str:=tcpcal_reply \\Time:=300;\n";
+  out += "    SocketClose tcpcal_socket;\n";
+  out += "    TPWrite tcpcal_reply;\n";
+  out += "    IF StrPart(tcpcal_reply, 1, 4) = \"TCP \" THEN\n";
+  out += "      close := StrFind(tcpcal_reply, 1, \"]\");\n";
+  out += "      IF StrToVal(StrPart(tcpcal_reply, 5, close - 4), tcpcal_tcp) THEN\n";
+  out += "        tcpcal_tool.tframe.trans := tcpcal_tcp;\n";
+  out += "        TPWrite \"tcpcal: TCP stored in tcpcal_tool\";\n";
+  out += "      ENDIF\n";
+  out += "    ENDIF\n";
+  out += "  ENDPROC\n";
+  return out;
+}
+
 void CheckPoses(const std::vector<ProgramPose>& poses) {
   TCPCAL_CHECK_MSG(!poses.empty(), "a robot program needs poses");
   for (const ProgramPose& pose : poses) TCPCAL_CHECK_MSG(IsPoseId(pose.id), "id=" << pose.id);
@@ -89,12 +154,15 @@ const char* CaptureSignalName(CaptureSignal signal) {
       return "operator";
     case CaptureSignal::kHandshake:
       return "handshake";
+    case CaptureSignal::kSocket:
+      return "socket";
   }
   return "?";
 }
 
 std::optional<CaptureSignal> ParseCaptureSignal(const std::string& name) {
-  for (CaptureSignal s : {CaptureSignal::kOperator, CaptureSignal::kHandshake}) {
+  for (CaptureSignal s :
+       {CaptureSignal::kOperator, CaptureSignal::kHandshake, CaptureSignal::kSocket}) {
     if (name == CaptureSignalName(s)) return s;
   }
   return std::nullopt;
@@ -111,6 +179,8 @@ void RobotProgramOptions::Check() const {
   TCPCAL_CHECK(kuka_captured_in >= 1 && kuka_captured_in <= 4096);
   TCPCAL_CHECK(ur_capture_out >= 0 && ur_capture_out <= 7);
   TCPCAL_CHECK(ur_captured_in >= 0 && ur_captured_in <= 7);
+  TCPCAL_CHECK_MSG(IsHostName(server_host), "server_host=" << server_host);
+  TCPCAL_CHECK_MSG(server_port >= 1 && server_port <= 65535, "server_port=" << server_port);
 }
 
 std::string FormatRapidModule(const Rigid3& start_base_from_flange,
@@ -126,12 +196,21 @@ std::string FormatRapidModule(const Rigid3& start_base_from_flange,
   // speeddata [v_tcp mm/s, v_ori deg/s, v_leax, v_reax]: the tilts turn about the TCP, so
   // the orientation speed limits them.
   out += "  CONST speeddata tcpcal_speed := [" + Number(options.speed_mm_s) + ",30,5000,1000];\n";
+  if (options.capture == CaptureSignal::kSocket) {
+    out += "  VAR socketdev tcpcal_socket;\n";
+    out += "  VAR string tcpcal_reply;\n";
+    out += "  PERS pos tcpcal_tcp := [0,0,0];\n";
+    out +=
+        "  PERS tooldata tcpcal_tool := "
+        "[TRUE,[[0,0,0],[1,0,0,0]],[1,[0,0,0],[1,0,0,0],0,0,0]];\n";
+  }
   out += AbbRobtarget("tcpcal_start", start_base_from_flange, std::nullopt);
   for (const ProgramPose& pose : poses) {
     out += AbbRobtarget(PoseVariable("tcpcal_", pose.id), pose.base_from_flange, pose.q_controller);
   }
   out += "\n  PROC main()\n";
   out += "    ConfJ \\Off;\n    ConfL \\Off;\n";
+  if (options.capture == CaptureSignal::kSocket) out += "    tcpcal_connect;\n";
   out += "    MoveJ tcpcal_start, tcpcal_speed, fine, tool0 \\WObj:=wobj0;\n";
   for (size_t k = 0; k < poses.size(); ++k) {
     out += "    MoveL " + PoseVariable("tcpcal_", poses[k].id) +
@@ -140,7 +219,13 @@ std::string FormatRapidModule(const Rigid3& start_base_from_flange,
   }
   out += "    MoveL tcpcal_start, tcpcal_speed, fine, tool0 \\WObj:=wobj0;\n";
   out += "    TPWrite \"tcpcal: all " + n + " poses done\";\n";
+  if (options.capture == CaptureSignal::kSocket) out += "    tcpcal_finish;\n";
   out += "  ENDPROC\n\n";
+  if (options.capture == CaptureSignal::kSocket) {
+    out += RapidSocketRoutines(options, poses.size());
+    out += "ENDMODULE\n";
+    return out;
+  }
   // The one place that knows how a capture is signalled.
   out += "  PROC tcpcal_capture(num index, string id)\n";
   if (options.capture == CaptureSignal::kOperator) out += "    VAR num answer;\n";
@@ -160,6 +245,8 @@ std::string FormatRapidModule(const Rigid3& start_base_from_flange,
       out += "    SetDO " + options.abb_capture_do + ", 0;\n";
       out += "    WaitDI " + options.abb_captured_di + ", 0;\n";
       break;
+    case CaptureSignal::kSocket:  // RapidSocketRoutines
+      break;
   }
   out += "  ENDPROC\n";
   out += "ENDMODULE\n";
@@ -173,7 +260,10 @@ std::string FormatKrlProgram(const Rigid3& start_base_from_flange,
   CheckPoses(poses);
   std::string out = "DEF " + options.name + "( )\n";
   out += CommentBlock(";", options, poses.size(), "  ");
-  out += "  ; Capture signal: " + std::string(CaptureSignalName(options.capture)) + ".\n";
+  // KRL has no socket client without KUKA's EthernetKRL option: the operator confirms.
+  const CaptureSignal signal =
+      options.capture == CaptureSignal::kSocket ? CaptureSignal::kOperator : options.capture;
+  out += "  ; Capture signal: " + std::string(CaptureSignalName(signal)) + ".\n";
   out += "  BAS(#INITMOV, 0)\n";
   out += "  $TOOL = $NULLFRAME  ; the flange\n";
   out += "  $BASE = $ROBROOT    ; the robot base\n";
@@ -190,7 +280,7 @@ std::string FormatKrlProgram(const Rigid3& start_base_from_flange,
   out += "DEF TCPCAL_CAPTURE(INDEX :IN)\n";
   out += "  INT INDEX\n";
   out += "  WAIT SEC " + Number(options.settle_s) + "\n";
-  switch (options.capture) {
+  switch (signal) {
     case CaptureSignal::kOperator:
       out += "  ; capture both cameras, then press Start to continue\n";
       out += "  HALT\n";
@@ -204,6 +294,8 @@ std::string FormatKrlProgram(const Rigid3& start_base_from_flange,
       out += "  WAIT FOR NOT " + i + "\n";
       break;
     }
+    case CaptureSignal::kSocket:  // replaced by kOperator above
+      break;
   }
   out += "END\n";
   return out;
@@ -241,8 +333,31 @@ std::string FormatUrScript(const Rigid3& start_base_from_flange,
       out += "    while get_standard_digital_in(" + i + "):\n      sync()\n    end\n";
       break;
     }
+    case CaptureSignal::kSocket:
+      // get_actual_tcp_pose() with the zero TCP set above is the flange in the base;
+      // str_cat prints a pose as p[x, y, z, rx, ry, rz] (plan/robot_link.h).
+      out += "    while True:\n";
+      out +=
+          "      socket_send_line(str_cat(str_cat(str_cat(\"POSE \", index), str_cat(\" \", id)), "
+          "str_cat(\" \", get_actual_tcp_pose())), \"tcpcal\")\n";
+      out += "      reply = socket_read_line(\"tcpcal\", timeout=60)\n";
+      out += "      if str_sub(reply, 0, 3) == \"OK \":\n        break\n      end\n";
+      out +=
+          "      popup(str_cat(reply, \" (Continue: retry)\"), \"tcpcal\", error=True, "
+          "blocking=True)\n";
+      out += "    end\n";
+      break;
   }
   out += "  end\n";
+  if (options.capture == CaptureSignal::kSocket) {
+    out += "  if not socket_open(\"" + options.server_host + "\", " +
+           std::to_string(options.server_port) + ", \"tcpcal\"):\n";
+    out += "    popup(\"tcpcal: cannot connect to tcpcal serve at " + options.server_host + ":" +
+           std::to_string(options.server_port) + "\", \"tcpcal\", error=True, blocking=True)\n";
+    out += "    halt\n  end\n";
+    out += "  socket_send_line(\"HELLO " + n + " ur\", \"tcpcal\")\n";
+    out += "  textmsg(\"tcpcal: \", socket_read_line(\"tcpcal\", timeout=30))\n";
+  }
   out += "  movej(" + FormatVendorPose(start_base_from_flange, PoseConvention::kUr) +
          ", a=1.0, v=0.5)  # start\n";
   for (size_t k = 0; k < poses.size(); ++k) {
@@ -252,6 +367,13 @@ std::string FormatUrScript(const Rigid3& start_base_from_flange,
   }
   out += "  movel(" + FormatVendorPose(start_base_from_flange, PoseConvention::kUr) + ", a=" + a +
          ", v=" + v + ", r=0)  # start\n";
+  if (options.capture == CaptureSignal::kSocket) {
+    out += "  socket_send_line(\"DONE\", \"tcpcal\")\n";
+    out += "  tcpcal_result = socket_read_line(\"tcpcal\", timeout=300)\n";
+    out += "  socket_close(\"tcpcal\")\n";
+    out += "  textmsg(\"tcpcal: \", tcpcal_result)\n";
+    out += "  popup(tcpcal_result, \"tcpcal\", blocking=True)\n";
+  }
   out += "end\n";
   return out;
 }

@@ -21,8 +21,16 @@
 //   kHandshake  a digital output "capture now", then wait for a digital input "captured",
 //               then reset both: RAPID SetDO/WaitDI, KRL $OUT/WAIT FOR $IN, UR
 //               set_standard_digital_out/get_standard_digital_in.
-// The capture routine is one procedure per program, so another signal (a socket client that
-// sends the pose and waits for the server's answer) replaces only its body.
+//   kSocket     the robot link client (plan/robot_link.h, docs/robot-link.md; RAPID and
+//               URScript only): connect to `tcpcal serve` at the start (HELLO), send the
+//               flange pose the controller measures at each stop (RAPID CRobT(\Tool:=tool0
+//               \WObj:=wobj0), UR get_actual_tcp_pose() with the zero TCP) and wait for OK; an
+//               ERR is shown (RAPID TPReadFK, UR popup) and the pose sent again when the
+//               operator presses Retry (RAPID) or Continue (UR); after the return to the start send
+//               DONE and show the TCP, which RAPID also stores: PERS pos tcpcal_tcp and the tframe
+//               of PERS tooldata tcpcal_tool (load 1 kg placeholder). KRL has no socket client
+//               without KUKA's EthernetKRL option: the KRL program falls back to kOperator.
+// The capture routine is one procedure per program, so each signal replaces only its body.
 // Finally the robot returns to the start pose.
 #pragma once
 
@@ -31,13 +39,14 @@
 #include <vector>
 
 #include "tcpcal/geometry/rigid3.h"
+#include "tcpcal/plan/robot_link.h"
 #include "tcpcal/robot/serial_chain.h"
 
 namespace tcpcal {
 
-enum class CaptureSignal { kOperator, kHandshake };
+enum class CaptureSignal { kOperator, kHandshake, kSocket };
 
-// "operator", "handshake".
+// "operator", "handshake", "socket".
 const char* CaptureSignalName(CaptureSignal signal);
 std::optional<CaptureSignal> ParseCaptureSignal(const std::string& name);
 
@@ -69,11 +78,16 @@ struct RobotProgramOptions {
   // UR: standard digital output / input numbers, 0..7.
   int ur_capture_out = 0;
   int ur_captured_in = 0;
+  // kSocket: where `tcpcal serve` listens (the controller must reach it: see
+  // docs/robot-link.md): an IPv4 address or host name, and the port.
+  std::string server_host = "192.168.125.100";
+  int server_port = kRobotLinkDefaultPort;
   // Comment lines put at the top of every program (without comment characters).
   std::vector<std::string> header_comments;
 
-  // CHECKs the name, a speed and acceleration > 0, settle_s >= 0, signal numbers in range
-  // and RAPID signal names that are identifiers.
+  // CHECKs the name, a speed and acceleration > 0, settle_s >= 0, signal numbers in range,
+  // RAPID signal names that are identifiers, a server host of letters, digits, '.', '-' and
+  // a port in 1..65535.
   void Check() const;
 };
 

@@ -179,7 +179,8 @@ std::vector<ProgramPose> PaperPoses(Rigid3* start) {
 TEST(RobotProgram, EveryLanguageVisitsExactlyThePlannedPosesInOrder) {
   Rigid3 start;
   const std::vector<ProgramPose> poses = PaperPoses(&start);
-  for (CaptureSignal signal : {CaptureSignal::kOperator, CaptureSignal::kHandshake}) {
+  for (CaptureSignal signal :
+       {CaptureSignal::kOperator, CaptureSignal::kHandshake, CaptureSignal::kSocket}) {
     SCOPED_TRACE(CaptureSignalName(signal));
     RobotProgramOptions options;
     options.capture = signal;
