@@ -16,11 +16,25 @@
 // half the significance so that an unchanged tool fails with probability <= 1 % overall, and
 // at the tolerances 0.1 mm / 0.1 deg (and 0 / 0: the statistical test alone).
 //
-// Usage: tool_frame [--trials N] [--quick] [--sigma-px S] [--seed N]
+// Part C, the whole pipeline: `tcpcal simulate --tool three-disks --tool-rotation-deg 0,0,30`
+// as a library (Simulate() with images, the simulator's default render noise and robot
+// repeatability), written to disk and loaded as a user's dataset (LoadImageDataset: detection,
+// naming by size, bias correction), then EstimateToolFrame. The bound per trial is the
+// Cramer-Rao bound at the truth with the detector's own centre covariances.
+//
+// Part D, one disk: the same pipeline on the default single 6 mm disk; the tool axis from the
+// disk's stereo-resolved normal (calib/normal_axis.h) with the ml calibration's
+// sensor_from_base, against the true tool z axis, and its reported sigma.
+//
+// Usage: tool_frame [--trials N] [--images N] [--quick] [--sigma-px S] [--seed N]
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -29,7 +43,11 @@
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/calib/tool_axis_deviation.h"
 #include "tcpcal/calib/tool_frame.h"
+#include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/report/dataset_calibration.h"
+#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/sim/simulation.h"
 
 namespace tcpcal {
 namespace {
@@ -38,6 +56,7 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 struct Args {
   int trials = 200;
+  int image_trials = 50;
   double sigma_px = 0.03;
   std::uint64_t seed = 1000;
 };
@@ -55,19 +74,24 @@ Args Parse(int argc, char** argv) {
     };
     if (k == "--trials") {
       a.trials = std::atoi(value());
+    } else if (k == "--images") {
+      a.image_trials = std::atoi(value());
     } else if (k == "--quick") {
       a.trials = 20;
+      a.image_trials = 4;
     } else if (k == "--sigma-px") {
       a.sigma_px = std::atof(value());
     } else if (k == "--seed") {
       a.seed = std::strtoull(value(), nullptr, 10);
     } else {
-      std::fprintf(stderr, "usage: tool_frame [--trials N] [--quick] [--sigma-px S] [--seed N]\n");
+      std::fprintf(stderr,
+                   "usage: tool_frame [--trials N] [--images N] [--quick] [--sigma-px S] "
+                   "[--seed N]\n");
       std::exit(2);
     }
   }
-  if (a.trials < 2 || !(a.sigma_px > 0.0)) {
-    std::fprintf(stderr, "tool_frame: --trials >= 2 and --sigma-px > 0\n");
+  if (a.trials < 2 || a.image_trials < 1 || !(a.sigma_px > 0.0)) {
+    std::fprintf(stderr, "tool_frame: --trials >= 2, --images >= 1 and --sigma-px > 0\n");
     std::exit(2);
   }
   return a;
@@ -218,6 +242,94 @@ void PartB(const Args& args, const std::vector<ToolTarget>& targets) {
   }
 }
 
+void PartC(const Args& args) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("tcpcal_tool_frame_bench_" + std::to_string(::getpid()));
+  double sum_tcp = 0, sum_bound_tcp = 0, sum_axis = 0, sum_bound_axis = 0, sum_rep_axis = 0;
+  int failed = 0, sightings = 0;
+  double seconds = 0;
+  for (int t = 0; t < args.image_trials; ++t) {
+    SimulationOptions options;
+    options.seed = args.seed + t;
+    options.cell.markers = ThreeDiskToolMarkers();
+    options.cell.gt_flange_from_tool =
+        Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 6.0, Eigen::Vector3d::UnitZ())),
+               kPaperTcpInFlangeMm);
+    const StatusOr<SimulatedDataset> sim = Simulate(options);
+    if (!sim.ok()) {
+      std::printf("| simulation failed: %s |\n", sim.status().ToString().c_str());
+      return;
+    }
+    std::filesystem::remove_all(dir);
+    WriteDataset(*sim, dir);
+    const auto start = std::chrono::steady_clock::now();
+    const ImageDataset dataset = LoadImageDataset(dir);
+    const NoiseModel noise = Noise(args.sigma_px);  // robot part; centres carry their own
+    const std::vector<ToolPixelSample> samples = dataset.ToolSamples();
+    const StatusOr<ToolFrameEstimate> e =
+        EstimateToolFrame(dataset.rig, dataset.ToolTargets(), samples, noise);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Rigid3& gt_tool = sim->cell.gt_flange_from_tool;
+    const StatusOr<Matrix12d> crlb = ToolFrameCramerRaoBound(
+        dataset.rig, dataset.ToolTargets(), samples, sim->cell.gt_sensor_from_base, gt_tool, noise);
+    if (!e.ok() || !crlb.ok()) {
+      ++failed;
+      continue;
+    }
+    sightings += e->observations;
+    sum_tcp += (e->flange_from_tool.translation - gt_tool.translation).squaredNorm();
+    sum_bound_tcp += crlb->block<3, 3>(kToolTranslationIndex, kToolTranslationIndex).trace();
+    const double axis = ToolAxisAngleDeg(e->flange_from_tool, gt_tool);
+    sum_axis += axis * axis;
+    const Eigen::Matrix3d phi = crlb->block<3, 3>(kToolRotationIndex, kToolRotationIndex);
+    sum_bound_axis += (phi(0, 0) + phi(1, 1)) * kRadToDeg * kRadToDeg;
+    sum_rep_axis += e->axis_sigma_deg * e->axis_sigma_deg;
+  }
+  std::filesystem::remove_all(dir);
+  const double n = args.image_trials - failed;
+  const double rms_tcp = std::sqrt(sum_tcp / n), bound_tcp = std::sqrt(sum_bound_tcp / n);
+  const double rms_axis = std::sqrt(sum_axis / n), bound_axis = std::sqrt(sum_bound_axis / n);
+  std::printf("| %d | %.1f | %.5f | %.5f | %.3f | %.5f | %.5f | %.3f | %.5f | %.2f | %d |\n",
+              args.image_trials, sightings / std::max(n, 1.0), rms_tcp, bound_tcp,
+              rms_tcp / bound_tcp, rms_axis, bound_axis, rms_axis / bound_axis,
+              std::sqrt(sum_rep_axis / n), seconds / args.image_trials, failed);
+}
+
+void PartD(const Args& args) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("tcpcal_disk_axis_bench_" + std::to_string(::getpid()));
+  double sum_sq = 0, sum_rep = 0, sum_scatter = 0;
+  int failed = 0;
+  for (int t = 0; t < args.image_trials; ++t) {
+    SimulationOptions options;
+    options.seed = args.seed + 500 + t;
+    const StatusOr<SimulatedDataset> sim = Simulate(options);
+    if (!sim.ok()) {
+      ++failed;
+      continue;
+    }
+    std::filesystem::remove_all(dir);
+    WriteDataset(*sim, dir);
+    DatasetCalibrationOptions calibration;
+    calibration.noise = Noise(args.sigma_px);
+    const StatusOr<DatasetCalibration> c = CalibrateDataset(dir, calibration);
+    if (!c.ok() || !c->disk_axis || !c->disk_axis->ok()) {
+      ++failed;
+      continue;
+    }
+    const NormalAxisEstimate& a = **c->disk_axis;
+    const Eigen::Vector3d gt = sim->cell.gt_flange_from_tool.rotation * Eigen::Vector3d::UnitZ();
+    const double angle = std::atan2(a.axis_in_flange.cross(gt).norm(), a.axis_in_flange.dot(gt));
+    sum_sq += angle * angle * kRadToDeg * kRadToDeg;
+    sum_rep += a.sigma_deg * a.sigma_deg;
+    sum_scatter += a.scatter_rms_deg * a.scatter_rms_deg;
+  }
+  std::filesystem::remove_all(dir);
+  const double n = args.image_trials - failed;
+  std::printf("| %d | %.4f | %.4f | %.4f | %d |\n", args.image_trials, std::sqrt(sum_sq / n),
+              std::sqrt(sum_rep / n), std::sqrt(sum_scatter / n), failed);
+}
+
 }  // namespace
 }  // namespace tcpcal
 
@@ -243,5 +355,20 @@ int main(int argc, char** argv) {
       "| tolerance | trials | false alarms (unbumped) | detections (bumped) | mean "
       "|deviation|, angle (bumped) | reference failed |\n|---|---|---|---|---|---|\n");
   PartB(args, three);
+  std::printf(
+      "\n## Whole pipeline: rendered images of the three-disk tool (tip 6 mm, 10 mm and "
+      "8 mm disks on a 20 mm triangle), tool turned 30 deg about z, simulator defaults\n\n");
+  std::printf(
+      "| trials | sightings per trial | TCP RMS mm | bound mm | ratio | axis RMS deg | "
+      "bound deg | ratio | reported deg | load + solve s | failed |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  PartC(args);
+  std::printf(
+      "\n## One 6 mm disk: the tool axis from the disk's normal (rendered images, "
+      "simulator defaults)\n\n");
+  std::printf(
+      "| trials | axis RMS error deg | reported sigma deg (RMS) | per-pose scatter deg "
+      "(RMS) | failed |\n|---|---|---|---|---|\n");
+  PartD(args);
   return 0;
 }

@@ -505,6 +505,26 @@ std::optional<ToolFrameView> FrameView(const CalibrationRun& run, const Calibrat
                            x_toward);
 }
 
+// The one-disk axis (DatasetCalibration::disk_axis); a failure becomes a warning.
+std::optional<NormalAxisEstimate> DiskAxis(const CalibrationRun& run,
+                                           std::vector<std::string>* warnings) {
+  if (!run.images || !run.images->disk_axis) return std::nullopt;
+  if (!run.images->disk_axis->ok()) {
+    warnings->push_back("disk-normal axis: " + run.images->disk_axis->status().message());
+    return std::nullopt;
+  }
+  return **run.images->disk_axis;
+}
+
+nlohmann::ordered_json DiskAxisJson(const NormalAxisEstimate& a) {
+  return {{"axis_in_flange", {a.axis_in_flange.x(), a.axis_in_flange.y(), a.axis_in_flange.z()}},
+          {"sigma_deg", a.sigma_deg},
+          {"angle_to_flange_z_deg", a.angle_to_flange_z_deg},
+          {"scatter_rms_deg", a.scatter_rms_deg},
+          {"poses", a.poses},
+          {"note", "the disk's normal: the tool axis only if the disk is mounted square to it"}};
+}
+
 // Solves, prints and writes; the exit code.
 int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   const MethodResult& first = run.results.front();
@@ -537,6 +557,8 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
       frame ? frame->user.flange_from_tool : Rigid3::Translation(e.tcp_in_flange);
   const ToolData tool_data = FormatToolData(flange_from_tool, ToToolDataOptions(cli.tool));
   nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  const std::optional<NormalAxisEstimate> disk_axis = DiskAxis(run, &warnings);
+  if (disk_axis) j["disk_axis"] = DiskAxisJson(*disk_axis);
   if (frame) {
     j["flange_from_tool"]["rotation_wxyz"] =
         ToolFrameJson(*frame)["flange_from_tool"]["rotation_wxyz"];
@@ -546,6 +568,14 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
     std::cout << j.dump(2) << "\n";
   } else {
     PrintSummary(run, e, warnings, gate, tool_data, frame);
+    if (disk_axis) {
+      std::cout << "\ndisk normal as the tool axis (valid if the disk is square to the tool):\n"
+                << "  axis in the flange:  " << Vec(disk_axis->axis_in_flange, 6) << " +- "
+                << Fixed(disk_axis->sigma_deg, 4) << " deg, "
+                << Fixed(disk_axis->angle_to_flange_z_deg, 4) << " deg from flange z ("
+                << disk_axis->poses << " poses, scatter " << Fixed(disk_axis->scatter_rms_deg, 4)
+                << " deg RMS)\n";
+    }
   }
   if (!cli.out_path.empty()) {
     WriteFileAtomically(cli.out_path, j.dump(2) + "\n");
@@ -554,6 +584,12 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   if (!cli.report_path.empty()) {
     CalibrationReport report = BuildReport(run, cli, warnings, gate, tool_data);
     if (frame) report.tool_frame = ToolFrameRows(*frame);
+    if (disk_axis) {
+      report.tool_frame.push_back(
+          {"disk normal as the tool axis (valid if the disk is square to the tool)",
+           Vec(disk_axis->axis_in_flange, 6) + " +- " + Fixed(disk_axis->sigma_deg, 4) + " deg, " +
+               Fixed(disk_axis->angle_to_flange_z_deg, 4) + " deg from flange z"});
+    }
     WriteCalibrationReport(cli.report_path, report);
     if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";
   }

@@ -1,5 +1,6 @@
 #include "tcpcal/report/dataset_calibration.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "tcpcal/util/check.h"
@@ -71,6 +72,22 @@ std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& da
   return EstimateToolFrame(dataset.rig, dataset.ToolTargets(), samples, noise, options);
 }
 
+std::optional<StatusOr<NormalAxisEstimate>> SolveDiskAxis(const ImageDataset& dataset,
+                                                          const TcpEstimate& estimate) {
+  if (dataset.targets.size() != 1 || dataset.marker.type != MarkerType::kDisk) return std::nullopt;
+  std::vector<NormalSample> normals;
+  for (const DatasetPose& p : dataset.poses) {
+    if (!p.used() || !p.normal_in_sensor) continue;
+    if (std::find(estimate.rejected_poses.begin(), estimate.rejected_poses.end(), p.pose.id) !=
+        estimate.rejected_poses.end())
+      continue;
+    normals.push_back({p.pose.id, p.pose.base_from_flange, *p.normal_in_sensor});
+  }
+  if (normals.empty()) return std::nullopt;  // raw centres: no normals
+  return EstimateAxisFromNormals(normals, estimate.sensor_from_base,
+                                 estimate.covariance.block<3, 3>(kRotationIndex, kRotationIndex));
+}
+
 void AdoptToolFrame(std::optional<StatusOr<ToolFrameEstimate>> frame,
                     DatasetCalibration* calibration) {
   calibration->tool_frame = std::move(frame);
@@ -111,6 +128,7 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
     os << ")";
     return Status(first.code(), os.str());
   }
+  out.disk_axis = SolveDiskAxis(out.dataset, out.Result());
   return out;
 }
 

@@ -11,6 +11,7 @@
 
 #include "tcpcal/calib/linear_method.h"
 #include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/calib/normal_axis.h"
 #include "tcpcal/calib/paper_method.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tool_frame.h"
@@ -51,6 +52,10 @@ struct DatasetCalibration {
   // Several targets: the tool frame, or why it could not be had (then the ml result is the TCP
   // target's alone, and a dataset note says so). nullopt for a one-target dataset.
   std::optional<StatusOr<ToolFrameEstimate>> tool_frame;
+  // One disk: the tool axis from the disk's stereo-resolved normal (calib/normal_axis.h), with
+  // the first result's sensor_from_base; nullopt for a sphere, several targets, raw centres or a
+  // failed first result.
+  std::optional<StatusOr<NormalAxisEstimate>> disk_axis;
 
   // The first method's estimate (CHECKs it succeeded).
   const TcpEstimate& Result() const;
@@ -69,6 +74,10 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
 std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& dataset,
                                                           const NoiseModel& noise,
                                                           const ToolFrameOptions& options);
+
+// The disk-normal axis of a one-disk dataset (see DatasetCalibration::disk_axis).
+std::optional<StatusOr<NormalAxisEstimate>> SolveDiskAxis(const ImageDataset& dataset,
+                                                          const TcpEstimate& estimate);
 
 // Puts a tool frame into a calibration: the ml result becomes AsTcpEstimate(frame) when ml is
 // the first method and the frame succeeded; a failed frame becomes a dataset note.
