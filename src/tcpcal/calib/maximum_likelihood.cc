@@ -4,13 +4,13 @@
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
-#include <ceres/solver.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
+#include "tcpcal/calib/ceres_solve.h"
 #include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
@@ -155,27 +155,9 @@ class MlSolver {
         problem.SetParameterBlockConstant(q);
         problem.SetParameterBlockConstant(t);
       }
-      ceres::Solver::Options solver_options;
-      solver_options.linear_solver_type = ceres::DENSE_QR;
-      solver_options.max_num_iterations = options_.max_iterations;
-      // Tight, but not so tight that round-off at the optimum reads as invalid steps.
-      solver_options.function_tolerance = 1e-13;
-      solver_options.gradient_tolerance = 1e-13;
-      solver_options.parameter_tolerance = 1e-12;
-      solver_options.max_num_consecutive_invalid_steps = 20;
-      solver_options.logging_type = ceres::SILENT;
-      solver_options.num_threads = 1;
-      ceres::Solver::Summary summary;
-      ceres::Solve(solver_options, &problem, &summary);
-      // Steps that round-off makes "invalid" at the optimum leave the best iterate in place.
-      const bool stalled_at_optimum = summary.termination_type == ceres::FAILURE &&
-                                      summary.iterations.size() > 1 &&
-                                      summary.final_cost <= summary.initial_cost;
-      if (!summary.IsSolutionUsable() && !stalled_at_optimum)
-        return NotConverged("the maximum-likelihood solve failed: " + summary.message);
-      if (summary.termination_type == ceres::NO_CONVERGENCE)
-        return NotConverged("the maximum-likelihood solve did not converge in " +
-                            std::to_string(options_.max_iterations) + " iterations");
+      const Status solved =
+          SolveDenseProblem(&problem, options_.max_iterations, "the maximum-likelihood solve");
+      if (!solved.ok()) return solved;
       current->sensor_from_base.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
       if (!current->tcp_in_flange.allFinite() || !current->sensor_from_base.translation.allFinite())
         return NotConverged("the maximum-likelihood solve produced a non-finite result");

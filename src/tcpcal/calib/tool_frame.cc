@@ -5,7 +5,6 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <ceres/rotation.h>
-#include <ceres/solver.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -17,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "tcpcal/calib/ceres_solve.h"
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
@@ -296,28 +296,12 @@ class ToolFrameSolver {
         problem.SetParameterBlockConstant(q0.data());
         problem.SetParameterBlockConstant(t0.data());
       }
-      ceres::Solver::Options solver_options;
       // The turn about the axis of collinear targets is a null direction of the Jacobian:
       // Levenberg-Marquardt's damping keeps it where the initialisation put it, and
       // FixTurnAboutAxis() removes what round-off adds.
-      solver_options.linear_solver_type = ceres::DENSE_QR;
-      solver_options.max_num_iterations = options_.max_iterations;
-      solver_options.function_tolerance = 1e-13;
-      solver_options.gradient_tolerance = 1e-13;
-      solver_options.parameter_tolerance = 1e-12;
-      solver_options.max_num_consecutive_invalid_steps = 20;
-      solver_options.logging_type = ceres::SILENT;
-      solver_options.num_threads = 1;
-      ceres::Solver::Summary summary;
-      ceres::Solve(solver_options, &problem, &summary);
-      const bool stalled_at_optimum = summary.termination_type == ceres::FAILURE &&
-                                      summary.iterations.size() > 1 &&
-                                      summary.final_cost <= summary.initial_cost;
-      if (!summary.IsSolutionUsable() && !stalled_at_optimum)
-        return NotConverged("the tool-frame solve failed: " + summary.message);
-      if (summary.termination_type == ceres::NO_CONVERGENCE)
-        return NotConverged("the tool-frame solve did not converge in " +
-                            std::to_string(options_.max_iterations) + " iterations");
+      const Status solved =
+          SolveDenseProblem(&problem, options_.max_iterations, "the tool-frame solve");
+      if (!solved.ok()) return solved;
       current->sensor_from_base = Rigid3(FromWxyz(q0), t0);
       current->flange_from_tool = Rigid3(FromWxyz(qft), tft);
       FixTurnAboutAxis(current);
