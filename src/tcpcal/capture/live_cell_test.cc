@@ -94,6 +94,11 @@ class LiveCellTest : public ::testing::Test {
     const StereoRig& rig = Cell().cell.rig;
     // A free pair of loopback addresses (another test process may hold one).
     for (int host = 2; host + 1 <= 17 && left_ == nullptr; host += 2) {
+      auto claim_left =
+          std::make_unique<testing::LoopbackAddressClaim>("127.0.0." + std::to_string(host));
+      auto claim_right =
+          std::make_unique<testing::LoopbackAddressClaim>("127.0.0." + std::to_string(host + 1));
+      if (!claim_left->held() || !claim_right->held()) continue;
       const std::string serial = std::to_string(getpid()) + "-" + std::to_string(host);
       auto left = std::make_unique<FakeGigeCamera>("127.0.0." + std::to_string(host), "L" + serial,
                                                    rig.left.width, rig.left.height);
@@ -105,6 +110,8 @@ class LiveCellTest : public ::testing::Test {
         right_serial_ = "R" + serial;
         left_ = std::move(left);
         right_ = std::move(right);
+        claims_[0] = std::move(claim_left);
+        claims_[1] = std::move(claim_right);
       }
     }
     ASSERT_NE(left_, nullptr) << "no free pair of loopback addresses for the fake cameras";
@@ -189,6 +196,7 @@ class LiveCellTest : public ::testing::Test {
 
   fs::path dir_;
   std::string left_address_, right_address_, right_serial_;
+  std::unique_ptr<testing::LoopbackAddressClaim> claims_[2];
   std::unique_ptr<FakeGigeCamera> left_, right_;
   std::unique_ptr<GigeStereoCamera> cameras_;
   std::unique_ptr<CaptureSession> session_;
@@ -205,7 +213,7 @@ bool ParseToolReply(const std::string& reply, Eigen::Vector3d* tcp, Eigen::Vecto
 }
 
 TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTruth) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   SimulatedController robot(server_->port());
   ASSERT_TRUE(robot.connected());
   const int n = static_cast<int>(Cell().poses.size());
@@ -235,7 +243,7 @@ TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTr
 }
 
 TEST_F(LiveCellTest, MalformedLinesAndOutOfOrderPosesAreAnsweredAndTheServerKeepsServing) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   SimulatedController robot(server_->port());
   ASSERT_TRUE(robot.connected());
   EXPECT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 1");
@@ -268,7 +276,7 @@ TEST_F(LiveCellTest, MalformedLinesAndOutOfOrderPosesAreAnsweredAndTheServerKeep
 }
 
 TEST_F(LiveCellTest, ACameraThatStopsAnsweringIsReportedAndTheServerStaysUp) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   SimulatedController robot(server_->port());
   ASSERT_TRUE(robot.connected());
   ASSERT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 1");
@@ -298,7 +306,7 @@ TEST_F(LiveCellTest, ACameraThatStopsAnsweringIsReportedAndTheServerStaysUp) {
 }
 
 TEST_F(LiveCellTest, AClientThatDisconnectsMidRunLosesNoAcceptedPoseAndANewClientFinishes) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   const size_t n = Cell().poses.size();
   {
     SimulatedController robot(server_->port());
@@ -351,7 +359,7 @@ TEST_F(LiveCellTest, IncompleteFramesFromPacketLossAreDroppedReportedAndRetried)
   o.retries = 40;
   o.timeout_s = 0.5;
   right_->SetLostPacketRatio(0.02);
-  StartServer(o);
+  ASSERT_NO_FATAL_FAILURE(StartServer(o));
   SimulatedController robot(server_->port());
   ASSERT_TRUE(robot.connected());
   ASSERT_EQ(robot.Request("HELLO 12 abb\n"), "OK HELLO 1");

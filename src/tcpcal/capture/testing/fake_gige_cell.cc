@@ -1,8 +1,12 @@
 #include "tcpcal/capture/testing/fake_gige_cell.h"
 
 #include <arv.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
 
 namespace tcpcal::testing {
 namespace {
@@ -28,6 +32,20 @@ void Fill(ArvBuffer* buffer, void* data, guint32 /*exposure_us*/, guint32 /*gain
 }
 
 }  // namespace
+
+LoopbackAddressClaim::LoopbackAddressClaim(const std::string& address) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("tcpcal-fake-gige-" + address + ".lock");
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ >= 0 && flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    close(fd_);
+    fd_ = -1;
+  }
+}
+
+LoopbackAddressClaim::~LoopbackAddressClaim() {
+  if (fd_ >= 0) close(fd_);
+}
 
 FakeGigeCamera::FakeGigeCamera(const std::string& address, const std::string& serial, int width,
                                int height)

@@ -12,6 +12,23 @@
 
 namespace tcpcal::testing {
 
+// An exclusive claim on one loopback address for this process's fake cameras, shared by all
+// test processes of the machine through a lock file in the temp folder (flock, released when
+// the process ends, however it ends). Aravis's fake camera does not fail when another process
+// already serves GVCP on the same address, so parallel test processes (ctest -j) must agree
+// on who uses which address before starting one.
+class LoopbackAddressClaim {
+ public:
+  explicit LoopbackAddressClaim(const std::string& address);
+  ~LoopbackAddressClaim();
+  LoopbackAddressClaim(const LoopbackAddressClaim&) = delete;
+  LoopbackAddressClaim& operator=(const LoopbackAddressClaim&) = delete;
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
 class FakeGigeCamera {
  public:
   // Starts a fake camera answering GVCP on `address`:3956 with serial `serial`, its image size
