@@ -4,6 +4,7 @@
 #include <arv.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <utility>
 
@@ -259,8 +260,9 @@ StatusOr<StereoFrame> GigeStereoCamera::Grab() {
       ArvBuffer* buffer = arv_stream_timeout_pop_buffer(cam.stream, timeout_us);
       if (buffer == nullptr) {
         ++counters_.late_frames;
-        frame.notes.push_back(cam.side + ": no frame within " + std::to_string(o.timeout_s) +
-                              " s of the trigger");
+        char seconds[32];
+        std::snprintf(seconds, sizeof(seconds), "%g", o.timeout_s);
+        frame.notes.push_back(cam.side + ": no frame within " + seconds + " s of the trigger");
         complete = false;
         continue;
       }
