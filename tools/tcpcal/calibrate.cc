@@ -203,7 +203,24 @@ StatusOr<DatasetCalibration> RecalibrateDataset(const std::string& dir,
   return out;
 }
 
+// The convention flags name targets: check them against dataset.json before any detection.
+void CheckConventionTargets(const CalibrateOptionsCli& cli) {
+  if (cli.tool_z_from.empty() && cli.tool_x_toward.empty()) return;
+  std::vector<ToolTarget> targets;
+  for (const Marker& m : DeclaredTargets(cli.dataset_dir))
+    targets.push_back({m.id, m.center_in_tool});
+  if (targets.size() < 2)
+    throw InputError(
+        "--tool-z-from/--tool-x-toward: need a tool frame, i.e. a dataset folder whose "
+        "dataset.json declares two or more targets (" +
+        cli.dataset_dir + " declares one)");
+  const StatusOr<Eigen::Matrix3d> frame =
+      ToolFromUserFrame(targets, cli.tool_z_from, cli.tool_x_toward);
+  if (!frame.ok()) throw InputError(frame.status().message());
+}
+
 CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
+  CheckConventionTargets(cli);
   DatasetCalibrationOptions options;
   if (!cli.pose_format.empty()) options.dataset.pose_format = cli.pose_format;
   if (!cli.marker.empty()) {

@@ -521,6 +521,10 @@ std::vector<std::string> ImageDataset::SkippedPoses() const {
   return out;
 }
 
+std::vector<Marker> DeclaredTargets(const fs::path& dir) {
+  return ReadDatasetJson(dir / "dataset.json").targets;
+}
+
 ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& options) {
   options.Check();
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": no such dataset folder");

@@ -145,6 +145,11 @@ struct ImageDataset {
   std::vector<std::string> SkippedPoses() const;  // "id: reason"
 };
 
+// The targets a dataset folder's dataset.json declares (the default 6 mm disk without one), read
+// without touching the images: for checking flags that name targets before minutes of
+// detection. Throws InputError as LoadImageDataset does for a malformed dataset.json.
+std::vector<Marker> DeclaredTargets(const std::filesystem::path& dir);
+
 // Reads and detects a dataset folder. Throws InputError (naming the file and key) for a
 // missing folder, rig.yaml or pose file, malformed dataset.json (a `targets` entry without id,
 // type or diameter_mm, a duplicate id, a non-positive diameter, ...), a bad pose file. Images that
