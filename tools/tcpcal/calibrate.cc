@@ -573,13 +573,13 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   const Rigid3 flange_from_tool =
       frame ? frame->user.flange_from_tool : Rigid3::Translation(e.tcp_in_flange);
   const ToolData tool_data = FormatToolData(flange_from_tool, ToToolDataOptions(cli.tool));
-  nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  // Before ResultJson: a failed disk axis is one of the warnings tool.json lists.
   const std::optional<NormalAxisEstimate> disk_axis = DiskAxis(run, &warnings);
+  nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
   if (disk_axis) j["disk_axis"] = DiskAxisJson(*disk_axis);
   if (frame) {
-    j["flange_from_tool"]["rotation_wxyz"] =
-        ToolFrameJson(*frame)["flange_from_tool"]["rotation_wxyz"];
     j["tool_frame"] = ToolFrameJson(*frame);
+    j["flange_from_tool"]["rotation_wxyz"] = j["tool_frame"]["flange_from_tool"]["rotation_wxyz"];
   }
   if (cli.json) {
     std::cout << j.dump(2) << "\n";

@@ -68,8 +68,8 @@ std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& da
                                                           const NoiseModel& noise,
                                                           const ToolFrameOptions& options) {
   if (dataset.targets.size() < 2) return std::nullopt;
-  std::vector<ToolPixelSample> samples = dataset.ToolSamples();
-  return EstimateToolFrame(dataset.rig, dataset.ToolTargets(), samples, noise, options);
+  return EstimateToolFrame(dataset.rig, dataset.ToolTargets(), dataset.ToolSamples(), noise,
+                           options);
 }
 
 std::optional<StatusOr<NormalAxisEstimate>> SolveDiskAxis(const ImageDataset& dataset,
