@@ -50,7 +50,8 @@ endif()
 include(cmake/TcpcalHelpers.cmake)
 
 # Layers, bottom to top (docs/architecture.md). Each links only the ones below it.
-set(TCPCAL_LAYERS util geometry camera robot vision sim calib plan dataset report capture)
+set(TCPCAL_LAYERS util geometry camera robot tool vision rig calib sim plan controller dataset pipeline
+    report capture)
 foreach(layer IN LISTS TCPCAL_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/tcpcal/${layer}/CMakeLists.txt)
     add_subdirectory(src/tcpcal/${layer})

@@ -1,10 +1,10 @@
 // bench/accuracy: Monte-Carlo accuracy of the whole pipeline against ground truth and the
-// Cramer-Rao bound (issue F.1). A plain program, not Google Benchmark: it measures errors, not
+// Cramer-Rao bound. A plain program, not Google Benchmark: it measures errors, not
 // time, and prints markdown tables (BENCHMARKS.md holds a full run with its command).
 //
 // One trial of one setting: Simulate() the paper-2015 cell with images (sim/simulation.h) ->
 // detect the target in every image and correct its perspective bias, exactly as
-// LoadImageDataset does (dataset/image_dataset.h) but on the in-memory images, so that no PNGs
+// LoadImageDataset does (pipeline/image_dataset.h) but on the in-memory images, so that no PNGs
 // are written -> solve with `paper`, `linear`, `ml`, and `ml` on the raw (uncorrected) ellipse
 // centres, all on the same images. Trial t of every setting uses seed + t (common random
 // numbers: settings differ only in what the sweep changes).
@@ -46,13 +46,13 @@
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 #include "tcpcal/vision/target_detector.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 // As LoadImageDataset (image_dataset.cc): a centre sigma below this is not believed.
 constexpr double kMinCenterSigmaPx = 0.01;
 // The simulator's default repeatability is 0.02 mm and 0.002 deg per axis; the robot-noise
@@ -96,16 +96,6 @@ struct Trial {
   int skipped_poses = 0;
 };
 
-// d(distorted pixel) / d(undistorted pixel), as image_dataset.cc maps the fit's covariance.
-Eigen::Matrix2d DistortionJacobianPx(const Camera& camera, const Eigen::Vector2d& undistorted_px) {
-  const Eigen::Vector2d xn((undistorted_px.x() - camera.cx) / camera.fx,
-                           (undistorted_px.y() - camera.cy) / camera.fy);
-  Eigen::Matrix2d dxd_dxn;
-  camera.Distort(xn, &dxd_dxn);
-  const Eigen::Matrix2d f = Eigen::Vector2d(camera.fx, camera.fy).asDiagonal();
-  return f * dxd_dxn * f.inverse();
-}
-
 struct StereoCentres {
   Eigen::Vector2d raw_left, raw_right, corrected_left, corrected_right;
   Eigen::Matrix4d covariance_px2 = Eigen::Matrix4d::Zero();
@@ -113,7 +103,7 @@ struct StereoCentres {
 
 // What LoadImageDataset does for one pose (Detect + CorrectBias of image_dataset.cc, which are
 // not public): detect in both images, then the image of the marker's true centre.
-std::optional<StereoCentres> DetectPose(const StereoRig& rig, const Marker& marker,
+std::optional<StereoCentres> DetectPose(const StereoRig& rig, const ToolTarget& marker,
                                         const cv::Mat& left, const cv::Mat& right) {
   const TargetDetectorOptions detector;
   auto l = DetectCircularTarget(left, &rig.left, detector);
@@ -122,8 +112,8 @@ std::optional<StereoCentres> DetectPose(const StereoRig& rig, const Marker& mark
   StereoCentres c;
   c.raw_left = l->center_px;
   c.raw_right = r->center_px;
-  const Eigen::Matrix2d jl = DistortionJacobianPx(rig.left, l->ellipse.center);
-  const Eigen::Matrix2d jr = DistortionJacobianPx(rig.right, r->ellipse.center);
+  const Eigen::Matrix2d jl = rig.left.DistortionJacobianPx(l->ellipse.center);
+  const Eigen::Matrix2d jr = rig.right.DistortionJacobianPx(r->ellipse.center);
   const Eigen::Matrix2d floor2 =
       Eigen::Matrix2d::Identity() * kMinCenterSigmaPx * kMinCenterSigmaPx;
   c.covariance_px2.topLeftCorner<2, 2>() = jl * l->center_covariance_px2 * jl.transpose() + floor2;
@@ -132,7 +122,7 @@ std::optional<StereoCentres> DetectPose(const StereoRig& rig, const Marker& mark
   const Eigen::Matrix3d ql = NormalizedConic(l->conic, rig.left);
   const Eigen::Matrix3d qr = NormalizedConic(r->conic, rig.right);
   const double radius_mm = 0.5 * marker.diameter_mm;
-  if (marker.type == MarkerType::kSphere) {
+  if (marker.type == TargetType::kSphere) {
     auto sl = SphereCentreFromConic(ql, radius_mm);
     auto sr = SphereCentreFromConic(qr, radius_mm);
     if (!sl.ok() || !sr.ok()) return std::nullopt;
@@ -180,7 +170,7 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
   }
   trial.simulated = true;
   const StereoRig& rig = ds->cell.rig;
-  const Marker& marker = ds->cell.markers.front();
+  const ToolTarget& marker = ds->cell.markers.front();
   std::vector<PixelSample> corrected, raw;
   for (const SimulatedPose& p : ds->poses) {
     const auto c = DetectPose(rig, marker, p.left_image, p.right_image);
@@ -440,13 +430,13 @@ std::vector<Sweep> MakeSweeps() {
     sweeps.push_back(w);
   }
   {
-    Sweep w{"marker", std::string("Marker (") + fixed_text + ")", "marker", {}};
+    Sweep w{"marker", std::string("ToolTarget (") + fixed_text + ")", "marker", {}};
     Setting disk = Baseline();
     disk.label = "disk 6 mm";
     w.settings.push_back(disk);
     Setting sphere = Baseline();
-    Marker ball;
-    ball.type = MarkerType::kSphere;
+    ToolTarget ball;
+    ball.type = TargetType::kSphere;
     ball.diameter_mm = 10.0;
     sphere.sim.cell.markers = {ball};
     sphere.label = "sphere 10 mm";

@@ -1,4 +1,4 @@
-// bench/centre_accuracy: accuracy of the image of a disk's centre (issue F.2), our detector
+// bench/centre_accuracy: accuracy of the image of a disk's centre, our detector
 // against the two OpenCV ways of finding a blob's centre. A plain program printing a markdown
 // table (BENCHMARKS.md holds a full run with its command).
 //
@@ -11,7 +11,7 @@
 // (Camera::Project), as the 2-D RMS over the samples:
 //   ours raw        DetectCircularTarget's ellipse centre (vision/target_detector.h);
 //   ours corrected  the image of the true centre from the conic, the candidate chosen by
-//                   stereo (vision/circle_pose.h, as dataset/image_dataset.cc does);
+//                   stereo (vision/circle_pose.h, as pipeline/image_dataset.cc does);
 //   SimpleBlobDetector  cv::SimpleBlobDetector's keypoint (the blob centroid, averaged over its
 //                   threshold steps), shape filters off so that tilted disks pass;
 //   fitEllipse      cv::fitEllipse on the largest external contour of the Otsu-thresholded
@@ -36,13 +36,13 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 #include "tcpcal/vision/target_detector.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kDiskDiameterMm = 6.0;
 // A disk seen more obliquely than this by the right camera is redrawn: at 50 deg tilt from the
 // left camera some azimuths would show the right camera an edge-on disk.
@@ -122,7 +122,7 @@ Errors RunSetting(const StereoRig& rig, const Eigen::Vector3d& centre_in_sensor,
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   RenderOptions render = DefaultSimulationRenderOptions();
   render.read_noise_dn = noise_dn;
-  Marker disk;
+  ToolTarget disk;
   disk.diameter_mm = kDiskDiameterMm;
   const Eigen::Vector3d right_centre_in_sensor = rig.right_from_left.Inverse().translation;
   const TargetDetectorOptions detector;
@@ -143,9 +143,10 @@ Errors RunSetting(const StereoRig& rig, const Eigen::Vector3d& centre_in_sensor,
       }
     }
     const Rigid3 left_from_tool = DiskPose(p, normal);
-    const cv::Mat left = RenderMarkers(rig.left, {MarkerView{disk, left_from_tool}}, render, rng);
+    const cv::Mat left =
+        RenderMarkers(rig.left, {TargetInCamera{disk, left_from_tool}}, render, rng);
     const cv::Mat right = RenderMarkers(
-        rig.right, {MarkerView{disk, rig.right_from_left * left_from_tool}}, render, rng);
+        rig.right, {TargetInCamera{disk, rig.right_from_left * left_from_tool}}, render, rng);
     const std::optional<Eigen::Vector2d> truth = rig.left.Project(p);
     if (!truth) continue;
     auto record = [&](int m, const std::optional<Eigen::Vector2d>& c) {

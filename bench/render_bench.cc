@@ -5,32 +5,18 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/sim/renderer.h"
 
 namespace tcpcal {
 namespace {
 
-Camera PaperCamera(double fx, double fy, double cx, double cy, double k1, double k2, double p1,
-                   double p2) {
-  Camera camera;
-  camera.width = 1280;
-  camera.height = 1024;
-  camera.fx = fx;
-  camera.fy = fy;
-  camera.cx = cx;
-  camera.cy = cy;
-  camera.dist << k1, k2, p1, p2, 0.0;
-  return camera;
-}
-
 // Liu et al. 2015, section 3.1.
-const Camera kLeft = PaperCamera(2370.725801, 2372.156414, 650.453050, 529.987091, -0.143073,
-                                 0.552133, 0.000064, 0.002567);
-const Camera kRight = PaperCamera(2369.462036, 2371.719548, 635.957169, 511.977788, -0.098341,
-                                  -0.230219, 0.000775, 0.000736);
+const Camera kLeft = StereoRigPreset("paper-2015").value().left;
+const Camera kRight = StereoRigPreset("paper-2015").value().right;
 
-MarkerView DiskFacing(const Eigen::Vector3d& center_in_camera, double tilt_rad) {
-  MarkerView view;
+TargetInCamera DiskFacing(const Eigen::Vector3d& center_in_camera, double tilt_rad) {
+  TargetInCamera view;
   view.camera_from_tool = Rigid3::FromRotationVector(Eigen::Vector3d(M_PI, 0, 0), center_in_camera);
   view.camera_from_tool.rotation =
       view.camera_from_tool.rotation *
@@ -49,8 +35,8 @@ RenderOptions PaperOptions(bool shot_noise) {
 void BM_RenderStereoPair(benchmark::State& state) {
   const RenderOptions options = PaperOptions(state.range(0) != 0);
   std::mt19937_64 rng(1);
-  const std::vector<MarkerView> left = {DiskFacing(Eigen::Vector3d(2.0, -1.0, 165.0), 0.2)};
-  const std::vector<MarkerView> right = {DiskFacing(Eigen::Vector3d(-3.0, 1.5, 167.0), -0.3)};
+  const std::vector<TargetInCamera> left = {DiskFacing(Eigen::Vector3d(2.0, -1.0, 165.0), 0.2)};
+  const std::vector<TargetInCamera> right = {DiskFacing(Eigen::Vector3d(-3.0, 1.5, 167.0), -0.3)};
   for (auto _ : state) {
     cv::Mat l = RenderMarkers(kLeft, left, options, rng);
     cv::Mat r = RenderMarkers(kRight, right, options, rng);
@@ -64,7 +50,7 @@ BENCHMARK(BM_RenderStereoPair)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 void BM_RenderDiskNoiseFree(benchmark::State& state) {
   const RenderOptions options;
   std::mt19937_64 rng(1);
-  const std::vector<MarkerView> left = {DiskFacing(Eigen::Vector3d(2.0, -1.0, 165.0), 0.2)};
+  const std::vector<TargetInCamera> left = {DiskFacing(Eigen::Vector3d(2.0, -1.0, 165.0), 0.2)};
   for (auto _ : state) benchmark::DoNotOptimize(RenderMarkers(kLeft, left, options, rng).data);
 }
 BENCHMARK(BM_RenderDiskNoiseFree)->Unit(benchmark::kMillisecond);

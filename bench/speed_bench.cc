@@ -1,13 +1,13 @@
-// Speed of the measurement pipeline (issue F.3), one core per benchmark:
+// Speed of the measurement pipeline, one core per benchmark:
 //  - target detection in one 1280x1024 image of the default simulated dataset (pose t01, left
 //    camera: 6 mm disk, blur 0.7 px, 2 DN), full frame and with an ROI hint around where the
 //    target is expected, beside OpenCV's SimpleBlobDetector and cv::fitEllipse on the Otsu
 //    contour over the full frame (the centre_accuracy program compares their accuracy);
 //  - triangulation of one stereo pair (linear and optimal);
-//  - the `ml` solve on pixel samples (calib/synthetic_scene.h: copies of the paper's 6 + 6
+//  - the `ml` solve on pixel samples (sim/synthetic_scene.h: copies of the paper's 6 + 6
 //    design, 0.05 px centre noise, 0.02 mm robot noise) for 12 to 10,000 poses, with and
 //    without outlier rejection: the cost must grow linearly;
-//  - end to end: CalibrateDataset (report/dataset_calibration.h) on the default 12-pair
+//  - end to end: CalibrateDataset (pipeline/dataset_calibration.h) on the default 12-pair
 //    dataset, written once by WriteDataset into a temporary folder: PNG decoding, detection,
 //    bias correction and the `ml` solve.
 #include <benchmark/benchmark.h>
@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "tcpcal/calib/maximum_likelihood.h"
-#include "tcpcal/calib/synthetic_scene.h"
 #include "tcpcal/camera/triangulation.h"
-#include "tcpcal/report/dataset_calibration.h"
-#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/dataset/dataset_writer.h"
+#include "tcpcal/pipeline/dataset_calibration.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/vision/target_detector.h"
 

@@ -1,4 +1,4 @@
-// bench/tool_frame: Monte-Carlo accuracy of the full tool frame (issue G acceptance). A plain
+// bench/tool_frame: Monte-Carlo accuracy of the full tool frame. A plain
 // program printing markdown tables (BENCHMARKS.md holds a full run with its command).
 //
 // Part A, the estimate: the paper's 6 + 6 design, a tool carrying three targets 20 mm apart
@@ -39,20 +39,19 @@
 #include <vector>
 
 #include "tcpcal/calib/recalibration.h"
-#include "tcpcal/calib/synthetic_tool_scene.h"
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/calib/tool_axis_deviation.h"
 #include "tcpcal/calib/tool_frame.h"
-#include "tcpcal/dataset/image_dataset.h"
+#include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/geometry/so3.h"
-#include "tcpcal/report/dataset_calibration.h"
-#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/sim/synthetic_tool_scene.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 struct Args {
   int trials = 200;
@@ -251,7 +250,7 @@ void PartC(const Args& args) {
   for (int t = 0; t < args.image_trials; ++t) {
     SimulationOptions options;
     options.seed = args.seed + t;
-    options.cell.markers = ThreeDiskToolMarkers();
+    options.cell.markers = ThreeDiskToolTargets();
     options.cell.gt_flange_from_tool =
         Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 6.0, Eigen::Vector3d::UnitZ())),
                kPaperTcpInFlangeMm);
@@ -267,11 +266,11 @@ void PartC(const Args& args) {
     const NoiseModel noise = Noise(args.sigma_px);  // robot part; centres carry their own
     const std::vector<ToolPixelSample> samples = dataset.ToolSamples();
     const StatusOr<ToolFrameEstimate> e =
-        EstimateToolFrame(dataset.rig, dataset.ToolTargets(), samples, noise);
+        EstimateToolFrame(dataset.rig, dataset.targets, samples, noise);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const Rigid3& gt_tool = sim->cell.gt_flange_from_tool;
     const StatusOr<Matrix12d> crlb = ToolFrameCramerRaoBound(
-        dataset.rig, dataset.ToolTargets(), samples, sim->cell.gt_sensor_from_base, gt_tool, noise);
+        dataset.rig, dataset.targets, samples, sim->cell.gt_sensor_from_base, gt_tool, noise);
     if (!e.ok() || !crlb.ok()) {
       ++failed;
       continue;
@@ -336,8 +335,11 @@ void PartD(const Args& args) {
 int main(int argc, char** argv) {
   using namespace tcpcal;
   const Args args = Parse(argc, argv);
-  const std::vector<ToolTarget> three = {{"tip", {0, 0, 0}}, {"x", {20, 0, 0}}, {"y", {0, 20, 0}}};
-  const std::vector<ToolTarget> sleeve = {{"tip", {0, 0, 0}}, {"back", {0, 0, -20}}};
+  const std::vector<ToolTarget> three = {{.id = "tip", .p_in_tool = Eigen::Vector3d(0, 0, 0)},
+                                         {.id = "x", .p_in_tool = Eigen::Vector3d(20, 0, 0)},
+                                         {.id = "y", .p_in_tool = Eigen::Vector3d(0, 20, 0)}};
+  const std::vector<ToolTarget> sleeve = {{.id = "tip", .p_in_tool = Eigen::Vector3d(0, 0, 0)},
+                                          {.id = "back", .p_in_tool = Eigen::Vector3d(0, 0, -20)}};
   std::printf(
       "## Tool frame (paper-2015, 6 + 6 poses, sigma_px %.3f, robot 0.02 mm / 0.002 deg, "
       "seed %llu)\n\n",

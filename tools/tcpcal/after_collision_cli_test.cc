@@ -1,4 +1,4 @@
-// The after-collision workflow of issue G as a user runs it: a full `calibrate --cell` writes
+// The after-collision workflow as a user runs it: a full `calibrate --cell` writes
 // cell.json; `check` passes the unchanged tool and fails a bumped one (0.8 mm), printing the
 // corrected tool data; `calibrate --cell` re-calibrates the bumped tool from 3 orientation poses
 // and updates cell.json; a moved sensor is refused. The simulated datasets are written once per

@@ -1,12 +1,12 @@
 // tcpcal calibrate: the TCP (and sensor_from_base) from robot poses and target-centre
 // measurements. Three input forms, one solve-and-output path (Finish):
-//   DIR                          a dataset folder of images (report/dataset_calibration.h)
+//   DIR                          a dataset folder of images (pipeline/dataset_calibration.h)
 //   --poses --observations       pixels in both cameras, with --rig or --preset
 //   --poses --points             3-D points in the sensor frame
 // Outputs: a summary (or --json), tool.json (--out), the HTML report (--report, pixel forms),
 // and the exit code: 0 ok, 1 the --max-sigma-mm gate failed (outputs still written, marked
 // failed), 2 bad input or a design that cannot determine the TCP.
-// With --cell FILE (issue G.4): when FILE does not exist, a full calibration that also writes
+// With --cell FILE: when FILE does not exist, a full calibration that also writes
 // it (dataset/cell_file.h); when it exists, a re-calibration of the tool with the stored
 // sensor_from_base held fixed (RecalibrateTcp: orientation poses suffice), refused (exit 2)
 // when the residuals show that the sensor or the robot base has moved, and the tool in FILE
@@ -34,14 +34,15 @@
 #include "tcpcal/calib/tcp_calibration.h"
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/controller/tool_data.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
-#include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/geometry/so3.h"
-#include "tcpcal/report/dataset_calibration.h"
-#include "tcpcal/report/tool_data.h"
+#include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/pipeline/image_dataset.h"
+#include "tcpcal/report/dataset_report.h"
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
@@ -206,9 +207,7 @@ StatusOr<DatasetCalibration> RecalibrateDataset(const std::string& dir,
 // The convention flags name targets: check them against dataset.json before any detection.
 void CheckConventionTargets(const CalibrateOptionsCli& cli) {
   if (cli.tool_z_from.empty() && cli.tool_x_toward.empty()) return;
-  std::vector<ToolTarget> targets;
-  for (const Marker& m : DeclaredTargets(cli.dataset_dir))
-    targets.push_back({m.id, m.center_in_tool});
+  const std::vector<ToolTarget> targets = DeclaredTargets(cli.dataset_dir);
   if (targets.size() < 2)
     throw InputError(
         "--tool-z-from/--tool-x-toward: need a tool frame, i.e. a dataset folder whose "
@@ -226,13 +225,13 @@ CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
   if (!cli.marker.empty()) {
     if (cli.marker != "disk" && cli.marker != "sphere")
       throw InputError("--marker: expected disk or sphere, got '" + cli.marker + "'");
-    options.dataset.marker_type = cli.marker == "disk" ? MarkerType::kDisk : MarkerType::kSphere;
+    options.dataset.marker_type = cli.marker == "disk" ? TargetType::kDisk : TargetType::kSphere;
   }
   if (cli.marker_diameter_mm != 0.0) {
     CheckPositive("--marker-diameter-mm", cli.marker_diameter_mm, false);
     options.dataset.marker_diameter_mm = cli.marker_diameter_mm;
   }
-  options.dataset.correct_bias = !cli.no_bias_correction;
+  options.dataset.measurement.correct_bias = !cli.no_bias_correction;
   options.dataset.robot = RobotByName(cli.robot);
   if (isatty(STDERR_FILENO)) {
     options.dataset.progress = [](int done, int total) {
@@ -518,8 +517,7 @@ std::optional<ToolFrameView> FrameView(const CalibrationRun& run, const Calibrat
                   : ""));
     return std::nullopt;
   }
-  return MakeToolFrameView(**run.images->tool_frame, run.images->dataset.ToolTargets(), z_from,
-                           x_toward);
+  return MakeToolFrameView(**run.images->tool_frame, run.images->dataset.targets, z_from, x_toward);
 }
 
 // The one-disk axis (DatasetCalibration::disk_axis); a failure becomes a warning.

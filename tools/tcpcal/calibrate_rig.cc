@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "subcommand.h"
-#include "tcpcal/calib/board_detection.h"
-#include "tcpcal/calib/board_spec.h"
-#include "tcpcal/calib/rig_calibration.h"
-#include "tcpcal/calib/stereo_board_views.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/rig/board_detection.h"
+#include "tcpcal/rig/board_spec.h"
+#include "tcpcal/rig/rig_calibration.h"
+#include "tcpcal/rig/stereo_board_views.h"
 #include "tcpcal/util/input_error.h"
 
 namespace tcpcal::cli {

@@ -20,12 +20,12 @@
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/calib/tool_axis_deviation.h"
 #include "tcpcal/calib/tool_frame.h"
+#include "tcpcal/controller/tool_data.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
-#include "tcpcal/dataset/image_dataset.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
-#include "tcpcal/report/tool_data.h"
+#include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/util/input_error.h"
 #include "tool_data_flags.h"
 #include "tool_frame_output.h"
@@ -144,7 +144,7 @@ std::optional<AxisCheck> CheckAxis(const std::optional<ImageDataset>& images, co
   frame.known_sensor_from_base = cell.sensor_from_base;
   frame.known_sensor_from_base_covariance = cell.sensor_from_base_covariance;
   AxisCheck out;
-  out.targets = images->ToolTargets();
+  out.targets = images->targets;
   const StatusOr<ToolFrameEstimate> now =
       EstimateToolFrame(images->rig, out.targets, images->ToolSamples(), noise, frame);
   if (!now.ok()) {

@@ -1,5 +1,5 @@
 // tcpcal demo: the paper's cell end to end. Simulates the paper-2015 cell (sim/simulation.h)
-// into a folder, calibrates it from its images with every method (report/dataset_calibration.h),
+// into a folder, calibrates it from its images with every method (pipeline/dataset_calibration.h),
 // prints each TCP with its sigma against the ground truth, and writes the HTML report.
 #include <unistd.h>
 
@@ -10,18 +10,19 @@
 #include <string>
 
 #include "subcommand.h"
-#include "tcpcal/report/dataset_calibration.h"
-#include "tcpcal/report/tool_data.h"
-#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/controller/tool_data.h"
+#include "tcpcal/dataset/dataset_writer.h"
+#include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/report/dataset_report.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 #include "tool_data_flags.h"
 
 namespace tcpcal::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 struct DemoOptions {
   std::uint64_t seed = 1;
@@ -74,7 +75,7 @@ int RunDemo(const DemoOptions& o) {
       static_cast<unsigned long long>(o.seed), sim->poses.size(),
       sim_options.trajectory.num_translations, sim_options.trajectory.num_orientations,
       sim_options.trajectory.tilt_rad * kRadToDeg, sim->cell.markers[0].diameter_mm,
-      sim->cell.markers[0].type == MarkerType::kDisk ? "disk" : "sphere",
+      sim->cell.markers[0].type == TargetType::kDisk ? "disk" : "sphere",
       sim_options.render.read_noise_dn, sim_options.render.blur_sigma_px, rep.position_sigma_mm,
       rep.rotation_sigma_rad * kRadToDeg, dir.string().c_str());
 

@@ -17,6 +17,7 @@
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 #include "tcpcal/vision/target_detector.h"
 
@@ -157,7 +158,7 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
   j["ok"] = true;
   j["center_px"] = Json2(t.center_px);
   j["axes_px"] = {t.ellipse.semi_major, t.ellipse.semi_minor};
-  j["angle_deg"] = t.ellipse.angle_rad * 180.0 / M_PI;
+  j["angle_deg"] = t.ellipse.angle_rad * kRadToDeg;
   const Eigen::Vector2d sigma(std::sqrt(t.center_covariance_px2(0, 0)),
                               std::sqrt(t.center_covariance_px2(1, 1)));
   j["center_sigma_px"] = Json2(sigma);
@@ -172,7 +173,7 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
   text << path << ": ellipse centre " << Px(t.center_px) << " px  (sigma " << Px(sigma, 4) << ")\n"
        << "  semi-axes " << Fixed(t.ellipse.semi_major, 3) << " x "
        << Fixed(t.ellipse.semi_minor, 3) << " px, angle "
-       << Fixed(t.ellipse.angle_rad * 180.0 / M_PI, 2) << " deg"
+       << Fixed(t.ellipse.angle_rad * kRadToDeg, 2) << " deg"
        << (t.undistorted ? " (fitted in undistorted pixels)" : "") << "\n"
        << "  quality: edge RMS " << Fixed(t.quality.edge_rms_px, 4) << " px, contrast "
        << Fixed(t.quality.contrast_dn, 1) << " DN, " << t.quality.num_edge_points
@@ -211,7 +212,7 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     if (p.center_in_cam) c["center_in_camera_mm"] = Json3(*p.center_in_cam);
     candidates.push_back(c);
     const double tilt_deg =
-        std::acos(std::min(1.0, -p.normal_in_cam.dot(p.center_dir_in_cam))) * 180.0 / M_PI;
+        std::acos(std::min(1.0, -p.normal_in_cam.dot(p.center_dir_in_cam))) * kRadToDeg;
     text << "  pose " << k + 1 << ": tilt " << Fixed(tilt_deg, 1) << " deg, true centre "
          << Px(corrected) << " px, bias removed " << Px(t.center_px - corrected) << " px (|"
          << Fixed((t.center_px - corrected).norm(), 3) << "| px)\n";
@@ -229,7 +230,7 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
   if (cli.tilt_deg && (*poses)[0].center_in_cam) {
     const Eigen::Vector3d c = *(*poses)[0].center_in_cam;
     const StatusOr<Eigen::Vector2d> predicted =
-        DiskBiasPx(*camera, c, TiltedNormal(c, *cli.tilt_deg * M_PI / 180.0), radius_mm);
+        DiskBiasPx(*camera, c, TiltedNormal(c, *cli.tilt_deg * kDegToRad), radius_mm);
     if (!predicted.ok()) return fail("predicted bias: " + predicted.status().message());
     j["predicted_bias_px"] = Json2(*predicted);
     j["predicted_tilt_deg"] = *cli.tilt_deg;

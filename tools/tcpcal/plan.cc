@@ -13,19 +13,18 @@
 
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/controller/robot_program.h"
+#include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/dataset/pose_file.h"
-#include "tcpcal/geometry/vendor_pose.h"
 #include "tcpcal/plan/calibration_plan.h"
 #include "tcpcal/plan/design_sigma.h"
-#include "tcpcal/plan/robot_program.h"
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal::cli {
 namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 struct PlanCliOptions {
   std::string start;
@@ -107,10 +106,10 @@ CalibrationPlanOptions ToPlanOptions(const PlanCliOptions& o) {
   p.trajectory.image_margin_px = o.margin_px;
   p.trajectory.max_facing_angle_rad = o.max_facing_deg * kDegToRad;
   if (o.marker == "disk") {
-    p.marker.type = MarkerType::kDisk;
+    p.marker.type = TargetType::kDisk;
     p.marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
   } else if (o.marker == "sphere") {
-    p.marker.type = MarkerType::kSphere;
+    p.marker.type = TargetType::kSphere;
     p.marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
   } else {
     throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");

@@ -9,6 +9,7 @@
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_geometry.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -44,7 +45,7 @@ StereoRig Select(const RigSelection& s) {
   return SelectStereoRig(s.preset, s.rig_path, s.extrinsics_path);
 }
 
-double Degrees(double rad) { return rad * 180.0 / M_PI; }
+double Degrees(double rad) { return rad * kRadToDeg; }
 
 std::string Fixed(double x, int decimals) {
   char buf[64];

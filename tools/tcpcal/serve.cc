@@ -18,7 +18,7 @@
 #include "tcpcal/capture/capture_session.h"
 #include "tcpcal/capture/gige_camera.h"
 #include "tcpcal/capture/robot_link_server.h"
-#include "tcpcal/report/tool_data.h"
+#include "tcpcal/controller/tool_data.h"
 #include "tcpcal/util/input_error.h"
 
 namespace tcpcal::cli {
@@ -61,7 +61,7 @@ int RunServe(const ServeOptionsCli& o) {
   CaptureSessionOptions session_options;
   session_options.out_dir = o.out_dir;
   session_options.rig = SelectStereoRig(o.preset, o.rig_path, o.extrinsics_path);
-  session_options.marker_type = o.marker == "disk" ? MarkerType::kDisk : MarkerType::kSphere;
+  session_options.marker_type = o.marker == "disk" ? TargetType::kDisk : TargetType::kSphere;
   session_options.marker_diameter_mm = o.marker_diameter_mm;
   session_options.require_target = !o.no_target_check;
   session_options.calibration.dataset.marker_type = session_options.marker_type;

@@ -8,14 +8,13 @@
 #include <vector>
 
 #include "subcommand.h"
-#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal::cli {
 namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 struct SimulateOptions {
   std::string out_dir;
@@ -102,7 +101,7 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
       Rigid3(tool_rotation.normalized(), Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
   s.bump_translation_mm = Eigen::Vector3d(o.bump_mm[0], o.bump_mm[1], o.bump_mm[2]);
   s.bump_rotation_x_rad = o.bump_deg * kDegToRad;
-  s.cell.markers = ToolPresetMarkers(o.tool);
+  s.cell.markers = ToolPresetTargets(o.tool);
   if (s.cell.markers.empty()) {
     throw InputError("--tool: expected one of " + ToolPresetNames() + ", got '" + o.tool + "'");
   }
@@ -117,12 +116,12 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   Require(std::isfinite(o.marker_diameter_mm) && o.marker_diameter_mm >= 0, "--marker-diameter-mm",
           "must be > 0 mm", o.marker_diameter_mm);
   if (o.tool == "disk") {
-    Marker& marker = s.cell.markers.at(0);
+    ToolTarget& marker = s.cell.markers.at(0);
     if (o.marker == "disk") {
-      marker.type = MarkerType::kDisk;
+      marker.type = TargetType::kDisk;
       marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
     } else if (o.marker == "sphere") {
-      marker.type = MarkerType::kSphere;
+      marker.type = TargetType::kSphere;
       marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
     } else {
       throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");

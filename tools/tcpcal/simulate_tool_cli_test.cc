@@ -1,4 +1,4 @@
-// `tcpcal simulate --tool` and `--tool-rotation-deg` (issue G), run as a user runs them.
+// `tcpcal simulate --tool` and `--tool-rotation-deg`, run as a user runs them.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The tool-data flags `tcpcal tooldata` and `tcpcal calibrate` share (report/tool_data.h):
+// The tool-data flags `tcpcal tooldata` and `tcpcal calibrate` share (controller/tool_data.h):
 // an existing ABB tooldata whose load is kept, or the name and load of a new one, and the tool
 // numbers of the other controllers. One definition, so both commands spell and check them alike.
 #pragma once
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tcpcal/report/tool_data.h"
+#include "tcpcal/controller/tool_data.h"
 
 namespace tcpcal::cli {
 

@@ -1,4 +1,4 @@
-// The full tool frame of issue G as a user runs it: a three-disk tool simulated with a turned
+// The full tool frame as a user runs it: a three-disk tool simulated with a turned
 // tool frame -> `calibrate` gives the TCP and the orientation within their sigmas of the truth,
 // with tool data carrying the rotation; the frame convention flags; then the after-collision
 // loop with orientation: `calibrate --cell`, `check` of the unchanged tool (PASS) and of a tool

@@ -1,4 +1,4 @@
-// How calibrate and check show a tool frame (issue G): the user's convention applied
+// How calibrate and check show a tool frame: the user's convention applied
 // (--tool-z-from/--tool-x-toward, calib/tool_frame.h ToolFromUserFrame), the rows of the summary
 // and the report, and the `tool_frame` object of tool.json (docs/cli.md).
 #pragma once

@@ -1,5 +1,5 @@
 // tcpcal tooldata: a given TCP (and tool frame orientation) as every controller's tool data
-// (src/tcpcal/report/tool_data.h). Lengths in mm, the tool's orientation in a vendor format.
+// (src/tcpcal/controller/tool_data.h). Lengths in mm, the tool's orientation in a vendor format.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "subcommand.h"
-#include "tcpcal/geometry/vendor_pose.h"
-#include "tcpcal/report/tool_data.h"
+#include "tcpcal/controller/tool_data.h"
+#include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/util/input_error.h"
 #include "tool_data_flags.h"
 

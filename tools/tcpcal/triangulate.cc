@@ -10,6 +10,7 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/camera/triangulation.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -89,7 +90,7 @@ int RunTriangulate(const TriangulateOptionsCli& cli) {
             << "residual_px:              left " << Fixed(t->residual_px[0], 6) << ", right "
             << Fixed(t->residual_px[1], 6) << "\n"
             << "method " << cli.method << ", " << t->iterations << " iterations, ray angle "
-            << Fixed(t->ray_angle_rad * 180.0 / M_PI, 2) << " deg, rig " << rig.name << "\n";
+            << Fixed(t->ray_angle_rad * kRadToDeg, 2) << " deg, rig " << rig.name << "\n";
   return 0;
 }
 

@@ -7,8 +7,9 @@
 
 #include "tcpcal/calib/linear_method.h"
 #include "tcpcal/calib/paper_method.h"
-#include "tcpcal/calib/synthetic_scene.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/sim/synthetic_scene.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -120,8 +121,8 @@ TEST(ClosedFormMethods, AllTiltsAboutOneAxis) {
   const Rigid3& ref = o.reference_base_from_flange;
   const Eigen::Vector3d pivot = ref * o.nominal_tcp_in_flange;
   for (double deg : {10.0, -10.0, 20.0, -20.0, 25.0, -25.0}) {
-    const Eigen::Quaterniond q = ref.rotation * QuaternionFromRotationVector(Eigen::Vector3d(
-                                                    0, deg * std::numbers::pi / 180, 0));
+    const Eigen::Quaterniond q =
+        ref.rotation * QuaternionFromRotationVector(Eigen::Vector3d(0, deg * kDegToRad, 0));
     design.base_from_flange.push_back(Rigid3(q.normalized(), pivot - q * o.nominal_tcp_in_flange));
     design.kinds.push_back(PoseKind::kOrientation);
   }

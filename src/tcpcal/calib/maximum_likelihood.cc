@@ -11,11 +11,11 @@
 #include <sstream>
 
 #include "tcpcal/calib/ceres_solve.h"
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
 
 namespace tcpcal {
 namespace {

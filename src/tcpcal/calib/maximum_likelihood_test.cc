@@ -14,8 +14,9 @@
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/paper_method.h"
-#include "tcpcal/calib/synthetic_scene.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/sim/synthetic_scene.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -332,9 +333,9 @@ TEST(MaximumLikelihood, DegenerateDesignsAreRefusedWithTheFix) {
     const Rigid3& ref = o.reference_base_from_flange;
     const Eigen::Vector3d pivot = ref * o.nominal_tcp_in_flange;
     for (double deg : {12.0, -12.0, 25.0, -25.0}) {
-      const Eigen::Quaterniond q = (ref.rotation * QuaternionFromRotationVector(Eigen::Vector3d(
-                                                       deg * std::numbers::pi / 180.0, 0, 0)))
-                                       .normalized();
+      const Eigen::Quaterniond q =
+          (ref.rotation * QuaternionFromRotationVector(Eigen::Vector3d(deg * kDegToRad, 0, 0)))
+              .normalized();
       design.base_from_flange.push_back(Rigid3(q, pivot - q * o.nominal_tcp_in_flange));
       design.kinds.push_back(PoseKind::kOrientation);
     }

@@ -7,6 +7,7 @@
 #include "tcpcal/camera/triangulation.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 
@@ -27,7 +28,7 @@ Eigen::Matrix<double, 3, 6> TcpInBaseRobotJacobian(const Rigid3& base_from_flang
 }
 
 Eigen::Matrix<double, 6, 6> RobotPoseCovariance(const NoiseModel& noise) {
-  const double sigma_rad = noise.robot_sigma_deg * std::numbers::pi / 180.0;
+  const double sigma_rad = noise.robot_sigma_deg * kDegToRad;
   Eigen::Matrix<double, 6, 1> d;
   d << Eigen::Vector3d::Constant(sigma_rad * sigma_rad),
       Eigen::Vector3d::Constant(noise.robot_sigma_mm * noise.robot_sigma_mm);

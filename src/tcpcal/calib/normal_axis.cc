@@ -1,11 +1,10 @@
 #include "tcpcal/calib/normal_axis.h"
+#include "tcpcal/util/units.h"
 
 #include <cmath>
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;

@@ -1,4 +1,4 @@
-// The tool axis from one disk's normal (issue G: the single-disk case, no extra hardware). The
+// The tool axis from one disk's normal (the single-disk case, no extra hardware). The
 // disk's supporting plane, resolved by stereo (vision/circle_pose.h), gives its normal n_i in the
 // sensor frame at every pose; with sensor_from_base known (the TCP calibration's), each pose
 // gives the normal in the flange, a_i = R_i^T R0^T n_i, and the tool axis is their mean

@@ -8,15 +8,14 @@
 #include <cmath>
 #include <random>
 
-#include "tcpcal/calib/synthetic_scene.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/sim/synthetic_scene.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 // The paper design; the disk's normal along the true axis (tilted 0.3 deg from flange z),
 // seen in the sensor with isotropic angular noise sigma_deg.

@@ -11,11 +11,10 @@
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::vector<Rigid3> Poses(const std::vector<PointSample>& samples) {
   return BaseFromFlanges(samples);

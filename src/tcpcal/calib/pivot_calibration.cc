@@ -10,14 +10,13 @@
 #include <random>
 #include <sstream>
 
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct PivotSolution {
   Eigen::Vector3d tcp, fixed;

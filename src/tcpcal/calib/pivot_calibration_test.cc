@@ -7,6 +7,7 @@
 #include <random>
 
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -36,8 +37,7 @@ TouchUps MakeTouchUps(int n, double alignment_mm, double outlier_fraction, uint6
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d rvec(uniform(rng), uniform(rng), 2.0 * uniform(rng));
     const Eigen::Quaterniond q =
-        (down * QuaternionFromRotationVector(rvec * tilt_deg * std::numbers::pi / 180.0))
-            .normalized();
+        (down * QuaternionFromRotationVector(rvec * tilt_deg * kDegToRad)).normalized();
     Eigen::Vector3d miss = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)) * alignment_mm;
     const bool outlier = i < num_outliers;
     if (outlier) {

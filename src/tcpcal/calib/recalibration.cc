@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/util/gaussian_statistics.h"
 
 namespace tcpcal {
 

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tcpcal/calib/synthetic_scene.h"
+#include "tcpcal/sim/synthetic_scene.h"
 
 namespace tcpcal {
 namespace {

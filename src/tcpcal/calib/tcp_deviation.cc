@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
 
 namespace tcpcal {
 namespace {

@@ -1,4 +1,4 @@
-// The after-collision check's statistic (issue G.5): has the TCP moved from the stored one?
+// The after-collision check's statistic: has the TCP moved from the stored one?
 //
 // CombineTcpChecks (what `tcpcal check` uses): each check pose i gives the target centre's
 // deviation from where the stored calibration predicts it, d_i = p_i - f_i(theta_ref), in the

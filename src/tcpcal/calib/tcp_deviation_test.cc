@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tcpcal/calib/maximum_likelihood.h"
-#include "tcpcal/calib/synthetic_scene.h"
+#include "tcpcal/sim/synthetic_scene.h"
 
 namespace tcpcal {
 namespace {
@@ -64,7 +64,7 @@ std::vector<PointSample> Bumped(const Scenario& s, const Eigen::Vector3d& bump_m
   return bumped;
 }
 
-// Acceptance of issue G: false-alarm rate <= 1 % over 200 seeded trials at the default
+// Acceptance: false-alarm rate <= 1 % over 200 seeded trials at the default
 // tolerance (0.1 mm, significance 0.01), and 0.8 mm bumps detected. The chi-square part alone
 // (tolerance 0) must stay near its nominal 1 % too, which checks the covariance.
 TEST(TcpDeviation, FalseAlarmRateAndBumpDetectionOver200Trials) {

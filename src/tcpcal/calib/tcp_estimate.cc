@@ -3,8 +3,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
 
 namespace tcpcal {
 

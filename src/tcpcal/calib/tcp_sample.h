@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tcpcal/geometry/rigid3.h"
-#include "tcpcal/sim/trajectory.h"  // PoseKind, the kind column of poses.csv
+#include "tcpcal/tool/pose_kind.h"
 
 namespace tcpcal {
 

@@ -5,14 +5,13 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::string Deg(double x) {
   char buf[32];

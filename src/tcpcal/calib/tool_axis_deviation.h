@@ -1,4 +1,4 @@
-// The after-collision check of the tool's orientation (issue G.5): has the tool axis turned
+// The after-collision check of the tool's orientation: has the tool axis turned
 // from the stored one?
 //
 // The current tool frame is a tool-frame estimate with the cell held fixed (EstimateToolFrame

@@ -8,13 +8,12 @@
 #include <random>
 
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 Matrix6d RotationCovariance(double sigma_deg) {
   Matrix6d c = Matrix6d::Identity() * 1e-4;

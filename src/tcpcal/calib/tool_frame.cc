@@ -18,17 +18,16 @@
 
 #include "tcpcal/calib/ceres_solve.h"
 #include "tcpcal/calib/cramer_rao_bound.h"
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::string FormatG(double v, int precision = 3) {
   std::ostringstream os;

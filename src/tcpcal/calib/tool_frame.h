@@ -1,4 +1,4 @@
-// The full tool frame (issue G): flange_from_tool, rotation and translation, by maximum
+// The full tool frame: flange_from_tool, rotation and translation, by maximum
 // likelihood on the pixels of every target the tool carries, in one cost (docs/solvers.md,
 // "Tool frame").
 //
@@ -58,7 +58,7 @@ struct ToolFrameOptions {
   // Never below this many poses (5 with sensor_from_base unknown, 2 known).
   int min_poses = 5;
   // With the cell known one pose suffices: its targets give 4K >= 8 residuals for at most 6
-  // parameters (the quick check of issue G from 1-3 poses).
+  // parameters (the quick check from 1-3 poses).
   int min_poses_known_cell = 1;
   int max_reweightings = 4;
   int max_iterations = 100;
@@ -143,7 +143,7 @@ bool PredictTargetPixels(const StereoRig& rig, const Rigid3& base_from_flange,
 // TCP) taken from the 12x12 one, the residuals in px.
 TcpEstimate AsTcpEstimate(const ToolFrameEstimate& estimate);
 
-// The user's tool-frame convention (issue G.3, `--tool-z-from`/`--tool-x-toward`): the rotation
+// The user's tool-frame convention (`--tool-z-from`/`--tool-x-toward`): the rotation
 // tool_from_user whose columns are the user's axes in the declared tool frame, with
 //   z = the direction from target z_from to the tool origin (the TCP), or the declared z;
 //   x = the direction from the TCP toward target x_toward, made perpendicular to z, or the

@@ -1,4 +1,4 @@
-// The tool-frame solver (issue G): its Jacobians against numeric differences, exactness on
+// The tool-frame solver: its Jacobians against numeric differences, exactness on
 // noise-free pixels, Monte-Carlo against its Cramer-Rao bound for a three-target tool, the
 // collinear (axis-only) case said plainly, the one-pose check with a known cell, outliers and
 // refused inputs. Geometry: the paper-2015 rig and the paper's 6 + 6 design.
@@ -10,8 +10,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tcpcal/calib/synthetic_tool_scene.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/sim/synthetic_tool_scene.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -25,11 +26,16 @@ const StereoRig& PaperRig() {
 
 // A tip target at the TCP and two 20 mm away across the tool axis: the full frame.
 std::vector<ToolTarget> ThreeTargets() {
-  return {{"tip", {0, 0, 0}}, {"x", {20, 0, 0}}, {"y", {0, 20, 0}}};
+  return {{.id = "tip", .p_in_tool = Eigen::Vector3d(0, 0, 0)},
+          {.id = "x", .p_in_tool = Eigen::Vector3d(20, 0, 0)},
+          {.id = "y", .p_in_tool = Eigen::Vector3d(0, 20, 0)}};
 }
 
 // Two on the tool axis (a sleeve): the axis only.
-std::vector<ToolTarget> SleeveTargets() { return {{"tip", {0, 0, 0}}, {"back", {0, 0, -20}}}; }
+std::vector<ToolTarget> SleeveTargets() {
+  return {{.id = "tip", .p_in_tool = Eigen::Vector3d(0, 0, 0)},
+          {.id = "back", .p_in_tool = Eigen::Vector3d(0, 0, -20)}};
+}
 
 // The paper design with a generic tool rotation.
 ToolScene MakeScene(const std::vector<ToolTarget>& targets, const NoiseModel& noise,
@@ -52,14 +58,22 @@ TEST(ToolFrame, ClassifiesTheTargetGeometry) {
   EXPECT_EQ(ClassifyTargets(ThreeTargets()).value(), ToolFrameObservability::kFull);
   EXPECT_EQ(ClassifyTargets(SleeveTargets()).value(), ToolFrameObservability::kAxis);
   const StatusOr<ToolFrameObservability> off =
-      ClassifyTargets({{"a", {5, 0, 0}}, {"b", {5, 0, -20}}});
+      ClassifyTargets({{.id = "a", .p_in_tool = Eigen::Vector3d(5, 0, 0)},
+                       {.id = "b", .p_in_tool = Eigen::Vector3d(5, 0, -20)}});
   ASSERT_FALSE(off.ok());
   EXPECT_THAT(off.status().message(), HasSubstr("misses the tool origin (the TCP) by 5 mm"));
-  EXPECT_THAT(ClassifyTargets({{"a", {0, 0, 0}}}).status().message(),
-              HasSubstr("at least two targets"));
-  EXPECT_THAT(ClassifyTargets({{"a", {0, 0, 0}}, {"a", {1, 0, 0}}}).status().message(),
+  EXPECT_THAT(
+      ClassifyTargets({{.id = "a", .p_in_tool = Eigen::Vector3d(0, 0, 0)}}).status().message(),
+      HasSubstr("at least two targets"));
+  EXPECT_THAT(ClassifyTargets({{.id = "a", .p_in_tool = Eigen::Vector3d(0, 0, 0)},
+                               {.id = "a", .p_in_tool = Eigen::Vector3d(1, 0, 0)}})
+                  .status()
+                  .message(),
               HasSubstr("appears twice"));
-  EXPECT_THAT(ClassifyTargets({{"a", {0, 0, 0}}, {"b", {0.1, 0, 0}}}).status().message(),
+  EXPECT_THAT(ClassifyTargets({{.id = "a", .p_in_tool = Eigen::Vector3d(0, 0, 0)},
+                               {.id = "b", .p_in_tool = Eigen::Vector3d(0.1, 0, 0)}})
+                  .status()
+                  .message(),
               HasSubstr("all at one point"));
 }
 
@@ -130,7 +144,7 @@ TEST(ToolFrame, ExactOnNoiseFreePixels) {
   EXPECT_EQ(e->dof, 4 * 36 - 12);
 }
 
-// The acceptance of issue G in miniature (bench/tool_frame has the full run): the TCP's RMS
+// The acceptance in miniature (bench/tool_frame has the full run): the TCP's RMS
 // error within 1.10 x the bound, the reported sigma honest, the axis well under 0.02 deg.
 TEST(ToolFrame, MonteCarloAttainsTheCramerRaoBound) {
   const NoiseModel noise = Noise(0.05, 0.02, 0.002);
@@ -142,7 +156,7 @@ TEST(ToolFrame, MonteCarloAttainsTheCramerRaoBound) {
   const double crlb_tcp_mm =
       std::sqrt(crlb->block<3, 3>(kToolTranslationIndex, kToolTranslationIndex).trace());
   const Eigen::Matrix3d phi = crlb->block<3, 3>(kToolRotationIndex, kToolRotationIndex);
-  const double crlb_axis_deg = std::sqrt(phi(0, 0) + phi(1, 1)) * 180.0 / M_PI;
+  const double crlb_axis_deg = std::sqrt(phi(0, 0) + phi(1, 1)) * kRadToDeg;
 
   const int trials = 100;
   double sum_tcp = 0.0, sum_axis = 0.0, sum_reported_tcp = 0.0, sum_reported_axis = 0.0;

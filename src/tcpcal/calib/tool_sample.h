@@ -1,4 +1,4 @@
-// The data a full tool-frame calibration consumes (issue G): a tool carrying several targets at
+// The data a full tool-frame calibration consumes: a tool carrying several targets at
 // known positions in its own frame, each seen in both images at each robot pose. The model
 // (docs/solvers.md, "Tool frame"): for target k at p_k in the tool frame,
 //   p_k_in_sensor_i = sensor_from_base * base_from_flange_i * flange_from_tool * p_k,
@@ -13,15 +13,9 @@
 
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/geometry/rigid3.h"
+#include "tcpcal/tool/tool_target.h"
 
 namespace tcpcal {
-
-// A target on the tool: its identity (as dataset.json's `targets` names it) and where its
-// centre is in the tool frame. The TCP is the tool frame's origin.
-struct ToolTarget {
-  std::string id;
-  Eigen::Vector3d p_in_tool = Eigen::Vector3d::Zero();  // mm
-};
 
 // One target's centre in both images at one pose (OpenCV pixel convention).
 struct TargetPixels {

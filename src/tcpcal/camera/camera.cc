@@ -54,6 +54,14 @@ Eigen::Matrix3d Camera::K() const {
   return k;
 }
 
+Eigen::Matrix2d Camera::DistortionJacobianPx(const Eigen::Vector2d& undistorted_px) const {
+  const Eigen::Vector2d xn((undistorted_px.x() - cx) / fx, (undistorted_px.y() - cy) / fy);
+  Eigen::Matrix2d dxd_dxn;
+  Distort(xn, &dxd_dxn);
+  const Eigen::Matrix2d f = Eigen::Vector2d(fx, fy).asDiagonal();
+  return f * dxd_dxn * f.inverse();
+}
+
 Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& xn, Eigen::Matrix2d* dxd_dxn) const {
   const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
   const double a = xn.x(), b = xn.y();

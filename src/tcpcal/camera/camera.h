@@ -38,6 +38,11 @@ class Camera {
   // Distort normalised undistorted coordinates xn = (x/z, y/z) into normalised distorted ones.
   Eigen::Vector2d Distort(const Eigen::Vector2d& xn, Eigen::Matrix2d* dxd_dxn = nullptr) const;
 
+  // d(distorted pixel) / d(undistorted pixel) at an undistorted pixel (the pixel an ideal
+  // pinhole camera with this K would see): maps a covariance estimated in undistorted image
+  // coordinates (a conic fitted to undistorted edge points) into the image. 2x2.
+  Eigen::Matrix2d DistortionJacobianPx(const Eigen::Vector2d& undistorted_px) const;
+
   // Pixel of a point in the camera frame. nullopt when z <= 0 (behind or on the camera plane).
   // duv_dp: 2x3 derivative w.r.t. the point; duv_dparams: 2x9 w.r.t. GetParams().
   std::optional<Eigen::Vector2d> Project(

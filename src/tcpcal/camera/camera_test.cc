@@ -1,4 +1,5 @@
 #include "tcpcal/camera/camera.h"
+#include "tcpcal/camera/stereo_rig.h"
 
 #include <gtest/gtest.h>
 
@@ -11,17 +12,7 @@ namespace tcpcal {
 namespace {
 
 // The paper's left camera (Liu et al. 2015, section 3.1), BFLY-PGE-13E4M 1280x1024.
-Camera PaperLeftCamera() {
-  Camera c;
-  c.width = 1280;
-  c.height = 1024;
-  c.fx = 2370.725801;
-  c.fy = 2372.156414;
-  c.cx = 650.453050;
-  c.cy = 529.987091;
-  c.dist << -0.143073, 0.552133, 0.000064, 0.002567, 0.0;
-  return c;
-}
+Camera PaperLeftCamera() { return StereoRigPreset("paper-2015").value().left; }
 
 // A wide-angle lens with every coefficient non-zero, so that each term of the model (k3
 // included) is exercised with a weight that a wrong derivative could not hide.
@@ -169,6 +160,27 @@ TEST(CameraTest, DistortJacobianMatchesNumericalDerivative) {
       }
       EXPECT_LT((analytic - numeric).norm(), 1e-8) << "xn=" << xn.transpose();
     }
+  }
+}
+
+TEST(CameraTest, DistortionJacobianPxMatchesNumericalDerivative) {
+  const Camera camera = StrongDistortionCamera();
+  // The distorted pixel of an undistorted one: K * Distort(K^-1 * uv).
+  const auto distorted_px = [&](const Eigen::Vector2d& uv) {
+    const Eigen::Vector2d xn((uv.x() - camera.cx) / camera.fx, (uv.y() - camera.cy) / camera.fy);
+    const Eigen::Vector2d xd = camera.Distort(xn);
+    return Eigen::Vector2d(camera.fx * xd.x() + camera.cx, camera.fy * xd.y() + camera.cy);
+  };
+  for (const Eigen::Vector2d uv :
+       {Eigen::Vector2d(640, 512), Eigen::Vector2d(100, 900), Eigen::Vector2d(1200, 80)}) {
+    constexpr double kStepPx = 1e-3;
+    Eigen::Matrix2d numeric;
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector2d d = Eigen::Vector2d::Unit(k) * kStepPx;
+      numeric.col(k) = (distorted_px(uv + d) - distorted_px(uv - d)) / (2 * kStepPx);
+    }
+    EXPECT_LT((camera.DistortionJacobianPx(uv) - numeric).cwiseAbs().maxCoeff(), 1e-7)
+        << "at " << uv.transpose();
   }
 }
 

@@ -11,6 +11,7 @@
 #include "tcpcal/camera/stereo_geometry.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -155,7 +156,7 @@ TEST(StereoRigTest, Paper2015GeometryMatchesThePaper) {
 TEST(StereoRigTest, DescribeSymmetricConvergingRig) {
   // Two pinhole cameras 100 mm apart, each turned by 20 degrees toward the other: their axes
   // meet on the bisector at 50 / tan(20 deg) from the baseline.
-  const double theta = 20.0 * M_PI / 180.0;
+  const double theta = 20.0 * kDegToRad;
   StereoRig rig;
   rig.left.width = rig.right.width = 1000;
   rig.left.height = rig.right.height = 800;

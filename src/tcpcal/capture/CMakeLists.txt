@@ -1,7 +1,7 @@
 # GigE Vision capture (Aravis 0.8, Debian's libaravis-dev) and the robot link server.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
-tcpcal_layer(capture DEPS tcpcal_report tcpcal_plan LIBS PkgConfig::ARAVIS TEST_DEPS tcpcal_sim)
+tcpcal_layer(capture DEPS tcpcal_pipeline tcpcal_plan tcpcal_controller LIBS PkgConfig::ARAVIS TEST_DEPS tcpcal_sim)
 if(TARGET capture_test)
   # The in-process fake GigE Vision cell of the tests (two Aravis fake cameras on loopback
   # addresses, serving images rendered by the simulator); not part of the library.

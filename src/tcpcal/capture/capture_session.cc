@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
-#include "tcpcal/sim/dataset_writer.h"
+#include "tcpcal/dataset/dataset_manifest.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
@@ -86,22 +86,16 @@ CaptureSession::CaptureSession(const CaptureSessionOptions& options, StereoFrame
 }
 
 void CaptureSession::WriteDatasetJson() const {
-  json ids = json::array();
-  for (const RobotPose& p : accepted_) ids.push_back(p.id);
-  json marker = {{"type", options_.marker_type == MarkerType::kSphere ? "sphere" : "disk"},
-                 {"diameter_mm", options_.marker_diameter_mm},
-                 {"center_in_tool_mm", {0.0, 0.0, 0.0}}};
-  if (options_.marker_type == MarkerType::kDisk) marker["normal_in_tool"] = {0.0, 0.0, 1.0};
-  const json j = {{"format", kDatasetFormatName},
-                  {"version", kDatasetFormatVersion},
-                  {"source", kCaptureDatasetSource},
-                  {"pose_format", "abb"},
-                  {"pose_frame", "base_from_flange"},
-                  {"rig", "rig.yaml"},
-                  {"rig_name", options_.rig.name},
-                  {"markers", json::array({marker})},
-                  {"ids", ids}};
-  WriteFileAtomically(options_.out_dir / "dataset.json", j.dump(2) + "\n");
+  DatasetManifest manifest;
+  manifest.source = kCaptureDatasetSource;
+  manifest.rig_name = options_.rig.name;
+  ToolTarget target;
+  target.type = options_.marker_type;
+  target.diameter_mm = options_.marker_diameter_mm;
+  manifest.targets = {target};
+  manifest.declares_targets = true;
+  for (const RobotPose& p : accepted_) manifest.ids.push_back(p.id);
+  WriteDatasetManifest(options_.out_dir / "dataset.json", manifest);
 }
 
 PoseOutcome CaptureSession::AddPose(int index, const std::string& id,

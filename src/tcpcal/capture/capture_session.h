@@ -24,8 +24,8 @@
 #include "tcpcal/capture/frame_quality.h"
 #include "tcpcal/capture/stereo_frame_source.h"
 #include "tcpcal/dataset/pose_file.h"
-#include "tcpcal/report/dataset_calibration.h"
-#include "tcpcal/sim/marker.h"
+#include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/status.h"
 
 namespace tcpcal {
@@ -37,7 +37,7 @@ struct CaptureSessionOptions {
   // The calibrated stereo rig (`tcpcal calibrate-rig`), written to rig.yaml.
   StereoRig rig;
   // The target on the tool (dataset.json "markers"): type and diameter.
-  MarkerType marker_type = MarkerType::kDisk;
+  TargetType marker_type = TargetType::kDisk;
   double marker_diameter_mm = 6.0;
   // Refuse a pose unless the target is found in both images (frame_quality.h).
   bool require_target = true;

@@ -1,5 +1,5 @@
 // `tcpcal serve`: the TCP server a robot program connects to (the robot link, protocol in
-// plan/robot_link.h and docs/robot-link.md). At each stop the program sends its flange pose;
+// controller/robot_link.h and docs/robot-link.md). At each stop the program sends its flange pose;
 // the server grabs both cameras through the capture session (capture_session.h), which checks
 // the target and stores the pose, and answers OK or an error the program shows on the pendant.
 // After the last pose the program sends DONE and the server calibrates the folder it wrote
@@ -22,8 +22,8 @@
 #include <string_view>
 
 #include "tcpcal/capture/capture_session.h"
-#include "tcpcal/geometry/vendor_pose.h"
-#include "tcpcal/plan/robot_link.h"
+#include "tcpcal/controller/robot_link.h"
+#include "tcpcal/controller/vendor_pose.h"
 
 namespace tcpcal {
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "tcpcal/plan/robot_link.h"
+#include "tcpcal/controller/robot_link.h"
 
 namespace tcpcal {
 namespace {

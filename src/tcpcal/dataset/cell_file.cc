@@ -239,7 +239,7 @@ CellFile ParseCellJson(const std::string& text, const std::string& file) {
       r.Covariance(r.At(tool, "tool", "tcp_covariance_mm2"), "tool.tcp_covariance_mm2", 3);
   cell.tool.cell_tcp_covariance =
       r.MatrixOf(r.At(tool, "tool", "cell_tcp_covariance"), "tool.cell_tcp_covariance", 6, 3);
-  // Cells written before issue G have no "frame": the TCP only.
+  // Cells written before tool frames have no "frame": the TCP only.
   if (tool.contains("frame")) cell.tool.frame = r.String(tool.at("frame"), "tool.frame");
   if (cell.tool.frame != "position" && cell.tool.frame != "axis" && cell.tool.frame != "full")
     r.Fail("tool.frame",

@@ -1,5 +1,5 @@
-// cell.json: what a full calibration knows about a cell, kept for the after-collision workflow
-// (issue G.4): the stereo rig, sensor_from_base with its covariance, and the tool. With it a
+// cell.json: what a full calibration knows about a cell, kept for the after-collision workflow:
+// the stereo rig, sensor_from_base with its covariance, and the tool. With it a
 // later `tcpcal calibrate DIR --cell cell.json` re-calibrates the tool from a few orientation
 // poses (the sensor and base held fixed, RecalibrateTcp) and `tcpcal check` compares the current
 // TCP with the stored one. Format: docs/formats.md "cell.json".
@@ -34,7 +34,7 @@ struct CellTool {
   // calibration's 9x9 covariance, columns 6..8; after a re-calibration its
   // RecalibrationCellTcpCovariance (calib/tcp_deviation.h), so a check counts the cell once.
   Eigen::Matrix<double, 6, 3> cell_tcp_covariance = Eigen::Matrix<double, 6, 3>::Zero();
-  // What of the tool's orientation was calibrated (issue G, several targets): "position" (the
+  // What of the tool's orientation was calibrated (several targets): "position" (the
   // TCP only; flange_from_tool's rotation is the identity and means nothing), "axis" (collinear
   // targets: the direction axis_in_tool is calibrated, the turn about it is convention) or
   // "full". With "axis" or "full", flange_from_tool_covariance is the estimate's 6x6 (phi rad

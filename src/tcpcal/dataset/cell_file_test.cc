@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "tcpcal/calib/maximum_likelihood.h"
-#include "tcpcal/calib/synthetic_scene.h"
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/util/input_error.h"
 
 namespace tcpcal {

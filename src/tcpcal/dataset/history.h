@@ -1,4 +1,4 @@
-// The calibration history (issue G.6): every `calibrate --cell` and `check` appends one record
+// The calibration history: every `calibrate --cell` and `check` appends one record
 // to an SQLite database, so that a tool's drift can be followed and a quality engineer can show
 // what was measured when. Format and schema: docs/formats.md "History database".
 //

@@ -10,12 +10,10 @@
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr double kDegToRad = M_PI / 180.0;
 
 std::string Lower(std::string_view s) {
   std::string out(s);

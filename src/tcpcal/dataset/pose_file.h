@@ -16,8 +16,8 @@
 //   fanuc-text, yaskawa-text   "X .. Y .. Z .. W .. P .. R .." lines (Rx Ry Rz for Yaskawa)
 //   ur-text    (urscript)  p[x,y,z,rx,ry,rz] lines, optionally "name = p[...]"
 //
-// The vendor numbers and text are geometry/vendor_pose.h's (the same validation: unit
-// quaternions within 1e-3, UR lengths in metres, finite numbers). The CSV is the [B] dataset
+// The vendor numbers and text are controller/vendor_pose.h's (the same validation: unit
+// quaternions within 1e-3, UR lengths in metres, finite numbers). The CSV is the dataset
 // folder's poses.csv (sim/dataset_writer.h) generalised to every convention: the `abb` form is
 // exactly that file. Column names are matched case-insensitively, in any order; columns other
 // than these are an error (a misspelt name must not be silently ignored).
@@ -29,8 +29,8 @@
 #include <string_view>
 #include <vector>
 
+#include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/geometry/rigid3.h"
-#include "tcpcal/geometry/vendor_pose.h"
 #include "tcpcal/robot/serial_chain.h"
 #include "tcpcal/sim/trajectory.h"
 

@@ -11,6 +11,7 @@
 
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -33,7 +34,7 @@ double RotationTolRad(PoseConvention c) {
     case PoseConvention::kUr:
       return std::sqrt(3.0) * kHalfUlp6 * kSlack + 2e-9;
     default:
-      return 3.0 * kHalfUlp6 * M_PI / 180.0 * kSlack;
+      return 3.0 * kHalfUlp6 * kDegToRad * kSlack;
   }
 }
 
@@ -94,7 +95,7 @@ TEST(PoseFileFormat, DocumentedColumnHeaders) {
     for (const std::string& c : PoseCsvColumns(ParsePoseFileFormat(name))) h += c + ",";
     return h;
   };
-  // The [B] dataset folder's poses.csv (sim/dataset_writer.cc writes this header).
+  // The dataset folder's poses.csv (sim/dataset_writer.cc writes this header).
   EXPECT_EQ(header("abb"), "id,x_mm,y_mm,z_mm,q1,q2,q3,q4,");
   EXPECT_EQ(header("kuka"), "id,x_mm,y_mm,z_mm,a_deg,b_deg,c_deg,");
   EXPECT_EQ(header("fanuc"), "id,x_mm,y_mm,z_mm,w_deg,p_deg,r_deg,");
@@ -178,7 +179,7 @@ TEST(PoseFileJoints, ControllerJointsThroughNominalForwardKinematics) {
             1e-12);
   // Controller joints, not serial: the parallel linkage (q_serial_3 = q_ctrl_3 - q_ctrl_2).
   const Joints q_ctrl_deg = (Joints() << 5, 20, -15, 30, -40, 60).finished();
-  Joints q_serial = q_ctrl_deg * M_PI / 180.0;
+  Joints q_serial = q_ctrl_deg * kDegToRad;
   q_serial[2] -= q_serial[1];
   EXPECT_LT(TranslationDistance(p[2].base_from_flange, robot.BaseFromFlange(q_serial)), 1e-9);
   EXPECT_EQ(*p[2].q_controller_deg, q_ctrl_deg);

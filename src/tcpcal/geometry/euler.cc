@@ -4,11 +4,10 @@
 
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadPerDeg = M_PI / 180.0;
 
 // sin and cos of an angle in degrees, reduced to [-45, 45] deg in degrees before converting,
 // so that multiples of 90 deg give exact 0 and +-1: a pasted B = 90 is then exactly at gimbal
@@ -16,7 +15,7 @@ constexpr double kRadPerDeg = M_PI / 180.0;
 void SinCosDeg(double deg, double* s, double* c) {
   TCPCAL_CHECK_MSG(std::isfinite(deg), "angle " << deg << " deg is not finite");
   const double quadrant = std::round(deg / 90.0);
-  const double r = (deg - 90.0 * quadrant) * kRadPerDeg;
+  const double r = (deg - 90.0 * quadrant) * kDegToRad;
   const double sr = std::sin(r);
   const double cr = std::cos(r);
   double k = std::fmod(quadrant, 4.0);
@@ -34,7 +33,7 @@ void SinCosDeg(double deg, double* s, double* c) {
 
 // Radians to degrees in (-180, 180], without negative zeros (they would print as -0.000000).
 double ToDegreesHalfOpen(double rad) {
-  double deg = rad / kRadPerDeg;
+  double deg = rad / kDegToRad;
   if (deg <= -180.0) deg += 360.0;
   return deg + 0.0;
 }

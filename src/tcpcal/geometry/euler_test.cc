@@ -6,6 +6,7 @@
 #include <random>
 
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -16,7 +17,7 @@ constexpr double kMatrixTol = 1e-14;
 constexpr double kAngleTolDeg = 1e-11;
 
 Eigen::Matrix3d EigenZyx(const Eigen::Vector3d& abc_deg) {
-  const Eigen::Vector3d rad = abc_deg * (M_PI / 180.0);
+  const Eigen::Vector3d rad = abc_deg * kDegToRad;
   return (Eigen::AngleAxisd(rad[0], Eigen::Vector3d::UnitZ()) *
           Eigen::AngleAxisd(rad[1], Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rad[2], Eigen::Vector3d::UnitX()))
@@ -131,7 +132,7 @@ TEST(EulerTest, NearGimbalLockReproducesTheRotation) {
         const Eigen::Matrix3d r = RotationFromEulerZyxDeg({ac(rng), b, ac(rng)});
         const Eigen::Vector3d abc = EulerZyxDegFromRotation(r);
         // Below the threshold the dropped rotation is 2 cos(b) sin(c/2) <= 2 cos(b) rad.
-        const double cos_b = std::cos((90.0 - off_deg) * M_PI / 180.0);
+        const double cos_b = std::cos((90.0 - off_deg) * kDegToRad);
         const double tol = cos_b < kGimbalLockCosine ? 2.0 * cos_b + 1e-13 : 1e-13;
         EXPECT_LT(RotationError(RotationFromEulerZyxDeg(abc), r), tol)
             << "b = " << b << " -> " << abc.transpose();

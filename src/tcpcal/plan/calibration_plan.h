@@ -20,8 +20,8 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/robot/serial_chain.h"
-#include "tcpcal/sim/marker.h"
 #include "tcpcal/sim/trajectory.h"
+#include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/status.h"
 
 namespace tcpcal {
@@ -33,7 +33,7 @@ struct CalibrationPlanOptions {
   // along it unobservable.
   TrajectoryOptions trajectory;
   // The target on the tool, in the tool frame (default: a 6 mm disk at the TCP facing +z).
-  Marker marker;
+  ToolTarget marker;
   // The robot's nominal chain for reachability (IK within joint limits, seeded at the start
   // pose's joints so every pose keeps the start's arm configuration); nullptr: no check.
   const SerialChain* robot = nullptr;

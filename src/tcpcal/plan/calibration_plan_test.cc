@@ -8,13 +8,12 @@
 #include "tcpcal/plan/design_sigma.h"
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/sim/cell.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 struct PlanSetup {
   Cell cell;
@@ -35,7 +34,7 @@ PlanSetup PaperSetup() {
 // Visibility recomputed from scratch: the disk's outline (36 points) projected through the
 // full lens model at the plan's assumed sensor pose lies `margin` inside both images, and the
 // disk faces both cameras within 60 deg.
-void ExpectVisible(const StereoRig& rig, const CalibrationPlan& plan, const Marker& marker,
+void ExpectVisible(const StereoRig& rig, const CalibrationPlan& plan, const ToolTarget& marker,
                    const Rigid3& flange_from_tool, double margin_px) {
   for (const TrajectoryPose& pose : plan.poses) {
     const Rigid3 left_from_tool =
@@ -44,7 +43,7 @@ void ExpectVisible(const StereoRig& rig, const CalibrationPlan& plan, const Mark
       const Camera& camera = cam == 0 ? rig.left : rig.right;
       const Rigid3 camera_from_tool =
           cam == 0 ? left_from_tool : rig.right_from_left * left_from_tool;
-      const Eigen::Vector3d centre = camera_from_tool * marker.center_in_tool;
+      const Eigen::Vector3d centre = camera_from_tool * marker.p_in_tool;
       const Eigen::Vector3d normal = camera_from_tool.rotation * marker.normal_in_tool;
       EXPECT_LT(std::acos(normal.dot(-centre.normalized())), 60.0 * kDegToRad) << pose.id;
       const Eigen::Vector3d u = normal.unitOrthogonal();

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "tcpcal/calib/cramer_rao_bound.h"
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
 
 namespace tcpcal {
 

@@ -1,1 +1,1 @@
-tcpcal_layer(report DEPS tcpcal_dataset tcpcal_calib tcpcal_vision tcpcal_sim LIBS nlohmann_json::nlohmann_json opencv_imgcodecs)
+tcpcal_layer(report DEPS tcpcal_pipeline tcpcal_controller LIBS nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -7,18 +7,18 @@
 #include <set>
 #include <sstream>
 
-#include "tcpcal/calib/gaussian_statistics.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/camera/triangulation.h"
 #include "tcpcal/report/html.h"
 #include "tcpcal/report/svg_chart.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr const char* kLeftColor = "#1f6fb4";
 constexpr const char* kRightColor = "#e07b1a";
 constexpr const char* k3dColor = "#5b4bb7";

@@ -118,7 +118,7 @@ struct CalibrationReport {
   std::optional<double> sigma_px;
   std::optional<QualityGateResult> quality_gate;
   std::vector<ToolDataSnippet> tool_data;
-  // The tool frame's orientation when several targets gave it (issue G): rows such as
+  // The tool frame's orientation when several targets gave it: rows such as
   // {"frame", "full (3 targets)"}, {"rotation q_wxyz", "..."}, {"sigma of tool z", "0.009 deg"}.
   std::vector<ReportKeyValue> tool_frame;
   std::vector<std::string> warnings;       // the run's own; the estimates' are added automatically

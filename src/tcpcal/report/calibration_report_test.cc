@@ -11,6 +11,7 @@
 #include "tcpcal/report/testing/xml_check.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
@@ -177,9 +178,8 @@ TEST_F(CalibrationReportTest, ResidualsVanishAtTheTruthAndTiltsAreTheTrajectorys
     EXPECT_LT(f.residual_right_px->norm(), 1e-8) << f.id;
     EXPECT_LT(f.residual_mm->norm(), 1e-6) << f.id;
     // Repeatability noise (0.002 deg) moves the true flange a little off the commanded tilt.
-    const double expected = report.poses[i].kind == PoseKind::kOrientation
-                                ? sim.trajectory.tilt_rad * 180.0 / M_PI
-                                : 0.0;
+    const double expected =
+        report.poses[i].kind == PoseKind::kOrientation ? sim.trajectory.tilt_rad * kRadToDeg : 0.0;
     EXPECT_NEAR(f.tilt_from_first_deg, expected, 0.02) << f.id;
   }
   // At the start pose the cell makes the disk face both cameras at 18.4 deg (sim/cell.h).

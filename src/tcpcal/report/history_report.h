@@ -1,4 +1,4 @@
-// The history's drift report (`tcpcal history --report FILE.html`, issue G.6): per tool, one SVG
+// The history's drift report (`tcpcal history --report FILE.html`): per tool, one SVG
 // chart per TCP component over the records in order, calibrations as squares and checks as
 // circles (green pass, red fail), each with its +-1 sigma bar, on the tolerance band around the
 // reference each record was judged against (a check's reference is its TCP minus its deviation;

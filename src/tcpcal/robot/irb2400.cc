@@ -1,25 +1,22 @@
 #include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/units.h"
 
 #include <cmath>
 
 namespace tcpcal {
-namespace {
-
-constexpr double kDeg = M_PI / 180.0;
-
-}  // namespace
+namespace {}  // namespace
 
 SerialChainParameters Irb2400Parameters() {
   SerialChainParameters p;
   p.name = "ABB IRB 2400";
   p.convention = DhConvention::kStandard;
   //         a_mm  alpha_rad  d_mm   theta_offset_rad
-  p.dh[0] = {100.0, -90 * kDeg, 615.0, 0.0};
-  p.dh[1] = {705.0, 0.0, 0.0, -90 * kDeg};
-  p.dh[2] = {135.0, -90 * kDeg, 0.0, 0.0};
-  p.dh[3] = {0.0, 90 * kDeg, 755.0, 0.0};
-  p.dh[4] = {0.0, -90 * kDeg, 0.0, 0.0};
-  p.dh[5] = {0.0, 0.0, 85.0, 180 * kDeg};
+  p.dh[0] = {100.0, -90 * kDegToRad, 615.0, 0.0};
+  p.dh[1] = {705.0, 0.0, 0.0, -90 * kDegToRad};
+  p.dh[2] = {135.0, -90 * kDegToRad, 0.0, 0.0};
+  p.dh[3] = {0.0, 90 * kDegToRad, 755.0, 0.0};
+  p.dh[4] = {0.0, -90 * kDegToRad, 0.0, 0.0};
+  p.dh[5] = {0.0, 0.0, 85.0, 180 * kDegToRad};
   // The URDF's radian values (abb_irb2400_support), which are ABB's degree ranges rounded.
   p.controller_limits[0] = {-3.1416, 3.1416};
   p.controller_limits[1] = {-1.7453, 1.9199};
@@ -47,11 +44,11 @@ Joints SerialFromControllerJoints(const Joints& q_controller) {
 }
 
 Joints SerialFromControllerDegrees(const Joints& q_controller_deg) {
-  return SerialFromControllerJoints(q_controller_deg * kDeg);
+  return SerialFromControllerJoints(q_controller_deg * kDegToRad);
 }
 
 Joints ControllerDegreesFromSerial(const Joints& q_serial) {
-  return ControllerFromSerialJoints(q_serial) / kDeg;
+  return ControllerFromSerialJoints(q_serial) / kDegToRad;
 }
 
 }  // namespace tcpcal

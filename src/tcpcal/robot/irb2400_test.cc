@@ -6,11 +6,10 @@
 #include <random>
 
 #include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // An independent model of the same robot, written the way the ROS-I URDF states it (joint
 // origins and axes, no DH), to check the DH table against.
@@ -70,7 +69,7 @@ TEST(Irb2400Test, ControllerJoint3IsSerialQ3PlusQ2) {
   Joints q_controller_deg;
   q_controller_deg << 10, 20, -30, 40, 50, 60;
   const Joints q = SerialFromControllerDegrees(q_controller_deg);
-  EXPECT_NEAR(q[2], -50 * kDeg, 1e-15);
+  EXPECT_NEAR(q[2], -50 * kDegToRad, 1e-15);
   EXPECT_LT((ControllerDegreesFromSerial(q) - q_controller_deg).norm(), 1e-12);
 }
 
@@ -80,24 +79,24 @@ TEST(Irb2400Test, ControllerAxis2AloneKeepsTheForearmLevel) {
   const SerialChain robot = Irb2400();
   Joints q_controller = Joints::Zero();
   const Rigid3 before = robot.BaseFromFlange(robot.SerialFromControllerJoints(q_controller));
-  q_controller[1] = 20 * kDeg;
+  q_controller[1] = 20 * kDegToRad;
   const Rigid3 after = robot.BaseFromFlange(robot.SerialFromControllerJoints(q_controller));
   EXPECT_LT(RotationDistance(before, after), 1e-12);
-  EXPECT_NEAR(after.translation.z() - before.translation.z(), 705 * (std::cos(20 * kDeg) - 1),
+  EXPECT_NEAR(after.translation.z() - before.translation.z(), 705 * (std::cos(20 * kDegToRad) - 1),
               1e-9);
-  EXPECT_NEAR(after.translation.x() - before.translation.x(), 705 * std::sin(20 * kDeg), 1e-9);
+  EXPECT_NEAR(after.translation.x() - before.translation.x(), 705 * std::sin(20 * kDegToRad), 1e-9);
 }
 
 TEST(Irb2400Test, LimitsBoundControllerJoints) {
   const SerialChain robot = Irb2400();
   // Serial q3 = 0 with q2 = 100 deg puts controller joint 3 at 100 deg, beyond 65 deg.
   Joints q_serial = Joints::Zero();
-  q_serial[1] = 100 * kDeg;
+  q_serial[1] = 100 * kDegToRad;
   const Status status = robot.CheckLimits(q_serial);
   EXPECT_EQ(status.code(), StatusCode::kOutOfRange);
   EXPECT_NE(status.message().find("controller joint 3"), std::string::npos) << status.message();
   // The same controller joint 3 (= 0) reached with serial q3 = -q2 is fine.
-  q_serial[2] = -100 * kDeg;
+  q_serial[2] = -100 * kDegToRad;
   EXPECT_TRUE(robot.WithinLimits(q_serial));
 }
 

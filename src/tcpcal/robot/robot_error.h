@@ -26,6 +26,7 @@
 
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/robot/serial_chain.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 
@@ -37,9 +38,9 @@ struct KinematicErrorOptions {
   // Sigma of each DH link length a and offset d, mm.
   double length_sigma_mm = 0.1;
   // Sigma of each DH twist alpha, rad (default 0.01 deg).
-  double twist_sigma_rad = 0.01 * M_PI / 180.0;
+  double twist_sigma_rad = 0.01 * kDegToRad;
   // Sigma of each controller joint's zero offset, rad (default 0.01 deg).
-  double joint_zero_sigma_rad = 0.01 * M_PI / 180.0;
+  double joint_zero_sigma_rad = 0.01 * kDegToRad;
   void Check() const;  // all sigmas finite and >= 0
 };
 
@@ -58,7 +59,7 @@ struct RepeatabilityOptions {
   // Sigma per axis of the flange position scatter of one move, mm.
   double position_sigma_mm = 0.02;
   // Sigma per axis of the flange rotation scatter of one move, rad (default 0.002 deg).
-  double rotation_sigma_rad = 0.002 * M_PI / 180.0;
+  double rotation_sigma_rad = 0.002 * kDegToRad;
   void Check() const;  // finite and >= 0
 };
 

@@ -7,11 +7,10 @@
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 struct Moments {
   double mean = 0.0;
@@ -73,7 +72,7 @@ TEST(RobotErrorTest, ControllerMovesScatterByTheRepeatabilitySigmaInTheBaseFrame
   SimulatedControllerOptions options;
   options.kinematic_errors = {0.0, 0.0, 0.0};
   options.repeatability.position_sigma_mm = 0.05;
-  options.repeatability.rotation_sigma_rad = 0.005 * kDeg;
+  options.repeatability.rotation_sigma_rad = 0.005 * kDegToRad;
   options.seed = 4;
   SimulatedController controller(Irb2400(), options);
   Joints q_controller;
@@ -118,7 +117,7 @@ TEST(RobotErrorTest, ZeroSizeErrorsReproduceTheNominalChain) {
 }
 
 TEST(RobotErrorTest, KinematicErrorsHaveTheirConfiguredSigmas) {
-  const KinematicErrorOptions options{0.1, 0.01 * kDeg, 0.02 * kDeg};
+  const KinematicErrorOptions options{0.1, 0.01 * kDegToRad, 0.02 * kDegToRad};
   std::mt19937_64 rng(10);
   std::vector<double> lengths, twists, zeros;
   for (int robot = 0; robot < 2000; ++robot) {

@@ -10,11 +10,10 @@
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 struct Frame {
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();

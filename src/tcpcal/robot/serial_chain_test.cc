@@ -8,11 +8,11 @@
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // The acceptance bar for FK o IK (issue 3): 1e-9 mm. The IK's own tolerance is 1e-10 mm.
 constexpr double kRoundTripTolMm = 1e-9;
 // 1e-11 rad moves a point 1.5 m away by 1.5e-8 mm; the IK's tolerance is 1e-12 rad.
@@ -215,10 +215,11 @@ TEST(SerialChainTest, IkReportsPosesOnlyReachableOutsideLimits) {
   // Joint 1 limited to +-10 deg: a pose at q1 = 90 deg can be reached only with q1 = 90 deg or
   // (shoulder flipped) -90 deg, both outside.
   SerialChainParameters params = Irb2400Parameters();
-  params.controller_limits[0] = {-10 * kDeg, 10 * kDeg};
+  params.controller_limits[0] = {-10 * kDegToRad, 10 * kDegToRad};
   const SerialChain robot(params);
   Joints gt_q_serial;
-  gt_q_serial << 90 * kDeg, 10 * kDeg, -20 * kDeg, 30 * kDeg, 40 * kDeg, 50 * kDeg;
+  gt_q_serial << 90 * kDegToRad, 10 * kDegToRad, -20 * kDegToRad, 30 * kDegToRad, 40 * kDegToRad,
+      50 * kDegToRad;
   const Rigid3 target = robot.BaseFromFlange(gt_q_serial);
   const IkSummary summary = SolveIkWithSummary(robot, target, Joints::Zero());
   EXPECT_EQ(summary.termination, IkTermination::kJointLimits) << summary.BriefReport();
@@ -240,7 +241,8 @@ TEST(SerialChainTest, IkHonoursTheCoupledJoint3Limit) {
   // the failure is a limit one.
   const SerialChain robot = Irb2400();
   Joints q_serial;
-  q_serial << 0.0, 60 * kDeg, 50 * kDeg, 0.0, 30 * kDeg, 0.0;  // controller joint 3 = 110 deg
+  q_serial << 0.0, 60 * kDegToRad, 50 * kDegToRad, 0.0, 30 * kDegToRad,
+      0.0;  // controller joint 3 = 110 deg
   ASSERT_FALSE(robot.WithinLimits(q_serial));
   const Rigid3 target = robot.BaseFromFlange(q_serial);
   const IkSummary summary = SolveIkWithSummary(robot, target, q_serial);
@@ -269,10 +271,10 @@ TEST(SerialChainTest, IkWrapsJointsThatSpanMoreThanATurn) {
   // still give a solution within limits.
   const SerialChain robot = Irb2400();
   Joints gt_q_serial;
-  gt_q_serial << 0.3, 0.2, 0.1, 0.5, 0.6, 390 * kDeg;
+  gt_q_serial << 0.3, 0.2, 0.1, 0.5, 0.6, 390 * kDegToRad;
   const Rigid3 target = robot.BaseFromFlange(gt_q_serial);
   Joints seed = gt_q_serial;
-  seed[5] = 380 * kDeg;
+  seed[5] = 380 * kDegToRad;
   const StatusOr<Joints> q = SolveIk(robot, target, seed);
   ASSERT_TRUE(q.ok()) << q.status().ToString();
   EXPECT_TRUE(robot.WithinLimits(*q));

@@ -1,1 +1,2 @@
-tcpcal_layer(sim DEPS tcpcal_robot tcpcal_camera LIBS opencv_core opencv_imgproc opencv_imgcodecs TEST_DEPS opencv_calib3d)
+tcpcal_layer(sim DEPS tcpcal_calib tcpcal_robot tcpcal_camera tcpcal_tool LIBS opencv_core opencv_imgproc
+  TEST_DEPS opencv_calib3d)

@@ -1,5 +1,5 @@
-// Planar calibration boards as OpenCV detects them (issue C calibrates the rig from these):
-// chessboards (cv::findChessboardCorners) and symmetric / asymmetric circle grids
+// Planar calibration boards as OpenCV detects them (rig/rig_calibration.h calibrates the rig from
+// these): chessboards (cv::findChessboardCorners) and symmetric / asymmetric circle grids
 // (cv::findCirclesGrid), rendered with the renderer's exact area coverage (renderer.h).
 //
 // Board frame (`target` in docs/conventions.md): origin at the first object point OpenCV

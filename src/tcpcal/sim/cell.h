@@ -31,8 +31,9 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/robot/serial_chain.h"
-#include "tcpcal/sim/marker.h"
+#include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/status.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 
@@ -43,18 +44,17 @@ struct CellOptions {
   // Stereo rig preset (StereoRigPreset names).
   std::string rig_preset = "paper-2015";
   // Controller joints at the start pose, rad (default [0, 10, 0, 0, 45, 0] deg).
-  Joints start_q_controller =
-      (Joints() << 0.0, 10.0, 0.0, 0.0, 45.0, 0.0).finished() * M_PI / 180.0;
+  Joints start_q_controller = (Joints() << 0.0, 10.0, 0.0, 0.0, 45.0, 0.0).finished() * kDegToRad;
   // The true tool: flange_from_tool, translation = the TCP in the flange frame, mm.
   Rigid3 gt_flange_from_tool = Rigid3::Translation(kPaperTcpInFlangeMm);
   // Targets on the tool, in the tool frame. Default: one 6 mm disk at the TCP facing along z.
-  // The first is the TCP target (the one the single-target solvers use); ToolPresetMarkers and
-  // ThreeDiskToolMarkers (marker.h) give the named tools of `tcpcal simulate --tool`.
-  std::vector<Marker> markers = {Marker{}};
+  // The first is the TCP target (the one the single-target solvers use); ToolPresetTargets and
+  // ThreeDiskToolTargets (tool/tool_target.h) give the named tools of `tcpcal simulate --tool`.
+  std::vector<ToolTarget> markers = {ToolTarget{}};
   // The base's up direction, which the sensor's image-up (-y) is aligned with.
   Eigen::Vector3d up_in_base = Eigen::Vector3d::UnitZ();
 
-  // CHECKs finite values, a valid tool rotation, at least one marker (each Marker::Check, ids
+  // CHECKs finite values, a valid tool rotation, at least one marker (each ToolTarget::Check, ids
   // unique), and a non-zero up vector.
   void Check() const;
 };
@@ -69,7 +69,7 @@ struct Cell {
   Rigid3 start_base_from_flange;
   Rigid3 gt_flange_from_tool;
   Rigid3 gt_sensor_from_base;
-  std::vector<Marker> markers;
+  std::vector<ToolTarget> markers;
 
   // gt_sensor_from_base * base_from_flange * gt_flange_from_tool (left camera = sensor).
   Rigid3 SensorFromTool(const Rigid3& base_from_flange) const;

@@ -4,11 +4,11 @@
 
 #include "tcpcal/camera/stereo_geometry.h"
 #include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Construction of the cell is closed-form (no iteration): agreement to rounding.
 constexpr double kGeometryToleranceMm = 1e-9;
 constexpr double kDirectionTolerance = 1e-12;
@@ -18,7 +18,7 @@ TEST(Cell, DefaultPutsTheTcpWhereTheOpticalAxesMeetFacingBothCameras) {
   ASSERT_TRUE(cell.ok()) << cell.status().ToString();
   EXPECT_EQ(cell->rig.name, "paper-2015");
   EXPECT_EQ(cell->markers.size(), 1u);
-  EXPECT_EQ(cell->markers[0].type, MarkerType::kDisk);
+  EXPECT_EQ(cell->markers[0].type, TargetType::kDisk);
   EXPECT_EQ(cell->markers[0].diameter_mm, 6.0);
   EXPECT_TRUE(cell->gt_flange_from_tool.translation.isApprox(kPaperTcpInFlangeMm, 0.0));
 
@@ -46,8 +46,8 @@ TEST(Cell, DefaultPutsTheTcpWhereTheOpticalAxesMeetFacingBothCameras) {
                              .normalized()),
               1.0, kDirectionTolerance);
   // The axes meet at the midpoint only to the rig's gap, so the two angles agree to ~0.1 deg.
-  EXPECT_NEAR(to_left_angle, to_right_angle, 0.2 * kDeg);
-  EXPECT_NEAR(to_left_angle + to_right_angle, geometry.optical_axes_angle_rad, 0.2 * kDeg);
+  EXPECT_NEAR(to_left_angle, to_right_angle, 0.2 * kDegToRad);
+  EXPECT_NEAR(to_left_angle + to_right_angle, geometry.optical_axes_angle_rad, 0.2 * kDegToRad);
 
   // Upright sensor: base up, seen in the sensor, has no component along the roll-free axis
   // normal x (-y) and points to image-up (-y) rather than down.
@@ -88,7 +88,7 @@ TEST(Cell, UnknownPresetAndOutOfLimitStartFail) {
   EXPECT_EQ(MakeCell(options).status().code(), StatusCode::kNotFound);
 
   options = CellOptions{};
-  options.start_q_controller[2] = 80.0 * kDeg;  // J3 stops at 65 deg
+  options.start_q_controller[2] = 80.0 * kDegToRad;  // J3 stops at 65 deg
   const StatusOr<Cell> cell = MakeCell(options);
   ASSERT_FALSE(cell.ok());
   EXPECT_EQ(cell.status().code(), StatusCode::kOutOfRange);

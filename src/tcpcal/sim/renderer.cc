@@ -256,14 +256,6 @@ void RenderOptions::Check() const {
                    "electrons_per_dn=" << electrons_per_dn);
 }
 
-void Marker::Check() const {
-  TCPCAL_CHECK_MSG(!id.empty(), "a marker needs an id");
-  TCPCAL_CHECK_MSG(std::isfinite(diameter_mm) && diameter_mm > 0.0, "diameter_mm=" << diameter_mm);
-  TCPCAL_CHECK_MSG(center_in_tool.allFinite(), "center_in_tool=" << center_in_tool.transpose());
-  TCPCAL_CHECK_MSG(normal_in_tool.allFinite() && normal_in_tool.norm() > 1e-12,
-                   "normal_in_tool=" << normal_in_tool.transpose());
-}
-
 std::optional<std::vector<Eigen::Vector2d>> ProjectCurve(
     const Camera& camera, const std::function<Eigen::Vector3d(double s)>& p_in_camera_at) {
   std::vector<Eigen::Vector2d> polyline;
@@ -283,17 +275,17 @@ std::optional<std::vector<Eigen::Vector2d>> ProjectCurve(
   return polyline;
 }
 
-std::optional<ScenePrimitive> MakeMarkerPrimitive(const Camera& camera, const MarkerView& view,
+std::optional<ScenePrimitive> MakeMarkerPrimitive(const Camera& camera, const TargetInCamera& view,
                                                   const RenderOptions& options) {
-  view.marker.Check();
-  const Eigen::Vector3d center = view.camera_from_tool * view.marker.center_in_tool;
-  const double radius_mm = 0.5 * view.marker.diameter_mm;
+  view.target.Check();
+  const Eigen::Vector3d center = view.camera_from_tool * view.target.p_in_tool;
+  const double radius_mm = 0.5 * view.target.diameter_mm;
   const double fg = options.foreground_dn;
   ScenePrimitive primitive;
 
-  if (view.marker.type == MarkerType::kDisk) {
+  if (view.target.type == TargetType::kDisk) {
     const Eigen::Vector3d normal =
-        (view.camera_from_tool.rotation * view.marker.normal_in_tool).normalized();
+        (view.camera_from_tool.rotation * view.target.normal_in_tool).normalized();
     // The front side faces the camera centre (the origin) when normal . (0 - center) > 0.
     if (!(normal.dot(-center) > 0.0)) return std::nullopt;
     std::optional<std::vector<Eigen::Vector2d>> rim =
@@ -465,11 +457,11 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
   return image;
 }
 
-cv::Mat RenderMarkers(const Camera& camera, const std::vector<MarkerView>& views,
+cv::Mat RenderMarkers(const Camera& camera, const std::vector<TargetInCamera>& views,
                       const RenderOptions& options, std::mt19937_64& rng) {
   options.Check();
   std::vector<ScenePrimitive> primitives;
-  for (const MarkerView& view : views) {
+  for (const TargetInCamera& view : views) {
     std::optional<ScenePrimitive> primitive = MakeMarkerPrimitive(camera, view, options);
     if (primitive.has_value()) primitives.push_back(std::move(*primitive));
   }

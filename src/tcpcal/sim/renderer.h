@@ -30,9 +30,15 @@
 #include <vector>
 
 #include "tcpcal/camera/camera.h"
-#include "tcpcal/sim/marker.h"
+#include "tcpcal/tool/tool_target.h"
 
 namespace tcpcal {
+
+// A target and where its tool is in a camera: p_in_camera = camera_from_tool * p_in_tool.
+struct TargetInCamera {
+  ToolTarget target;
+  Rigid3 camera_from_tool;
+};
 
 // Longest chord, in pixels, of the polylines that approximate projected edges. Its sagitta on a
 // curve of radius R px is chord^2 / (8 R): 0.0008 px for R = 10 px.
@@ -83,7 +89,7 @@ std::optional<std::vector<Eigen::Vector2d>> ProjectCurve(
 // visible: a disk seen from behind or edge-on, or a marker wholly behind the camera. CHECKs the
 // marker is not partly behind the camera (a caller bug: the simulator keeps markers in view) and
 // that the camera is not inside a sphere.
-std::optional<ScenePrimitive> MakeMarkerPrimitive(const Camera& camera, const MarkerView& view,
+std::optional<ScenePrimitive> MakeMarkerPrimitive(const Camera& camera, const TargetInCamera& view,
                                                   const RenderOptions& options);
 
 // Renders primitives over a uniform background_dn (steps 1-3 above). CV_8UC1 of the camera's
@@ -93,7 +99,7 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
                     const RenderOptions& options, std::mt19937_64& rng);
 
 // The image of markers: MakeMarkerPrimitive on each view, then RenderScene.
-cv::Mat RenderMarkers(const Camera& camera, const std::vector<MarkerView>& views,
+cv::Mat RenderMarkers(const Camera& camera, const std::vector<TargetInCamera>& views,
                       const RenderOptions& options, std::mt19937_64& rng);
 
 }  // namespace tcpcal

@@ -1,4 +1,6 @@
 #include "tcpcal/sim/renderer.h"
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/util/units.h"
 
 #include <gtest/gtest.h>
 
@@ -12,17 +14,7 @@ namespace tcpcal {
 namespace {
 
 // The paper's left camera (Liu et al. 2015, section 3.1): BFLY-PGE-13E4M, 12 mm lens.
-Camera PaperLeftCamera() {
-  Camera camera;
-  camera.width = 1280;
-  camera.height = 1024;
-  camera.fx = 2370.725801;
-  camera.fy = 2372.156414;
-  camera.cx = 650.453050;
-  camera.cy = 529.987091;
-  camera.dist << -0.143073, 0.552133, 0.000064, 0.002567, 0.0;
-  return camera;
-}
+Camera PaperLeftCamera() { return StereoRigPreset("paper-2015").value().left; }
 
 // The same camera without distortion, principal point off the pixel grid on purpose.
 Camera PinholeCamera(int width = 1280, int height = 1024) {
@@ -37,11 +29,11 @@ Camera PinholeCamera(int width = 1280, int height = 1024) {
 }
 
 // A disk (or sphere) whose tool z axis points back at the camera: the disk's front faces it.
-MarkerView FacingView(const Eigen::Vector3d& center_in_camera, double diameter_mm = 6.0,
-                      MarkerType type = MarkerType::kDisk) {
-  MarkerView view;
-  view.marker.type = type;
-  view.marker.diameter_mm = diameter_mm;
+TargetInCamera FacingView(const Eigen::Vector3d& center_in_camera, double diameter_mm = 6.0,
+                          TargetType type = TargetType::kDisk) {
+  TargetInCamera view;
+  view.target.type = type;
+  view.target.diameter_mm = diameter_mm;
   view.camera_from_tool = Rigid3::FromRotationVector(Eigen::Vector3d(M_PI, 0, 0), center_in_camera);
   return view;
 }
@@ -108,11 +100,11 @@ TEST(RendererTest, FrontoParallelDiskAreaAndCentroidMatchAnalytic) {
 
 TEST(RendererTest, TiltedDiskMatchesProjectedConic) {
   const Camera camera = PinholeCamera();
-  MarkerView view = FacingView(Eigen::Vector3d(-8.0, 5.0, 170.0));
+  TargetInCamera view = FacingView(Eigen::Vector3d(-8.0, 5.0, 170.0));
   // Tilt the disk by 35 degrees about an oblique axis in its plane.
   view.camera_from_tool.rotation = view.camera_from_tool.rotation *
                                    Eigen::Quaterniond(Eigen::AngleAxisd(
-                                       35.0 * M_PI / 180.0, Eigen::Vector3d(1, 2, 0).normalized()));
+                                       35.0 * kDegToRad, Eigen::Vector3d(1, 2, 0).normalized()));
   const RenderOptions options;
   std::mt19937_64 rng(2);
   const cv::Mat image = RenderMarkers(camera, {view}, options, rng);
@@ -138,7 +130,7 @@ TEST(RendererTest, SphereSilhouetteMatchesTangentCone) {
   const RenderOptions options;
   std::mt19937_64 rng(3);
   const cv::Mat image =
-      RenderMarkers(camera, {FacingView(c, 2.0 * radius_mm, MarkerType::kSphere)}, options, rng);
+      RenderMarkers(camera, {FacingView(c, 2.0 * radius_mm, TargetType::kSphere)}, options, rng);
   const Moments m = CoverageMoments(image, options);
   // Rays x inside the tangent cone satisfy (x.c)^2 >= (|c|^2 - R^2)|x|^2: the cone
   // Q = c c^T - (|c|^2 - R^2) I, whose image is the conic K^-T Q K^-1.
@@ -184,7 +176,7 @@ TEST(RendererTest, LensDistortionMovesTheCentroidByThePhysicalAmount) {
   const Camera camera = PaperLeftCamera();
   // Towards the image corner, where the distortion's curvature is largest.
   const Eigen::Vector3d center(0.22 * 165.0, 0.17 * 165.0, 165.0);
-  const MarkerView view = FacingView(center);
+  const TargetInCamera view = FacingView(center);
   const RenderOptions options;
   std::mt19937_64 rng(4);
   const cv::Mat image = RenderMarkers(camera, {view}, options, rng);
@@ -244,7 +236,7 @@ TEST(RendererTest, DarkOnLightTarget) {
 
 TEST(RendererTest, BlurConservesIntensityAndCentroid) {
   const Camera camera = PaperLeftCamera();
-  const std::vector<MarkerView> views = {FacingView(Eigen::Vector3d(5.0, -3.0, 165.0))};
+  const std::vector<TargetInCamera> views = {FacingView(Eigen::Vector3d(5.0, -3.0, 165.0))};
   RenderOptions options;
   std::mt19937_64 rng(6);
   const cv::Mat sharp = RenderMarkers(camera, views, options, rng);
@@ -327,7 +319,7 @@ TEST(RendererTest, ShotNoiseVarianceIsSignalOverGain) {
 
 TEST(RendererTest, SameSeedSameImage) {
   const Camera camera = PaperLeftCamera();
-  const std::vector<MarkerView> views = {FacingView(Eigen::Vector3d(1.0, 2.0, 165.0))};
+  const std::vector<TargetInCamera> views = {FacingView(Eigen::Vector3d(1.0, 2.0, 165.0))};
   RenderOptions options;
   options.blur_sigma_px = 0.7;
   options.read_noise_dn = 2.0;
@@ -344,9 +336,9 @@ TEST(RendererTest, DiskSeenFromBehindOrBehindTheCameraIsNotDrawn) {
   const Camera camera = PinholeCamera(640, 480);
   const RenderOptions options;
   std::mt19937_64 rng(10);
-  MarkerView back = FacingView(Eigen::Vector3d(0, 0, 165.0));
+  TargetInCamera back = FacingView(Eigen::Vector3d(0, 0, 165.0));
   back.camera_from_tool.rotation = Eigen::Quaterniond::Identity();  // normal away from camera
-  const MarkerView behind = FacingView(Eigen::Vector3d(0, 0, -165.0), 6.0, MarkerType::kSphere);
+  const TargetInCamera behind = FacingView(Eigen::Vector3d(0, 0, -165.0), 6.0, TargetType::kSphere);
   const cv::Mat image = RenderMarkers(camera, {back, behind}, options, rng);
   double min_dn = 0.0, max_dn = 0.0;
   cv::minMaxLoc(image, &min_dn, &max_dn);
@@ -362,11 +354,11 @@ TEST(RendererTest, NearestMarkerOccludes) {
   std::mt19937_64 rng(11);
   const Eigen::Vector3d disk_center(0.0, 0.0, 200.0), sphere_center(1.5, 0.0, 150.0);
   const cv::Mat both = RenderMarkers(
-      camera, {FacingView(disk_center), FacingView(sphere_center, 3.0, MarkerType::kSphere)},
+      camera, {FacingView(disk_center), FacingView(sphere_center, 3.0, TargetType::kSphere)},
       options, rng);
   const cv::Mat disk = RenderMarkers(camera, {FacingView(disk_center)}, options, rng);
   const cv::Mat sphere =
-      RenderMarkers(camera, {FacingView(sphere_center, 3.0, MarkerType::kSphere)}, options, rng);
+      RenderMarkers(camera, {FacingView(sphere_center, 3.0, TargetType::kSphere)}, options, rng);
   cv::Mat union_image;
   cv::max(disk, sphere, union_image);
   // max() of two coverages is the union's coverage except in the few pixels both edges cross.

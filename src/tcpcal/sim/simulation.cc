@@ -84,15 +84,15 @@ StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
     }
     pose.gt_uv_left = *uv_left;
     pose.gt_uv_right = *uv_right;
-    for (const Marker& marker : cell->markers) {
+    for (const ToolTarget& marker : cell->markers) {
       SimulatedTargetProjection t;
       t.id = marker.id;
-      t.gt_center_in_sensor = left_from_tool * marker.center_in_tool;
-      if (marker.type == MarkerType::kDisk) {
+      t.gt_center_in_sensor = left_from_tool * marker.p_in_tool;
+      if (marker.type == TargetType::kDisk) {
         t.gt_normal_in_sensor = (left_from_tool.rotation * marker.normal_in_tool).normalized();
       }
       const auto l = cell->rig.left.Project(t.gt_center_in_sensor);
-      const auto r = cell->rig.right.Project(right_from_tool * marker.center_in_tool);
+      const auto r = cell->rig.right.Project(right_from_tool * marker.p_in_tool);
       if (!l || !r) {
         return OutOfRange("pose " + pose.id + ": target " + marker.id + " is behind the " +
                           (l ? "right" : "left") + " camera");
@@ -103,9 +103,9 @@ StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
     }
 
     if (options.render_images) {
-      std::vector<MarkerView> left_views;
-      std::vector<MarkerView> right_views;
-      for (const Marker& marker : cell->markers) {
+      std::vector<TargetInCamera> left_views;
+      std::vector<TargetInCamera> right_views;
+      for (const ToolTarget& marker : cell->markers) {
         left_views.push_back({marker, left_from_tool});
         right_views.push_back({marker, right_from_tool});
       }

@@ -51,7 +51,7 @@ struct SimulationOptions {
   bool render_images = true;
   // Image formation (levels, super-sampling, blur sigma, read noise, shot noise).
   RenderOptions render = DefaultSimulationRenderOptions();
-  // A "bump" (a collision after the reference calibration, issue G): the true tool becomes
+  // A "bump" (a collision after the reference calibration): the true tool becomes
   //   gt_flange_from_tool = Rigid3(R_ref * Rx(bump_rotation_x_rad), t_ref + bump_translation_mm)
   // where (R_ref, t_ref) = cell.gt_flange_from_tool: the TCP moves by bump_translation_mm in
   // the flange frame and the tool frame turns about its own x axis. The cell, and so
@@ -67,7 +67,7 @@ struct SimulationOptions {
 // The exact projections of one target's true centre (noise-free, as gt_uv_left/right for the
 // TCP): what a multi-target detector should find after the perspective-bias correction.
 struct SimulatedTargetProjection {
-  std::string id;                                                 // Marker::id
+  std::string id;                                                 // ToolTarget::id
   Eigen::Vector3d gt_center_in_sensor = Eigen::Vector3d::Zero();  // mm
   Eigen::Vector3d gt_normal_in_sensor = Eigen::Vector3d::Zero();  // unit; disks only (else 0)
   Eigen::Vector2d gt_uv_left = Eigen::Vector2d::Zero();           // px

@@ -6,11 +6,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tcpcal/robot/irb2400.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // IK converges to 1e-10 mm; FK of ~1000 mm values rounds at ~1e-13.
 constexpr double kIkToleranceMm = 1e-9;
 constexpr double kIkToleranceRad = 1e-11;
@@ -130,7 +130,7 @@ TEST(Simulation, BumpMovesTheToolButNotTheSensor) {
   SimulationOptions options = NoImages();
   const StatusOr<SimulatedDataset> reference = Simulate(options);
   options.bump_translation_mm = Eigen::Vector3d(0.8, 0.0, 0.0);
-  options.bump_rotation_x_rad = 0.5 * kDeg;
+  options.bump_rotation_x_rad = 0.5 * kDegToRad;
   const StatusOr<SimulatedDataset> bumped = Simulate(options);
   ASSERT_TRUE(reference.ok() && bumped.ok());
   EXPECT_EQ(bumped->cell.gt_sensor_from_base.translation,
@@ -139,7 +139,7 @@ TEST(Simulation, BumpMovesTheToolButNotTheSensor) {
       kPaperTcpInFlangeMm + Eigen::Vector3d(0.8, 0.0, 0.0), 1e-15));
   const Eigen::AngleAxisd turn(reference->cell.gt_flange_from_tool.rotation.inverse() *
                                bumped->cell.gt_flange_from_tool.rotation);
-  EXPECT_NEAR(turn.angle(), 0.5 * kDeg, 1e-12);
+  EXPECT_NEAR(turn.angle(), 0.5 * kDegToRad, 1e-12);
   EXPECT_NEAR(std::abs(turn.axis().x()), 1.0, 1e-9);
   ASSERT_EQ(bumped->poses.size(), reference->poses.size());
   for (size_t i = 0; i < bumped->poses.size(); ++i) {
@@ -153,7 +153,7 @@ TEST(Simulation, BumpMovesTheToolButNotTheSensor) {
 
 TEST(Simulation, BadTiltFailsNamingThePose) {
   SimulationOptions options = NoImages();
-  options.trajectory.tilt_rad = 70.0 * kDeg;
+  options.trajectory.tilt_rad = 70.0 * kDegToRad;
   const StatusOr<SimulatedDataset> dataset = Simulate(options);
   ASSERT_FALSE(dataset.ok());
   EXPECT_EQ(dataset.status().message().rfind("pose o0", 0), 0u) << dataset.status().message();

@@ -6,11 +6,10 @@
 #include <optional>
 
 #include "tcpcal/sim/cell.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::string PoseId(char prefix, int index_from_one) {
   char buffer[32];
@@ -27,15 +26,15 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
 // Points on a marker's outline in a camera frame: a disk's rim, or the circle where the
 // tangent cone from the camera centre touches a sphere (its silhouette). nullopt when the
 // camera centre is inside a sphere.
-std::optional<std::vector<Eigen::Vector3d>> OutlineInCamera(const Marker& marker,
+std::optional<std::vector<Eigen::Vector3d>> OutlineInCamera(const ToolTarget& marker,
                                                             const Rigid3& camera_from_tool,
                                                             int samples) {
-  const Eigen::Vector3d centre = camera_from_tool * marker.center_in_tool;
+  const Eigen::Vector3d centre = camera_from_tool * marker.p_in_tool;
   const double radius = 0.5 * marker.diameter_mm;
   Eigen::Vector3d axis;
   Eigen::Vector3d circle_centre;
   double circle_radius = radius;
-  if (marker.type == MarkerType::kDisk) {
+  if (marker.type == TargetType::kDisk) {
     axis = (camera_from_tool.rotation * marker.normal_in_tool).normalized();
     circle_centre = centre;
   } else {
@@ -58,12 +57,12 @@ std::optional<std::vector<Eigen::Vector3d>> OutlineInCamera(const Marker& marker
   return points;
 }
 
-Status CheckMarkerInCamera(const Camera& camera, const char* camera_name, const Marker& marker,
+Status CheckMarkerInCamera(const Camera& camera, const char* camera_name, const ToolTarget& marker,
                            const Rigid3& camera_from_tool, const std::string& pose_id,
                            const TrajectoryOptions& options) {
   const std::string where = "pose " + pose_id + ": ";
-  const Eigen::Vector3d centre = camera_from_tool * marker.center_in_tool;
-  if (marker.type == MarkerType::kDisk) {
+  const Eigen::Vector3d centre = camera_from_tool * marker.p_in_tool;
+  if (marker.type == TargetType::kDisk) {
     const Eigen::Vector3d normal = (camera_from_tool.rotation * marker.normal_in_tool).normalized();
     const double facing = std::acos(std::clamp(normal.dot(-centre.normalized()), -1.0, 1.0));
     if (facing > options.max_facing_angle_rad) {
@@ -95,16 +94,6 @@ Status CheckMarkerInCamera(const Camera& camera, const char* camera_name, const 
 }
 
 }  // namespace
-
-const char* PoseKindName(PoseKind kind) {
-  switch (kind) {
-    case PoseKind::kTranslation:
-      return "translation";
-    case PoseKind::kOrientation:
-      return "orientation";
-  }
-  return "unknown";
-}
 
 void TrajectoryOptions::Check() const {
   TCPCAL_CHECK(num_translations >= 0 && num_orientations >= 0);
@@ -155,7 +144,7 @@ Status CheckTargetVisible(const Cell& cell, const std::string& pose_id,
                           const Rigid3& base_from_flange, const TrajectoryOptions& options) {
   const Rigid3 left_from_tool = cell.SensorFromTool(base_from_flange);
   const Rigid3 right_from_tool = cell.rig.right_from_left * left_from_tool;
-  for (const Marker& marker : cell.markers) {
+  for (const ToolTarget& marker : cell.markers) {
     if (Status s =
             CheckMarkerInCamera(cell.rig.left, "left", marker, left_from_tool, pose_id, options);
         !s.ok()) {

@@ -24,16 +24,13 @@
 
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/robot/serial_chain.h"
+#include "tcpcal/tool/pose_kind.h"
 #include "tcpcal/util/status.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 
 struct Cell;
-
-enum class PoseKind { kTranslation, kOrientation };
-
-// "translation" or "orientation", the `kind` column of poses.csv.
-const char* PoseKindName(PoseKind kind);
 
 struct TrajectoryOptions {
   // Number of pure translations (the paper: 6).
@@ -43,7 +40,7 @@ struct TrajectoryOptions {
   // Number of tilts (the paper: 6), about axes evenly spread around the tool axis.
   int num_orientations = 6;
   // Tilt angle of every orientation change, rad (default 25 deg).
-  double tilt_rad = 25.0 * M_PI / 180.0;
+  double tilt_rad = 25.0 * kDegToRad;
   // The TCP the robot believes (its tool data), about which the tilts turn. Default: the
   // drawing value of the paper's attachment A, 165 mm along the flange z axis.
   Rigid3 nominal_flange_from_tool = Rigid3::Translation(Eigen::Vector3d(0.0, 0.0, 165.0));
@@ -53,7 +50,7 @@ struct TrajectoryOptions {
   double image_margin_px = 20.0;
   // Visibility: a disk's normal must point within this angle of the direction to each camera
   // centre, rad (spheres face every camera).
-  double max_facing_angle_rad = 60.0 * M_PI / 180.0;
+  double max_facing_angle_rad = 60.0 * kDegToRad;
   // Points sampled on each target's outline for the image check.
   int outline_samples = 36;
 

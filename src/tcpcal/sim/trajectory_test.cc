@@ -4,11 +4,11 @@
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/cell.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Poses are composed in closed form from the start: agreement to rounding of ~1000 mm values.
 constexpr double kComposeToleranceMm = 1e-9;
 constexpr double kComposeToleranceRad = 1e-12;
@@ -65,14 +65,14 @@ TEST(Trajectory, TiltsTurnAboutAxesPerpendicularToTheToolThroughTheNominalTcp) {
     // The motion, seen in the start tool frame, is a rotation by the tilt angle...
     const Eigen::Vector3d rvec = RotationVectorFromQuaternion(
         start_base_from_tool.rotation.inverse() * base_from_tool.rotation);
-    EXPECT_NEAR(rvec.norm(), 25.0 * kDeg, kComposeToleranceRad);
+    EXPECT_NEAR(rvec.norm(), 25.0 * kDegToRad, kComposeToleranceRad);
     // ... about an axis perpendicular to the tool axis z.
     EXPECT_NEAR(rvec.normalized().z(), 0.0, kComposeToleranceRad);
     axes.push_back(rvec.normalized());
   }
   // Six distinct axes, 60 deg apart in turn.
   for (size_t j = 0; j < axes.size(); ++j) {
-    EXPECT_NEAR(std::acos(axes[j].dot(axes[(j + 1) % axes.size()])), 60.0 * kDeg, 1e-9);
+    EXPECT_NEAR(std::acos(axes[j].dot(axes[(j + 1) % axes.size()])), 60.0 * kDegToRad, 1e-9);
   }
   EXPECT_EQ(poses[0].id, "o01");
   EXPECT_EQ(poses[5].id, "o06");
@@ -90,7 +90,7 @@ TEST(Trajectory, DefaultPlanIsReachableAndVisible) {
     EXPECT_LT(RotationDistance(fk, pose.base_from_flange), kComposeToleranceRad * 10);
     EXPECT_TRUE(cell.nominal_robot.WithinLimits(pose.q_serial));
     // Same arm configuration as the start: no joint moves by more than the tilt.
-    EXPECT_LT((pose.q_serial - cell.start_q_serial).cwiseAbs().maxCoeff(), 60.0 * kDeg);
+    EXPECT_LT((pose.q_serial - cell.start_q_serial).cwiseAbs().maxCoeff(), 60.0 * kDegToRad);
   }
 }
 
@@ -122,7 +122,7 @@ TEST(Trajectory, PoseLeavingTheImageIsNamed) {
 TEST(Trajectory, TiltThatFacesAwayIsNamed) {
   const Cell cell = DefaultCell();
   TrajectoryOptions options;
-  options.tilt_rad = 55.0 * kDeg;  // 18 deg off-axis already: one camera sees it at > 60 deg
+  options.tilt_rad = 55.0 * kDegToRad;  // 18 deg off-axis already: one camera sees it at > 60 deg
   const auto plan = PlanTrajectory(cell, options);
   ASSERT_FALSE(plan.ok());
   EXPECT_EQ(plan.status().message().rfind("pose o0", 0), 0u) << plan.status().message();
@@ -134,23 +134,23 @@ TEST(Trajectory, CheckTargetVisibleMeasuresTheFacingAngle) {
   const Cell cell = DefaultCell();
   TrajectoryOptions options;
   // At the start pose the disk is ~18.4 deg off both cameras: a 15 deg limit refuses it.
-  options.max_facing_angle_rad = 15.0 * kDeg;
+  options.max_facing_angle_rad = 15.0 * kDegToRad;
   const Status s = CheckTargetVisible(cell, "start", cell.start_base_from_flange, options);
   EXPECT_NE(s.message().find("pose start: disk faces away from the left camera by 18."),
             std::string::npos)
       << s.message();
-  options.max_facing_angle_rad = 20.0 * kDeg;
+  options.max_facing_angle_rad = 20.0 * kDegToRad;
   EXPECT_TRUE(CheckTargetVisible(cell, "start", cell.start_base_from_flange, options).ok());
 }
 
 TEST(Trajectory, SphereIsCheckedByItsSilhouette) {
   CellOptions cell_options;
-  cell_options.markers[0].type = MarkerType::kSphere;
+  cell_options.markers[0].type = TargetType::kSphere;
   cell_options.markers[0].diameter_mm = 10.0;
   StatusOr<Cell> cell = MakeCell(cell_options);
   ASSERT_TRUE(cell.ok());
   TrajectoryOptions options;
-  options.tilt_rad = 60.0 * kDeg;  // a sphere faces every camera: only the image bounds count
+  options.tilt_rad = 60.0 * kDegToRad;  // a sphere faces every camera: only the image bounds count
   EXPECT_TRUE(PlanTrajectory(*cell, options).ok());
   // The silhouette is 10 mm at 165 mm, ~145 px across: a margin of 600 px leaves no room.
   options.image_margin_px = 600.0;

@@ -1,1 +1,2 @@
-tcpcal_layer(util)
+# Eigen for the Gaussian statistics (header-only).
+tcpcal_layer(util LIBS Eigen3::Eigen)

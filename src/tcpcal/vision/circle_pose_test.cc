@@ -7,6 +7,7 @@
 #include <random>
 
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/ellipse.h"
 
 namespace tcpcal {
@@ -22,7 +23,7 @@ Eigen::Vector3d RandomUnit(std::mt19937_64& rng) {
 void RandomCircle(std::mt19937_64& rng, Eigen::Vector3d* center, Eigen::Vector3d* normal) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   *center = Eigen::Vector3d(60 * u(rng), 50 * u(rng), 165 + 40 * u(rng));
-  const double tilt = 70.0 * M_PI / 180.0 * std::abs(u(rng));
+  const double tilt = 70.0 * kDegToRad * std::abs(u(rng));
   Eigen::Vector3d axis = center->cross(RandomUnit(rng)).normalized();
   *normal = Eigen::AngleAxisd(tilt, axis) * (-center->normalized());
 }
@@ -94,7 +95,7 @@ TEST(CirclePoseTest, DiskBiasAtThePapersGeometry) {
   camera.dist.setZero();
   const Eigen::Vector3d c(0.0, 0.0, 165.0);
   for (double tilt_deg : {0.0, 10.0, 30.0, 50.0}) {
-    const double w = tilt_deg * M_PI / 180.0;
+    const double w = tilt_deg * kDegToRad;
     const Eigen::Vector2d bias = *DiskBiasPx(camera, c, TiltedNormal(c, w), 3.0);
     const double approx = camera.fy * std::pow(3.0 / 165.0, 2) * std::sin(w) * std::cos(w);
     EXPECT_NEAR(bias.norm(), approx, 0.05 * approx + 1e-12) << tilt_deg;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 
 namespace tcpcal {
@@ -137,7 +138,7 @@ cv::RotatedRect ToRotatedRect(const Ellipse& e, double grow) {
   return cv::RotatedRect(
       cv::Point2f(e.center.x(), e.center.y()),
       cv::Size2f(2 * std::max(e.semi_major + grow, 0.5), 2 * std::max(e.semi_minor + grow, 0.5)),
-      e.angle_rad * 180.0 / M_PI);
+      e.angle_rad * kRadToDeg);
 }
 
 // Contrast and saturation from filled-ellipse masks: the inner region shrunk by 2 px, the
@@ -346,7 +347,7 @@ StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image
     const cv::RotatedRect rr = cv::fitEllipse(contour);
     // The contour runs through the blob's boundary pixel centres, half a pixel inside the edge.
     double a = 0.5 * rr.size.width + 0.5, b = 0.5 * rr.size.height + 0.5;
-    double angle = rr.angle * M_PI / 180.0;
+    double angle = rr.angle * kDegToRad;
     if (a < b) {
       std::swap(a, b);
       angle += M_PI / 2;

@@ -9,6 +9,7 @@
 
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/sim/renderer.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 
 namespace tcpcal {
@@ -33,11 +34,11 @@ RenderOptions AcceptanceRender(bool dark = false) {
   return options;
 }
 
-MarkerView DiskView(const Eigen::Vector3d& center_in_cam, const Eigen::Vector3d& normal_in_cam,
-                    MarkerType type = MarkerType::kDisk, double diameter_mm = kDiskDiameterMm) {
-  MarkerView view;
-  view.marker.type = type;
-  view.marker.diameter_mm = diameter_mm;
+TargetInCamera DiskView(const Eigen::Vector3d& center_in_cam, const Eigen::Vector3d& normal_in_cam,
+                        TargetType type = TargetType::kDisk, double diameter_mm = kDiskDiameterMm) {
+  TargetInCamera view;
+  view.target.type = type;
+  view.target.diameter_mm = diameter_mm;
   view.camera_from_tool = Rigid3(
       Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), normal_in_cam), center_in_cam);
   return view;
@@ -82,7 +83,7 @@ Errors DiskErrors(const Camera& full_camera, bool pass_camera, double tilt_deg, 
     // Fronto-parallel at tilt 0 (normal -z: the disk plane parallel to the image plane).
     const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), 0.0).normalized();
     const Eigen::Vector3d n =
-        Eigen::AngleAxisd(tilt_deg * M_PI / 180.0, axis) * -Eigen::Vector3d::UnitZ();
+        Eigen::AngleAxisd(tilt_deg * kDegToRad, axis) * -Eigen::Vector3d::UnitZ();
     const Camera camera = WindowAround(full_camera, c);
     const cv::Mat image = RenderMarkers(camera, {DiskView(c, n)}, AcceptanceRender(dark), rng);
     const StatusOr<CircularTarget> t =
@@ -97,8 +98,7 @@ Errors DiskErrors(const Camera& full_camera, bool pass_camera, double tilt_deg, 
       EXPECT_TRUE(poses.ok()) << poses.status().ToString();
       if (!poses.ok()) continue;
       const Eigen::Vector3d approx_n =
-          Eigen::AngleAxisd(5.0 * M_PI / 180.0,
-                            Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()) *
+          Eigen::AngleAxisd(5.0 * kDegToRad, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()) *
           n;
       const DiskPoseCandidate& pose = (*poses)[ChooseDiskPoseByNormal(*poses, approx_n)];
       corrected.push_back((PixelFromNormalized(camera, pose.center_xn) - gt_uv).norm());
@@ -153,7 +153,7 @@ TEST(TargetDetectorTest, SphereCentreIsCorrected) {
     const Eigen::Vector3d c(30.0 + 5.0 * u(rng), 20.0 * u(rng), kDistanceMm + 5.0 * u(rng));
     const Camera camera = WindowAround(full_camera, c, 120);
     const cv::Mat image =
-        RenderMarkers(camera, {DiskView(c, -Eigen::Vector3d::UnitZ(), MarkerType::kSphere, 10.0)},
+        RenderMarkers(camera, {DiskView(c, -Eigen::Vector3d::UnitZ(), TargetType::kSphere, 10.0)},
                       AcceptanceRender(), rng);
     const StatusOr<CircularTarget> t = DetectCircularTarget(image, &camera, options);
     ASSERT_TRUE(t.ok()) << t.status().ToString();

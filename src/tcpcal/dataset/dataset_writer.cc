@@ -1,0 +1,274 @@
+#include "tcpcal/dataset/dataset_writer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <system_error>
+
+#include "tcpcal/dataset/dataset_manifest.h"
+#include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/atomic_file.h"
+#include "tcpcal/util/input_error.h"
+#include "tcpcal/util/units.h"
+
+namespace tcpcal {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+constexpr const char* kTopLevelFiles[] = {"dataset.json", "rig.yaml", "poses.csv",
+                                          "observations.csv", "truth.json"};
+
+// Fixed 12 decimals: exact to 5e-13 on re-reading, and the same text on every machine.
+std::string Fixed(double value) {
+  // A value that rounds to zero prints as "0.000000000000", never "-0.000000000000".
+  if (std::abs(value) < 5e-13) value = 0.0;
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.12f", value);
+  return buffer;
+}
+
+ordered_json Vector(const Eigen::VectorXd& v) {
+  ordered_json array = ordered_json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) array.push_back(v[i]);
+  return array;
+}
+
+ordered_json Wxyz(const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond c = CanonicalQuaternion(q.normalized());
+  return ordered_json::array({c.w(), c.x(), c.y(), c.z()});
+}
+
+ordered_json Transform(const Rigid3& t) {
+  return ordered_json{{"rotation_wxyz", Wxyz(t.rotation)},
+                      {"translation_mm", Vector(t.translation)}};
+}
+
+std::string ImageName(const SimulatedPose& pose) { return pose.id + ".png"; }
+
+bool IsOurTemporary(const std::string& name) {
+  return name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos;
+}
+
+// Refuses a folder we did not write (file comment of WriteDataset).
+void CheckWritableDatasetFolder(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir.string() + ": exists and is not a folder");
+  }
+  if (fs::is_empty(dir, ec)) return;
+  const fs::path marker = dir / "dataset.json";
+  bool is_dataset = false;
+  if (fs::is_regular_file(marker, ec)) {
+    const ordered_json j = ordered_json::parse(ReadFileToString(marker), nullptr, false);
+    is_dataset = j.is_object() && j.contains("format") && j["format"] == kDatasetFormatName;
+  }
+  if (!is_dataset) {
+    throw InputError(dir.string() +
+                     ": folder is not empty and is not a tcpcal dataset (no dataset.json with "
+                     "format \"" +
+                     kDatasetFormatName +
+                     "\"); refusing to write into it: choose a new or empty folder");
+  }
+  const std::set<std::string> top(std::begin(kTopLevelFiles), std::end(kTopLevelFiles));
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (IsOurTemporary(name)) continue;
+    if (name == "left" || name == "right") {
+      if (!entry.is_directory()) {
+        throw InputError(entry.path().string() + ": expected a folder of images");
+      }
+      for (const fs::directory_entry& image : fs::directory_iterator(entry.path())) {
+        const std::string image_name = image.path().filename().string();
+        if (IsOurTemporary(image_name)) continue;
+        if (!image.is_regular_file() || image.path().extension() != ".png") {
+          throw InputError(image.path().string() +
+                           ": not written by tcpcal; the dataset folder must hold only dataset "
+                           "files: remove it or choose another folder");
+        }
+      }
+      continue;
+    }
+    if (top.count(name) == 0 || !entry.is_regular_file()) {
+      throw InputError(entry.path().string() +
+                       ": not written by tcpcal; the dataset folder must hold only dataset "
+                       "files: remove it or choose another folder");
+    }
+  }
+}
+
+void CreateFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot create the folder: " + ec.message());
+}
+
+void WriteImage(const fs::path& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) throw InputError(path.string() + ": PNG encoding failed");
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+// Images of ids that the new dataset no longer has (a previous, longer trajectory).
+void RemoveStaleImages(const fs::path& folder, const std::set<std::string>& keep) {
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (keep.count(name) || !entry.is_regular_file()) continue;
+    std::error_code ec;
+    fs::remove(entry.path(), ec);
+    if (ec) throw InputError(entry.path().string() + ": cannot remove: " + ec.message());
+  }
+}
+
+}  // namespace
+
+std::string FormatPosesCsv(const SimulatedDataset& dataset) {
+  std::string out = "id,x_mm,y_mm,z_mm,q1,q2,q3,q4,kind\n";
+  for (const SimulatedPose& pose : dataset.poses) {
+    const Eigen::Vector3d& t = pose.base_from_flange.translation;
+    const Eigen::Quaterniond q = CanonicalQuaternion(pose.base_from_flange.rotation.normalized());
+    out += pose.id + "," + Fixed(t.x()) + "," + Fixed(t.y()) + "," + Fixed(t.z()) + "," +
+           Fixed(q.w()) + "," + Fixed(q.x()) + "," + Fixed(q.y()) + "," + Fixed(q.z()) + "," +
+           PoseKindName(pose.kind) + "\n";
+  }
+  return out;
+}
+
+std::string FormatObservationsCsv(const SimulatedDataset& dataset) {
+  std::string out = "id,u_left,v_left,u_right,v_right\n";
+  for (const SimulatedPose& pose : dataset.poses) {
+    out += pose.id + "," + Fixed(pose.gt_uv_left.x()) + "," + Fixed(pose.gt_uv_left.y()) + "," +
+           Fixed(pose.gt_uv_right.x()) + "," + Fixed(pose.gt_uv_right.y()) + "\n";
+  }
+  return out;
+}
+
+std::string FormatTruthJson(const SimulatedDataset& dataset) {
+  const SimulationOptions& o = dataset.options;
+  const Cell& cell = dataset.cell;
+  ordered_json truth;
+  truth["format"] = "tcpcal-truth";
+  truth["version"] = kDatasetFormatVersion;
+  truth["seed"] = o.seed;
+  truth["tcp_mm"] = Vector(cell.gt_flange_from_tool.translation);
+  truth["flange_from_tool"] = Transform(cell.gt_flange_from_tool);
+  truth["sensor_from_base"] = Transform(cell.gt_sensor_from_base);
+  truth["nominal_flange_from_tool"] = Transform(o.trajectory.nominal_flange_from_tool);
+  truth["targets"] = TargetsJson(cell.markers);
+  if (!o.bump_translation_mm.isZero() || o.bump_rotation_x_rad != 0.0) {
+    // Only bumped datasets carry the key, so earlier truth files stay byte-identical.
+    truth["bump"] = {{"translation_mm", Vector(o.bump_translation_mm)},
+                     {"rotation_x_deg", o.bump_rotation_x_rad * kRadToDeg},
+                     {"reference_flange_from_tool", Transform(o.cell.gt_flange_from_tool)}};
+  }
+
+  ordered_json robot;
+  robot["model"] = cell.nominal_robot.name();
+  robot["start_q_controller_deg"] = Vector(cell.start_q_controller * kRadToDeg);
+  robot["start_base_from_flange"] = Transform(cell.start_base_from_flange);
+  robot["kinematic_errors"] = o.kinematic_errors;
+  if (o.kinematic_errors) {
+    robot["kinematic_error_sigmas"] = {
+        {"length_mm", o.kinematic_error_sizes.length_sigma_mm},
+        {"twist_deg", o.kinematic_error_sizes.twist_sigma_rad * kRadToDeg},
+        {"joint_zero_deg", o.kinematic_error_sizes.joint_zero_sigma_rad * kRadToDeg}};
+  }
+  ordered_json dh = ordered_json::array();
+  for (const DhRow& row : dataset.gt_kinematic_errors.dh_delta) {
+    dh.push_back({{"a_mm", row.a_mm},
+                  {"alpha_deg", row.alpha_rad * kRadToDeg},
+                  {"d_mm", row.d_mm},
+                  {"theta_offset_deg", row.theta_offset_rad * kRadToDeg}});
+  }
+  robot["dh_delta"] = dh;
+  robot["joint_zero_offset_controller_deg"] =
+      Vector(dataset.gt_kinematic_errors.joint_zero_offset_controller_rad * kRadToDeg);
+  truth["robot"] = robot;
+
+  truth["noise"] = {{"image_read_noise_dn", o.render.read_noise_dn},
+                    {"image_shot_noise", o.render.shot_noise},
+                    {"electrons_per_dn", o.render.electrons_per_dn},
+                    {"blur_sigma_px", o.render.blur_sigma_px},
+                    {"robot_position_sigma_mm", o.repeatability.position_sigma_mm},
+                    {"robot_rotation_sigma_deg", o.repeatability.rotation_sigma_rad * kRadToDeg}};
+  truth["render"] = {{"background_dn", o.render.background_dn},
+                     {"foreground_dn", o.render.foreground_dn},
+                     {"supersample", o.render.supersample}};
+  truth["trajectory"] = {{"num_translations", o.trajectory.num_translations},
+                         {"translation_step_mm", o.trajectory.translation_step_mm},
+                         {"num_orientations", o.trajectory.num_orientations},
+                         {"tilt_deg", o.trajectory.tilt_rad * kRadToDeg},
+                         {"image_margin_px", o.trajectory.image_margin_px},
+                         {"max_facing_angle_deg", o.trajectory.max_facing_angle_rad * kRadToDeg}};
+
+  ordered_json poses = ordered_json::array();
+  for (const SimulatedPose& pose : dataset.poses) {
+    ordered_json p{{"id", pose.id},
+                   {"kind", PoseKindName(pose.kind)},
+                   {"q_controller_deg", Vector(pose.q_controller * kRadToDeg)},
+                   {"q_serial_rad", Vector(pose.q_serial)},
+                   {"base_from_flange", Transform(pose.base_from_flange)},
+                   {"gt_base_from_flange", Transform(pose.gt_base_from_flange)},
+                   {"gt_tcp_in_sensor_mm", Vector(pose.gt_tcp_in_sensor)},
+                   {"gt_uv_left_px", Vector(pose.gt_uv_left)},
+                   {"gt_uv_right_px", Vector(pose.gt_uv_right)}};
+    if (cell.markers.size() > 1) {
+      // Only multi-target tools carry the key: for one target it would repeat gt_uv_*.
+      ordered_json targets = ordered_json::array();
+      for (const SimulatedTargetProjection& t : pose.gt_targets) {
+        ordered_json target{{"id", t.id},
+                            {"gt_center_in_sensor_mm", Vector(t.gt_center_in_sensor)}};
+        if (!t.gt_normal_in_sensor.isZero()) {
+          target["gt_normal_in_sensor"] = Vector(t.gt_normal_in_sensor);
+        }
+        target["gt_uv_left_px"] = Vector(t.gt_uv_left);
+        target["gt_uv_right_px"] = Vector(t.gt_uv_right);
+        targets.push_back(target);
+      }
+      p["gt_targets"] = targets;
+    }
+    poses.push_back(p);
+  }
+  truth["poses"] = poses;
+  return truth.dump(2) + "\n";
+}
+
+std::string FormatDatasetJson(const SimulatedDataset& dataset) {
+  DatasetManifest manifest;
+  manifest.source = "tcpcal simulate";
+  manifest.rig_name = dataset.cell.rig.name;
+  manifest.targets = dataset.cell.markers;
+  manifest.declares_targets = true;
+  for (const SimulatedPose& pose : dataset.poses) manifest.ids.push_back(pose.id);
+  return FormatDatasetManifest(manifest);
+}
+
+void WriteDataset(const SimulatedDataset& dataset, const fs::path& dir) {
+  for (const SimulatedPose& pose : dataset.poses) {
+    TCPCAL_CHECK_MSG(!pose.left_image.empty() && !pose.right_image.empty(),
+                     "pose " << pose.id << " has no images: simulate with render_images = true");
+  }
+  CheckWritableDatasetFolder(dir);
+  CreateFolder(dir / "left");
+  CreateFolder(dir / "right");
+  std::set<std::string> images;
+  for (const SimulatedPose& pose : dataset.poses) {
+    WriteImage(dir / "left" / ImageName(pose), pose.left_image);
+    WriteImage(dir / "right" / ImageName(pose), pose.right_image);
+    images.insert(ImageName(pose));
+  }
+  RemoveStaleImages(dir / "left", images);
+  RemoveStaleImages(dir / "right", images);
+  SaveStereoRig(dataset.cell.rig, dir / "rig.yaml");
+  WriteFileAtomically(dir / "poses.csv", FormatPosesCsv(dataset));
+  WriteFileAtomically(dir / "observations.csv", FormatObservationsCsv(dataset));
+  WriteFileAtomically(dir / "truth.json", FormatTruthJson(dataset));
+  WriteFileAtomically(dir / "dataset.json", FormatDatasetJson(dataset));
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,262 @@
+#include "tcpcal/pipeline/image_dataset.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <thread>
+#include <utility>
+
+#include "tcpcal/dataset/dataset_manifest.h"
+#include "tcpcal/util/check.h"
+#include "tcpcal/util/input_error.h"
+
+namespace tcpcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Reads an 8-bit grey image; colour is converted, 16-bit refused. Empty Mat + reason on error.
+cv::Mat ReadGreyImage(const fs::path& path, std::string* reason) {
+  if (!fs::exists(path)) {
+    *reason = path.string() + ": missing";
+    return {};
+  }
+  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (image.empty()) {
+    *reason = path.string() + ": unreadable (not an image OpenCV can decode)";
+    return {};
+  }
+  if (image.depth() != CV_8U) {
+    *reason = path.string() + ": not an 8-bit image";
+    return {};
+  }
+  if (image.channels() == 3) cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
+  if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
+  return image;
+}
+
+// The image size of the rig, taken from the first readable pair when the rig file has none.
+struct ImagePair {
+  cv::Mat left, right;
+  std::string reason;  // why not both read
+};
+
+ImagePair ReadPair(const fs::path& dir, const std::string& name) {
+  ImagePair pair;
+  pair.left = ReadGreyImage(dir / "left" / name, &pair.reason);
+  if (!pair.left.empty()) pair.right = ReadGreyImage(dir / "right" / name, &pair.reason);
+  return pair;
+}
+
+// Measures one pose whose images were read.
+void MeasurePose(const ImageDataset& ds, const ImagePair& images, const std::string& name,
+                 const std::string& too_similar, const ImageDatasetOptions& options,
+                 DatasetPose* pose) {
+  const cv::Mat& left = images.left;
+  const cv::Mat& right = images.right;
+  if (left.cols != ds.rig.left.width || left.rows != ds.rig.left.height ||
+      right.cols != ds.rig.right.width || right.rows != ds.rig.right.height) {
+    pose->skip_reason = name + ": image size differs from the rig's";
+    return;
+  }
+  if (!too_similar.empty()) {
+    pose->skip_reason = too_similar;
+    return;
+  }
+  StereoTargetMeasurement m =
+      MeasureStereoTargets(left, right, ds.rig, ds.targets, options.measurement, name);
+  pose->skip_reason = m.skip_reason;
+  pose->targets = std::move(m.targets);
+  const TargetDetection& tcp = pose->targets[0];
+  pose->left = tcp.left;
+  pose->right = tcp.right;
+  pose->tilt_deg = tcp.tilt_deg;
+  pose->normal_in_sensor = tcp.normal_in_sensor;
+}
+
+// Runs work(i) for i in [0, n) on `threads` threads; rethrows the exception of the lowest i that
+// threw, after every thread has stopped.
+template <typename Work>
+void ParallelFor(int n, int threads, const Work& work) {
+  threads = std::max(1, std::min(threads, n));
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<int> next{0};
+  const auto run = [&] {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        work(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
+  run();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+int ThreadCount(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+}  // namespace
+
+void ImageDatasetOptions::Check() const {
+  TCPCAL_CHECK(!marker_diameter_mm || *marker_diameter_mm > 0.0);
+  TCPCAL_CHECK(threads >= 0);
+  measurement.Check();
+}
+
+std::vector<PixelSample> ImageDataset::Samples() const {
+  std::vector<PixelSample> samples;
+  for (const DatasetPose& p : poses) {
+    if (!p.used()) continue;
+    if (!p.targets.empty() && !p.targets[0].used()) continue;  // the TCP target is not
+    PixelSample s;
+    s.id = p.pose.id;
+    s.base_from_flange = p.pose.base_from_flange;
+    s.kind = p.pose.kind;
+    s.uv_left = p.left.center_px;
+    s.uv_right = p.right.center_px;
+    Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
+    cov.topLeftCorner<2, 2>() = p.left.covariance_px2;
+    cov.bottomRightCorner<2, 2>() = p.right.covariance_px2;
+    s.covariance_px2 = cov;
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+std::vector<ToolPixelSample> ImageDataset::ToolSamples() const {
+  std::vector<ToolPixelSample> samples;
+  for (const DatasetPose& p : poses) {
+    if (!p.used()) continue;
+    ToolPixelSample s;
+    s.id = p.pose.id;
+    s.base_from_flange = p.pose.base_from_flange;
+    s.kind = p.pose.kind;
+    for (const TargetDetection& t : p.targets) {
+      if (!t.used()) continue;
+      TargetPixels pixels;
+      pixels.target_id = t.target_id;
+      pixels.uv_left = t.left.center_px;
+      pixels.uv_right = t.right.center_px;
+      Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
+      cov.topLeftCorner<2, 2>() = t.left.covariance_px2;
+      cov.bottomRightCorner<2, 2>() = t.right.covariance_px2;
+      pixels.covariance_px2 = cov;
+      s.targets.push_back(pixels);
+    }
+    if (!s.targets.empty()) samples.push_back(std::move(s));
+  }
+  return samples;
+}
+
+std::vector<std::string> ImageDataset::SkippedPoses() const {
+  std::vector<std::string> out;
+  for (const DatasetPose& p : poses) {
+    if (!p.used()) out.push_back(p.pose.id + ": " + p.skip_reason);
+  }
+  return out;
+}
+
+std::vector<ToolTarget> DeclaredTargets(const fs::path& dir) {
+  return ReadDatasetManifest(dir / "dataset.json").targets;
+}
+
+ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& options) {
+  options.Check();
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": no such dataset folder");
+  ImageDataset ds;
+  ds.dir = dir;
+  const DatasetManifest meta = ReadDatasetManifest(dir / "dataset.json");
+  ds.pose_format = options.pose_format.value_or(meta.pose_format);
+  ds.targets = meta.targets;
+  if (options.marker_type) ds.targets[0].type = *options.marker_type;
+  if (options.marker_diameter_mm) ds.targets[0].diameter_mm = *options.marker_diameter_mm;
+  ds.marker = ds.targets[0];
+  for (const std::string& n : meta.notes) ds.notes.push_back(n);
+  const std::string too_similar =
+      ds.targets.size() > 1
+          ? TooSimilarDiameters(ds.targets, options.measurement.min_diameter_difference)
+          : std::string();
+  if (!too_similar.empty()) ds.notes.push_back("dataset.json: " + too_similar);
+  if (!meta.declares_targets && !options.marker_diameter_mm) {
+    ds.notes.push_back("no target declared in dataset.json and no diameter given: assuming a " +
+                       std::to_string(ds.marker.diameter_mm) + " mm disk");
+  }
+
+  const fs::path rig_path = dir / "rig.yaml";
+  if (!fs::exists(rig_path)) throw InputError(rig_path.string() + ": missing (the stereo rig)");
+  ds.rig = LoadStereoRig(rig_path);
+  for (const std::string& n : ds.rig.notes) ds.notes.push_back("rig.yaml: " + n);
+
+  const PoseFileFormat format =
+      ParsePoseFileFormat(ds.pose_format, (dir / "dataset.json").string());
+  PoseFileOptions pose_options;
+  pose_options.robot = options.robot;
+  const std::vector<RobotPose> robot_poses =
+      ReadPoseFile(dir / meta.poses_file, format, pose_options);
+  const int total = static_cast<int>(robot_poses.size());
+  ds.poses.resize(total);
+  for (int i = 0; i < total; ++i) ds.poses[i].pose = robot_poses[i];
+
+  // Without an image size in rig.yaml, the first readable pair sets it (read once more below:
+  // a cheap price for a rare file that keeps every pose's work independent).
+  if (!ds.rig.left.HasImageSize()) {
+    for (int i = 0; i < total; ++i) {
+      const ImagePair first = ReadPair(dir, ds.poses[i].pose.id + ".png");
+      if (first.left.empty() || first.right.empty()) continue;
+      ds.rig.left.width = first.left.cols;
+      ds.rig.left.height = first.left.rows;
+      ds.rig.right.width = first.right.cols;
+      ds.rig.right.height = first.right.rows;
+      ds.notes.push_back("image size taken from the images: " + std::to_string(first.left.cols) +
+                         "x" + std::to_string(first.left.rows));
+      break;
+    }
+  }
+
+  // Every pose is read and measured independently, in parallel; progress is reported in pose
+  // order from the caller's thread as each next pose completes.
+  std::vector<std::atomic<bool>> done(total);
+  std::atomic<int> reported{0};
+  const auto report_progress = [&] {
+    if (!options.progress) return;
+    int k = reported.load();
+    while (k < total && done[k].load()) ++k;
+    for (int j = reported.exchange(k); j < k; ++j) options.progress(j + 1, total);
+  };
+  const std::thread::id caller = std::this_thread::get_id();
+  ParallelFor(total, ThreadCount(options.threads), [&](int i) {
+    DatasetPose& pose = ds.poses[i];
+    const std::string name = pose.pose.id + ".png";
+    const ImagePair images = ReadPair(dir, name);
+    if (images.left.empty() || images.right.empty()) {
+      pose.skip_reason = images.reason;
+    } else {
+      MeasurePose(ds, images, name, too_similar, options, &pose);
+    }
+    if (pose.targets.empty()) {
+      for (const ToolTarget& m : ds.targets) {
+        TargetDetection t;
+        t.target_id = m.id;
+        t.skip_reason = pose.skip_reason;
+        pose.targets.push_back(std::move(t));
+      }
+    }
+    done[i] = true;
+    if (std::this_thread::get_id() == caller) report_progress();
+  });
+  report_progress();
+  return ds;
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,102 @@
+// A dataset folder of images measured (docs/formats.md, the layout `tcpcal simulate` writes and a
+// real cell's capture produces): rig.yaml, poses.csv (or another pose file), left/<id>.png,
+// right/<id>.png and an optional dataset.json (dataset/dataset_manifest.h) with the targets and
+// the pose format. Loading reads the files (dataset/), decodes the images of all poses in
+// parallel, measures the targets in every stereo pair (vision/stereo_target_measurement.h:
+// detection, naming, the stereo check and the perspective-bias correction) and gives the pixel
+// samples the TCP solvers consume, with every skipped pose named with its reason. The first
+// target is the TCP target: Samples() gives it alone, exactly as for a one-target dataset;
+// ToolSamples() gives every target.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tcpcal/calib/tcp_sample.h"
+#include "tcpcal/calib/tool_sample.h"
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/pose_file.h"
+#include "tcpcal/tool/tool_target.h"
+#include "tcpcal/vision/stereo_target_measurement.h"
+
+namespace tcpcal {
+
+struct ImageDatasetOptions {
+  // Overrides dataset.json's "pose_format" (a PoseFileFormat name); default "abb".
+  std::optional<std::string> pose_format;
+  // Overrides dataset.json's TCP target (the first): its type and physical diameter (mm).
+  std::optional<TargetType> marker_type;
+  std::optional<double> marker_diameter_mm;
+  // For the `joints` pose format: the robot whose nominal FK turns joints into flange poses.
+  const SerialChain* robot = nullptr;
+  // How the targets are measured in each stereo pair.
+  StereoTargetOptions measurement;
+  // Threads that decode and measure the poses' images; 0: one per available core. The result
+  // does not depend on it.
+  int threads = 0;
+  // Called after each pose with (poses done, poses in all), on the caller's thread: a progress
+  // bar on a TTY.
+  std::function<void(int, int)> progress;
+  void Check() const;
+};
+
+struct DatasetPose {
+  RobotPose pose;
+  // The TCP target (the first declared): what Samples() uses.
+  CameraDetection left;
+  CameraDetection right;
+  // Angle between the disk's normal and the left camera's line of sight (deg), from the
+  // chosen candidate plane; NaN for a sphere or when not found.
+  double tilt_deg = 0.0;
+  // The TCP disk's normal in the sensor (left camera) frame, unit, pointing from the disk
+  // towards the cameras (its bright front side: normal_in_tool mapped into the sensor): the
+  // stereo-chosen supporting planes (ChooseDiskPosesByStereo) of both cameras, averaged in the
+  // sensor frame. Set when the bias was corrected for a disk; nullopt for a sphere, when
+  // correct_bias is off or the target was not found.
+  std::optional<Eigen::Vector3d> normal_in_sensor;
+  // Every declared target, in dataset.json's order (one entry for a one-target dataset, equal
+  // to left/right above).
+  std::vector<TargetDetection> targets;
+  // Empty when the pose is usable; else why it was skipped ("left/o03.png: no target found").
+  std::string skip_reason;
+  bool used() const { return skip_reason.empty(); }
+};
+
+struct ImageDataset {
+  std::filesystem::path dir;
+  StereoRig rig;
+  ToolTarget marker;                // the TCP target: targets[0]
+  std::vector<ToolTarget> targets;  // every declared target (dataset.json `targets`)
+  std::string pose_format;          // the PoseFileFormat name used
+  std::vector<DatasetPose> poses;
+  // What loading had to decide or assume ("image size taken from the images: 1280x1024").
+  std::vector<std::string> notes;
+
+  // The usable poses as solver input: centres and their 4x4 covariance (left, right).
+  // Unchanged by other targets: a pose is in it when the TCP target is usable.
+  std::vector<PixelSample> Samples() const;
+  // The usable poses with every usable target, for the tool-frame calibration (calib/
+  // tool_sample.h); a pose with no usable target is left out.
+  std::vector<ToolPixelSample> ToolSamples() const;
+  std::vector<std::string> SkippedPoses() const;  // "id: reason"
+};
+
+// The targets a dataset folder's dataset.json declares (the default 6 mm disk without one), read
+// without touching the images: for checking flags that name targets before minutes of
+// detection. Throws InputError as LoadImageDataset does for a malformed dataset.json.
+std::vector<ToolTarget> DeclaredTargets(const std::filesystem::path& dir);
+
+// Reads and measures a dataset folder. Throws InputError (naming the file and key) for a
+// missing folder, rig.yaml or pose file, malformed dataset.json (ReadDatasetManifest), a bad
+// pose file. Images that
+// are missing, unreadable or show no or two targets do not throw: their pose is skipped with
+// its reason.
+ImageDataset LoadImageDataset(const std::filesystem::path& dir,
+                              const ImageDatasetOptions& options = {});
+
+}  // namespace tcpcal
