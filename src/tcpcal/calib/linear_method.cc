@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "tcpcal/calib/closed_form_estimate.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/paper_method.h"
 #include "tcpcal/util/check.h"
@@ -169,32 +170,16 @@ StatusOr<CellAndTcp> SolveLinearMethod(const std::vector<PointSample>& samples,
 
 namespace {
 
-StatusOr<TcpEstimate> FinishLinearEstimate(const std::vector<PointSample>& points,
-                                           const NoiseModel& noise,
-                                           const LinearMethodOptions& options) {
-  noise.Check();
-  const Status design =
-      CheckTcpDesign(BaseFromFlanges(points), options.min_poses, false, options.observability);
-  if (!design.ok()) return design;
-  const StatusOr<CellAndTcp> solution = SolveLinearMethod(points, options);
-  if (!solution.ok()) return solution.status();
-  const StatusOr<ObservabilityReport> obs =
-      AnalyzeObservability(BaseFromFlanges(points), solution->sensor_from_base,
-                           solution->tcp_in_flange, false, options.observability);
-  if (!obs.ok()) return obs.status();
-  TcpEstimate estimate;
-  estimate.method = TcpMethod::kLinear;
-  estimate.sensor_from_base = solution->sensor_from_base;
-  estimate.tcp_in_flange = solution->tcp_in_flange;
-  estimate.warnings = obs->warnings;
-  if (options.compute_covariance) {
-    const StatusOr<Matrix9d> cov = SandwichCovariance(
-        [&](const std::vector<PointSample>& s) { return SolveLinearMethod(s, options); }, points,
-        *solution, noise);
-    if (!cov.ok()) return cov.status();
-    estimate.SetCovariance(*cov);
-  }
-  return estimate;
+ClosedFormMethod Method(const LinearMethodOptions& options) {
+  ClosedFormMethod method;
+  method.method = TcpMethod::kLinear;
+  method.solve = [options](const std::vector<PointSample>& s) {
+    return SolveLinearMethod(s, options);
+  };
+  method.min_poses = options.min_poses;
+  method.observability = options.observability;
+  method.compute_covariance = options.compute_covariance;
+  return method;
 }
 
 }  // namespace
@@ -202,26 +187,14 @@ StatusOr<TcpEstimate> FinishLinearEstimate(const std::vector<PointSample>& point
 StatusOr<TcpEstimate> EstimateTcpLinear(const std::vector<PointSample>& samples,
                                         const NoiseModel& noise,
                                         const LinearMethodOptions& options) {
-  StatusOr<TcpEstimate> estimate = FinishLinearEstimate(samples, noise, options);
-  if (!estimate.ok()) return estimate;
-  EvaluatePointResiduals(samples, {estimate->sensor_from_base, estimate->tcp_in_flange}, noise,
-                         std::vector<bool>(samples.size(), true), 9, &estimate.value());
-  return estimate;
+  return EstimateClosedForm(Method(options), samples, noise);
 }
 
 StatusOr<TcpEstimate> EstimateTcpLinear(const StereoRig& rig,
                                         const std::vector<PixelSample>& pixels,
                                         const NoiseModel& noise,
                                         const LinearMethodOptions& options) {
-  const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
-  if (!points.ok()) return points.status();
-  StatusOr<TcpEstimate> estimate = FinishLinearEstimate(*points, noise, options);
-  if (!estimate.ok()) return estimate;
-  const Status s =
-      EvaluatePixelResiduals(rig, pixels, {estimate->sensor_from_base, estimate->tcp_in_flange},
-                             noise, std::vector<bool>(pixels.size(), true), 9, &estimate.value());
-  if (!s.ok()) return s;
-  return estimate;
+  return EstimateClosedForm(Method(options), rig, pixels, noise);
 }
 
 }  // namespace tcpcal

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "tcpcal/calib/closed_form_estimate.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
@@ -161,58 +162,30 @@ StatusOr<CellAndTcp> SolvePaperMethod(const std::vector<PointSample>& samples,
 
 namespace {
 
-StatusOr<TcpEstimate> FinishPaperEstimate(const std::vector<PointSample>& points,
-                                          const NoiseModel& noise,
-                                          const PaperMethodOptions& options) {
-  noise.Check();
-  // Static data, non-finite poses and a rotation axis common to all poses first; the counts
-  // per kind are the paper method's own (it says which kind is missing).
-  const Status design = CheckTcpDesign(Poses(points), 1, false, options.observability);
-  if (!design.ok()) return design;
-  const StatusOr<CellAndTcp> solution = SolvePaperMethod(points, options);
-  if (!solution.ok()) return solution.status();
-  const StatusOr<ObservabilityReport> obs =
-      AnalyzeObservability(Poses(points), solution->sensor_from_base, solution->tcp_in_flange,
-                           false, options.observability);
-  if (!obs.ok()) return obs.status();
-
-  TcpEstimate estimate;
-  estimate.method = TcpMethod::kPaper;
-  estimate.sensor_from_base = solution->sensor_from_base;
-  estimate.tcp_in_flange = solution->tcp_in_flange;
-  estimate.warnings = obs->warnings;
-  if (options.compute_covariance) {
-    const StatusOr<Matrix9d> cov = SandwichCovariance(
-        [&](const std::vector<PointSample>& s) { return SolvePaperMethod(s, options); }, points,
-        *solution, noise);
-    if (!cov.ok()) return cov.status();
-    estimate.SetCovariance(*cov);
-  }
-  return estimate;
+ClosedFormMethod Method(const PaperMethodOptions& options) {
+  ClosedFormMethod method;
+  method.method = TcpMethod::kPaper;
+  method.solve = [options](const std::vector<PointSample>& s) {
+    return SolvePaperMethod(s, options);
+  };
+  // The counts per kind are the paper method's own (it says which kind is missing): the shared
+  // design check only refuses static data, non-finite poses and a rotation axis common to all.
+  method.min_poses = 1;
+  method.observability = options.observability;
+  method.compute_covariance = options.compute_covariance;
+  return method;
 }
 
 }  // namespace
 
 StatusOr<TcpEstimate> EstimateTcpPaper(const std::vector<PointSample>& samples,
                                        const NoiseModel& noise, const PaperMethodOptions& options) {
-  StatusOr<TcpEstimate> estimate = FinishPaperEstimate(samples, noise, options);
-  if (!estimate.ok()) return estimate;
-  EvaluatePointResiduals(samples, {estimate->sensor_from_base, estimate->tcp_in_flange}, noise,
-                         std::vector<bool>(samples.size(), true), 9, &estimate.value());
-  return estimate;
+  return EstimateClosedForm(Method(options), samples, noise);
 }
 
 StatusOr<TcpEstimate> EstimateTcpPaper(const StereoRig& rig, const std::vector<PixelSample>& pixels,
                                        const NoiseModel& noise, const PaperMethodOptions& options) {
-  const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
-  if (!points.ok()) return points.status();
-  StatusOr<TcpEstimate> estimate = FinishPaperEstimate(*points, noise, options);
-  if (!estimate.ok()) return estimate;
-  const Status s =
-      EvaluatePixelResiduals(rig, pixels, {estimate->sensor_from_base, estimate->tcp_in_flange},
-                             noise, std::vector<bool>(pixels.size(), true), 9, &estimate.value());
-  if (!s.ok()) return s;
-  return estimate;
+  return EstimateClosedForm(Method(options), rig, pixels, noise);
 }
 
 }  // namespace tcpcal
