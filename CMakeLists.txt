@@ -12,6 +12,7 @@ endif()
 option(TCPCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TCPCAL_BUILD_TESTS "Build the unit tests" ON)
 option(TCPCAL_BUILD_BENCH "Build the benchmarks" ON)
+option(TCPCAL_REQUIRE_TESTS "Fail the configure when the test tools are missing" OFF)
 
 # Warnings are errors for our own code only (third-party headers come in as SYSTEM).
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
@@ -42,9 +43,20 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 if(TCPCAL_BUILD_TESTS)
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  enable_testing()
+  # `make demo` configures without installing the test tools: then the tests are left out (and
+  # `make test`, which installs them, configures with them). Asked for explicitly, they must be
+  # there.
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    if(TCPCAL_REQUIRE_TESTS)
+      message(FATAL_ERROR "GoogleTest not found: run scripts/install-deps.sh --test")
+    endif()
+    message(STATUS "GoogleTest not found: building without the tests")
+    set(TCPCAL_BUILD_TESTS OFF)
+  else()
+    include(GoogleTest)
+    enable_testing()
+  endif()
 endif()
 
 include(cmake/TcpcalHelpers.cmake)
@@ -65,7 +77,10 @@ if(TCPCAL_BUILD_TESTS AND TARGET tcpcal_report)
 endif()
 # Benchmarks are configured but not part of `all`: `make test` does not pay for them, and
 # `make bench` builds the `benchmarks` target (every executable of bench/).
-if(TCPCAL_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(TCPCAL_BUILD_BENCH)
+  find_package(benchmark QUIET)  # libbenchmark-dev comes with the test tools (install-deps --test)
+endif()
+if(TCPCAL_BUILD_BENCH AND benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench EXCLUDE_FROM_ALL)
   get_property(bench_targets DIRECTORY bench PROPERTY BUILDSYSTEM_TARGETS)
   add_custom_target(benchmarks DEPENDS ${bench_targets})

@@ -3,18 +3,25 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build demo test bench format format-check clean
+.PHONY: deps test-deps configure build demo test bench format format-check clean
 
+# `make demo` installs and builds only what the demo needs (the CLI, no tests); `make test`
+# installs the test tools too and builds everything.
 deps:
 	@bash scripts/install-deps.sh
 
-configure: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) >/dev/null
+test-deps:
+	@bash scripts/install-deps.sh --test
+
+configure: test-deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DTCPCAL_BUILD_TESTS=ON -DTCPCAL_REQUIRE_TESTS=ON >/dev/null
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+demo: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DTCPCAL_REQUIRE_TESTS=OFF >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target tcpcal_cli
 	@bash scripts/demo.sh $(BUILD_DIR)/tcpcal
 
 test: build

@@ -1,16 +1,24 @@
 #!/usr/bin/env bash
-# Installs tcpcal's build and test dependencies from Debian 12's archive, once.
-# Idempotent: packages already present are not touched, and apt is not called at all when
-# nothing is missing. Both README commands (`make demo`, `make test`) and CI call this.
+# Installs tcpcal's dependencies from Debian 12's archive, once: what the build needs, and with
+# --test also what the test suite needs. Idempotent: packages already present are not touched,
+# and apt is not called at all when nothing is missing. `make demo` calls it without --test (a
+# newcomer's first run installs no test tools or browser), `make test` and CI with --test.
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config clang-format
-  libeigen3-dev libopencv-dev libceres-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev googletest libbenchmark-dev libsqlite3-dev
+  build-essential cmake pkg-config
+  libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev
+  # OpenCV's CMake package comes with libopencv-dev only; the build links core, imgproc, calib3d
+  # and features2d (not imgcodecs: PNG and JPEG go through libspng and libturbojpeg).
+  libopencv-dev libspng-dev libturbojpeg0-dev
   libaravis-dev libusb-1.0-0-dev  # capture layer; aravis-0.8.pc requires libusb-1.0.pc
-  chromium
 )
+if [ "${1:-}" = "--test" ]; then
+  packages+=(
+    clang-format libgtest-dev libgmock-dev googletest libbenchmark-dev
+    chromium  # the report's rendering check
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do
