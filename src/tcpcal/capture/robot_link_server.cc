@@ -166,7 +166,7 @@ RobotLinkServer::RobotLinkServer(const RobotLinkServerOptions& options, CaptureS
   address.sin_family = AF_INET;
   address.sin_port = htons(static_cast<uint16_t>(options_.port));
   if (inet_pton(AF_INET, options_.host.c_str(), &address.sin_addr) != 1) {
-    throw InputError("--host: '" + options_.host + "' is not an IPv4 address");
+    throw InputError("host '" + options_.host + "' is not an IPv4 address");
   }
   listen_fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (listen_fd_ < 0) throw InputError(where + ": socket: " + std::strerror(errno));

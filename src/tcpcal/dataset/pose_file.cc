@@ -167,8 +167,8 @@ std::vector<RobotPose> ParseCsv(std::string_view contents, const PoseFileFormat&
   const bool joints = format.layout == PoseFileFormat::Layout::kJoints;
   if (joints && options.robot == nullptr) {
     ThrowInputError(file, 0, "",
-                    "pose format joints needs a robot (--robot irb2400) to turn joint angles into "
-                    "flange poses");
+                    "pose format joints needs a robot model (such as irb2400) to turn joint angles "
+                    "into flange poses");
   }
   const std::vector<std::string> expected = PoseCsvColumns(format);
   const std::vector<std::string_view> lines = SplitLines(contents);

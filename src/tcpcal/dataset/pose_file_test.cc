@@ -290,7 +290,7 @@ TEST(PoseFileErrors, Joints) {
   const SerialChain robot = Irb2400();
   const std::string header = "id,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,j6_deg\n";
   EXPECT_THAT(CsvError(header + "a,0,0,0,0,0,0\n", "joints"),
-              HasSubstr("poses.csv: pose format joints needs a robot (--robot irb2400)"));
+              HasSubstr("poses.csv: pose format joints needs a robot model (such as irb2400)"));
   // J3 of the IRB 2400 works in [-60, 65] deg.
   EXPECT_THAT(CsvError(header + "a,0,0,0,0,0,0\nb,0,10,70,0,45,0\n", "joints", &robot),
               HasSubstr("poses.csv:3: field j3_deg: 70 deg is outside the ABB IRB 2400's "

@@ -40,8 +40,8 @@ struct BoardSpec {
   std::string ToString() const;
 };
 
-// Parses the `--board` text. Throws InputError naming `field` (e.g. "--board") and what is wrong
-// with the text ("expected chessboard:COLSxROWS:SQUARE_MM ...").
-BoardSpec ParseBoardSpec(std::string_view text, const std::string& field = "--board");
+// Parses a board spec text. Throws InputError naming `field` (the CLI passes its flag) and what is
+// wrong with the text ("expected chessboard:COLSxROWS:SQUARE_MM ...").
+BoardSpec ParseBoardSpec(std::string_view text, const std::string& field = "board spec");
 
 }  // namespace tcpcal
