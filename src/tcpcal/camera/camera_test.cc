@@ -171,7 +171,7 @@ TEST(CameraTest, DistortionJacobianPxMatchesNumericalDerivative) {
     const Eigen::Vector2d xd = camera.Distort(xn);
     return Eigen::Vector2d(camera.fx * xd.x() + camera.cx, camera.fy * xd.y() + camera.cy);
   };
-  for (const Eigen::Vector2d uv :
+  for (const Eigen::Vector2d& uv :
        {Eigen::Vector2d(640, 512), Eigen::Vector2d(100, 900), Eigen::Vector2d(1200, 80)}) {
     constexpr double kStepPx = 1e-3;
     Eigen::Matrix2d numeric;
