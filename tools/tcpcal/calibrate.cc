@@ -28,6 +28,7 @@
 
 #include "cli_format.h"
 #include "history_flags.h"
+#include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/recalibration.h"

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/controller/robot_program.h"

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_geometry.h"
 #include "tcpcal/camera/stereo_rig.h"

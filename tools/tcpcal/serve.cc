@@ -13,6 +13,7 @@
 
 #include "camera_flags.h"
 #include "cli_format.h"
+#include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/capture/capture_session.h"

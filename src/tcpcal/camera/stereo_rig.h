@@ -45,14 +45,6 @@ StereoRig LoadStereoRig(const std::filesystem::path& path);
 StereoRig LoadStereoRig(const std::filesystem::path& intrinsics_path,
                         const std::filesystem::path& extrinsics_path);
 
-// The rig a command line or a job file selects with `--preset NAME | --rig FILE [--extrinsics
-// FILE]`: the preset `preset_name`, or LoadStereoRig(path) (the two-file form when
-// extrinsics_path is given). Throws InputError, naming the flags, when neither or both of
-// preset_name and path are given, for extrinsics_path without path, for an unknown preset (the
-// message lists the known ones) and for a bad file.
-StereoRig SelectStereoRig(const std::string& preset_name, const std::filesystem::path& path,
-                          const std::filesystem::path& extrinsics_path = {});
-
 // Writes the one-file form read by LoadStereoRig (keys image_width, image_height when known, M1,
 // D1 as 1x5, M2, D2, R, T as 3x1) atomically: the file is complete or untouched. Throws
 // InputError naming the path when it cannot be written.

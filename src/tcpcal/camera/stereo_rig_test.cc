@@ -316,28 +316,6 @@ TEST(StereoRigTest, BadFilesNameTheFileAndTheKey) {
   }
 }
 
-TEST(StereoRigTest, SelectStereoRigTakesExactlyOneSource) {
-  const TempDir dir;
-  EXPECT_EQ(SelectStereoRig("paper-2015", "").name, "paper-2015");
-  const fs::path file = dir.Write("stereo.yml", OneFile());
-  EXPECT_EQ(SelectStereoRig("", file).left.fx, 1000.0);
-  const StereoRig two =
-      SelectStereoRig("", dir.Write("i.yml", kIntrinsicsYaml), dir.Write("e.yml", kExtrinsicsYaml));
-  EXPECT_EQ(two.right_from_left.translation.x(), -100.0);
-  auto error = [](const std::string& preset, const fs::path& path, const fs::path& extrinsics) {
-    try {
-      SelectStereoRig(preset, path, extrinsics);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no InputError");
-  };
-  EXPECT_THAT(error("", "", ""), HasSubstr("give --preset NAME or --rig FILE"));
-  EXPECT_THAT(error("paper-2015", file, ""), HasSubstr("not both"));
-  EXPECT_THAT(error("", "", file), HasSubstr("needs --rig"));
-  EXPECT_THAT(error("nope", "", ""), HasSubstr("--preset: no stereo rig preset named 'nope'"));
-}
-
 TEST(StereoRigTest, SaveToUnwritablePathThrowsInputError) {
   EXPECT_THROW(SaveStereoRig(*StereoRigPreset("paper-2015"), "/nonexistent_dir_for_tcpcal/r.yml"),
                InputError);
