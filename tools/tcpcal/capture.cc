@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "camera_flags.h"
+#include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/capture/frame_quality.h"

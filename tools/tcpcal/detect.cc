@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/util/input_error.h"
