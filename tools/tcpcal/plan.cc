@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_format.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -57,12 +58,6 @@ struct PlanCliOptions {
 
 void Require(bool ok, const std::string& flag, const std::string& what) {
   if (!ok) throw InputError(flag + ": " + what);
-}
-
-std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  return buffer;
 }
 
 // The start pose, in the vendor format of --pose-format (one pose of any layout's convention,

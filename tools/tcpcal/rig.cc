@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_format.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_geometry.h"
@@ -47,12 +48,6 @@ StereoRig Select(const RigSelection& s) {
 }
 
 double Degrees(double rad) { return rad * kRadToDeg; }
-
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
-}
 
 std::string Vector(const Eigen::Vector3d& v, int decimals) {
   return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +

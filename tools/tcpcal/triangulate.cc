@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_format.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -49,12 +50,6 @@ Eigen::Vector2d ParsePixel(const std::string& flag, const std::string& text) {
     }
   }
   return uv;
-}
-
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
 }
 
 int RunTriangulate(const TriangulateOptionsCli& cli) {
