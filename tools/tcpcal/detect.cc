@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_format.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -61,12 +62,6 @@ std::vector<double> ParseNumbers(const std::string& flag, const std::string& tex
   }
   if (static_cast<int>(values.size()) != count) fail();
   return values;
-}
-
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
 }
 
 std::string Px(const Eigen::Vector2d& p, int decimals = 3) {
