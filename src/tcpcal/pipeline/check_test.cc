@@ -1,0 +1,63 @@
+#include "tcpcal/pipeline/check.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tcpcal/pipeline/history_record.h"
+#include "tcpcal/pipeline/pipeline_test_scenes.h"
+
+namespace tcpcal {
+namespace {
+
+using testing::CalibratedCell;
+using testing::PixelNoise;
+using testing::Scene;
+
+ToolCheckOptions Options() {
+  ToolCheckOptions o;
+  o.noise = PixelNoise();
+  return o;
+}
+
+TEST(CheckTool, PassesTheUnchangedToolAndFailsTheBumpedOne) {
+  const CellFile cell = CalibratedCell();
+  CheckMeasurements same;
+  same.pixels = Scene(0, 3, 31).pixels;
+  const StatusOr<ToolCheck> pass = CheckTool(same, cell, Options());
+  ASSERT_TRUE(pass.ok()) << pass.status().ToString();
+  EXPECT_TRUE(pass->passed) << pass->verdict;
+  EXPECT_EQ(pass->poses.size(), 3u);
+  EXPECT_FALSE(pass->axis.has_value());  // one target: the axis is not tested
+  EXPECT_THAT(pass->notes, ::testing::Contains(::testing::HasSubstr("have one target")));
+  // One test only: the whole significance.
+  EXPECT_EQ(pass->significance_per_test, Options().significance);
+
+  const Eigen::Vector3d bumped =
+      SyntheticSceneOptions{}.gt_tcp_in_flange + Eigen::Vector3d(0.5, 0, 0);
+  CheckMeasurements knocked;
+  knocked.pixels = Scene(0, 3, 32, bumped).pixels;
+  knocked.unmeasured_poses = {"o04"};
+  const StatusOr<ToolCheck> fail = CheckTool(knocked, cell, Options());
+  ASSERT_TRUE(fail.ok()) << fail.status().ToString();
+  EXPECT_FALSE(fail->passed);
+  EXPECT_NEAR(fail->tcp.deviation_mm.x(), 0.5, 0.1);
+  EXPECT_LT((fail->corrected_flange_from_tool.translation - bumped).norm(), 0.1);
+  EXPECT_EQ(fail->notes.back(), "pose o04 has no measurement");
+  EXPECT_EQ(CheckHistoryRecord(*fail, cell, {"dir", "", {}}, "T").status, "fail");
+}
+
+TEST(CheckTool, NoUsablePoseIsNotFoundWithTheNotes) {
+  CheckMeasurements none;
+  none.notes = {"skipped o01: no target"};
+  const StatusOr<ToolCheck> c = CheckTool(none, CalibratedCell(), Options());
+  EXPECT_EQ(c.status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(c.status().message(), "no pose gives a check; skipped o01: no target");
+}
+
+TEST(CheckTool, TheAxisTestHalvesTheSignificance) {
+  EXPECT_EQ(SignificancePerTest(0.01, false), 0.01);
+  EXPECT_EQ(SignificancePerTest(0.01, true), 0.005);
+}
+
+}  // namespace
+}  // namespace tcpcal
