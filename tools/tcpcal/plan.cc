@@ -12,14 +12,14 @@
 #include <vector>
 
 #include "cli_format.h"
+#include "plan_output.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/controller/robot_program.h"
 #include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/dataset/pose_file.h"
-#include "tcpcal/plan/calibration_plan.h"
-#include "tcpcal/plan/design_sigma.h"
+#include "tcpcal/pipeline/calibration_program.h"
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
@@ -164,39 +164,20 @@ int RunPlan(const PlanCliOptions& o) {
   plan_options.robot = robot_ptr;
   const Rigid3 start = ParseStart(o, robot_ptr);
 
-  StatusOr<CalibrationPlan> plan = PlanCalibration(rig, start, plan_options);
-  // Every failure comes from the user's start pose, rig or design: bad input, exit 2.
-  if (!plan.ok()) throw InputError("plan: " + plan.status().message());
-
-  std::vector<Rigid3> flanges;
-  for (const TrajectoryPose& pose : plan->poses) flanges.push_back(pose.base_from_flange);
-  DesignSigmaOptions sigma_options;
   Require(std::isfinite(o.sigma_px) && o.sigma_px > 0, "--sigma-px", "must be > 0 px");
   Require(std::isfinite(o.robot_sigma_mm) && o.robot_sigma_mm >= 0, "--robot-sigma-mm",
           "must be >= 0 mm");
   Require(std::isfinite(o.robot_sigma_deg) && o.robot_sigma_deg >= 0, "--robot-sigma-deg",
           "must be >= 0 deg");
-  sigma_options.sigma_px = o.sigma_px;
-  sigma_options.robot_sigma_mm = o.robot_sigma_mm;
-  sigma_options.robot_sigma_deg = o.robot_sigma_deg;
-  StatusOr<DesignSigma> sigma = PredictDesignSigma(
-      rig, flanges, plan->assumed_sensor_from_base,
-      plan_options.trajectory.nominal_flange_from_tool.translation, sigma_options);
-  if (!sigma.ok())
-    throw InputError("plan: this design cannot calibrate: " + sigma.status().message());
-
-  std::vector<RobotPose> rows;
-  std::vector<ProgramPose> program_poses;
-  for (const TrajectoryPose& pose : plan->poses) {
-    RobotPose row;
-    row.id = pose.id;
-    row.base_from_flange = pose.base_from_flange;
-    row.kind = pose.kind;
-    rows.push_back(row);
-    std::optional<Joints> q_controller;
-    if (robot) q_controller = robot->ControllerFromSerialJoints(pose.q_serial);
-    program_poses.push_back({pose.id, pose.base_from_flange, q_controller});
-  }
+  const DesignSigmaOptions sigma_options{.sigma_px = o.sigma_px,
+                                         .robot_sigma_mm = o.robot_sigma_mm,
+                                         .robot_sigma_deg = o.robot_sigma_deg};
+  // Every failure comes from the user's start pose, rig or design: bad input, exit 2.
+  const StatusOr<CalibrationProgram> program =
+      PlanCalibrationProgram(rig, start, plan_options, sigma_options);
+  if (!program.ok()) throw InputError("plan: " + program.status().message());
+  const CalibrationPlan* plan = &program->plan;
+  const DesignSigma* sigma = &program->sigma;
   const std::string header = std::to_string(o.translations) + " translations of " +
                              Fixed(o.step_mm, 3) + " mm, " + std::to_string(o.orientations) +
                              " tilts of " + Fixed(o.tilt_deg, 3) + " deg about the nominal TCP [" +
@@ -207,30 +188,18 @@ int RunPlan(const PlanCliOptions& o) {
   std::vector<std::pair<std::string, std::string>> files;
   if (!o.out_dir.empty()) {
     // Everything is generated before anything is written: a failure leaves no partial set.
-    files = {{"poses.csv", FormatPoseCsv(rows, PoseConvention::kAbb)},
-             {o.name + ".mod", FormatRapidModule(start, program_poses, program_options)},
-             {o.name + ".src", FormatKrlProgram(start, program_poses, program_options)},
-             {o.name + ".script", FormatUrScript(start, program_poses, program_options)}};
+    files = CalibrationProgramFiles(*program, program_options);
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
     if (ec) throw InputError(o.out_dir + ": cannot create the folder: " + ec.message());
-    for (const auto& [name, contents] : files) {
+    for (const auto& [name, contents] : files)
       WriteFileAtomically(std::filesystem::path(o.out_dir) / name, contents);
-    }
   }
 
   if (o.json) {
     nlohmann::ordered_json j;
     j["rig"] = rig.name;
-    j["poses"] = nlohmann::ordered_json::array();
-    for (size_t k = 0; k < plan->poses.size(); ++k) {
-      const TrajectoryPose& pose = plan->poses[k];
-      j["poses"].push_back({{"id", pose.id},
-                            {"kind", PoseKindName(pose.kind)},
-                            {"abb", FormatVendorPose(pose.base_from_flange, PoseConvention::kAbb)},
-                            {"uv_left", {plan->uv_left[k].x(), plan->uv_left[k].y()}},
-                            {"uv_right", {plan->uv_right[k].x(), plan->uv_right[k].y()}}});
-    }
+    j["poses"] = PlanPosesJson(*plan);
     j["tcp_sigma_mm"] = {sigma->tcp_sigma_mm.x(), sigma->tcp_sigma_mm.y(), sigma->tcp_sigma_mm.z()};
     j["tcp_95_radius_mm"] = sigma->tcp_95_radius_mm;
     j["sigma_px"] = o.sigma_px;
@@ -247,25 +216,14 @@ int RunPlan(const PlanCliOptions& o) {
             << o.orientations << " tilts), rig " << rig.name
             << (robot ? ", reachable by the " + robot->name() : ", reachability not checked")
             << "\n";
-  std::cout << "  id   kind         flange pose (ABB [[x,y,z],[q1,q2,q3,q4]])"
-            << "                           left px         right px\n";
-  for (size_t k = 0; k < plan->poses.size(); ++k) {
-    const TrajectoryPose& pose = plan->poses[k];
-    std::string kind = PoseKindName(pose.kind);
-    kind.resize(12, ' ');
-    std::cout << "  " << pose.id << "  " << kind << " "
-              << FormatVendorPose(pose.base_from_flange, PoseConvention::kAbb) << "  ("
-              << Fixed(plan->uv_left[k].x(), 0) << "," << Fixed(plan->uv_left[k].y(), 0) << ")  ("
-              << Fixed(plan->uv_right[k].x(), 0) << "," << Fixed(plan->uv_right[k].y(), 0) << ")\n";
-  }
+  PrintPlanPoses(*plan);
   std::cout << "predicted TCP sigma (Cramer-Rao bound, " << Fixed(o.sigma_px, 3) << " px, robot "
             << Fixed(o.robot_sigma_mm, 3) << " mm / " << Fixed(o.robot_sigma_deg, 4) << " deg): x "
             << Fixed(sigma->tcp_sigma_mm.x(), 4) << "  y " << Fixed(sigma->tcp_sigma_mm.y(), 4)
             << "  z " << Fixed(sigma->tcp_sigma_mm.z(), 4) << " mm, 95 % radius "
             << Fixed(sigma->tcp_95_radius_mm, 4) << " mm\n";
-  for (const auto& f : files) {
+  for (const auto& f : files)
     std::cout << "wrote " << (std::filesystem::path(o.out_dir) / f.first).string() << "\n";
-  }
   return 0;
 }
 

@@ -1,0 +1,300 @@
+#include "calibrate_output.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include "cli_format.h"
+#include "history_flags.h"
+#include "tcpcal/controller/tool_data.h"
+#include "tcpcal/geometry/so3.h"
+#include "tcpcal/pipeline/calibration_methods.h"
+#include "tcpcal/report/dataset_report.h"
+#include "tcpcal/util/atomic_file.h"
+#include "tcpcal/util/input_error.h"
+#include "tool_frame_output.h"
+
+namespace tcpcal::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::ordered_json EstimateJson(const TcpEstimate& e) {
+  const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
+  const Eigen::Vector3d& t = e.sensor_from_base.translation;
+  nlohmann::ordered_json j;
+  j["method"] = TcpMethodName(e.method);
+  j["tcp_mm"] = {e.tcp_in_flange.x(), e.tcp_in_flange.y(), e.tcp_in_flange.z()};
+  j["tcp_sigma_mm"] = {e.tcp_sigma_mm.x(), e.tcp_sigma_mm.y(), e.tcp_sigma_mm.z()};
+  j["tcp_95_radius_mm"] = e.tcp_95_radius_mm;
+  j["sensor_from_base"] = {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                           {"translation_mm", {t.x(), t.y(), t.z()}}};
+  j[e.residual_unit == "px" ? "rms_px" : "rms_mm"] = e.rms;
+  j["poses_used"] = e.poses_used.size();
+  j["rejected_poses"] = e.rejected_poses;
+  return j;
+}
+
+// The quality gate (pipeline/calibration_methods.h TcpSigmaGate) as the outputs word it.
+std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpEstimate& e) {
+  const std::optional<SigmaGate> gate = TcpSigmaGate(e, cli.max_sigma_mm);
+  if (!gate) return std::nullopt;
+  QualityGateResult out;
+  out.passed = gate->passed;
+  out.criterion = "max TCP sigma <= " + Fixed(gate->limit_mm, 4) + " mm";
+  out.detail = "largest sigma " + Fixed(gate->largest_mm, 4) + " mm (" +
+               std::string(1, "xyz"[gate->axis]) + ")";
+  return out;
+}
+
+nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& e,
+                                  const std::vector<std::string>& warnings,
+                                  const std::optional<QualityGateResult>& gate,
+                                  const ToolData& tool_data) {
+  nlohmann::ordered_json j = EstimateJson(e);
+  j["warnings"] = warnings;
+  j["status"] = gate && !gate->passed ? "failed" : "ok";
+  if (gate) {
+    j["quality_gate"] = {
+        {"passed", gate->passed}, {"criterion", gate->criterion}, {"detail", gate->detail}};
+  }
+  j["flange_from_tool"] = {{"translation_mm", j["tcp_mm"]}, {"rotation_wxyz", {1, 0, 0, 0}}};
+  j["tool_data"] = ToolDataJson(tool_data);
+  nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
+  for (const auto& [id, reason] : run.skipped) skipped.push_back({{"id", id}, {"reason", reason}});
+  j["skipped_poses"] = skipped;
+  if (run.results.size() > 1) {
+    nlohmann::ordered_json compare = nlohmann::ordered_json::array();
+    for (const MethodResult& r : run.results) {
+      if (r.estimate.ok()) {
+        compare.push_back(EstimateJson(*r.estimate));
+      } else {
+        compare.push_back(
+            {{"method", TcpMethodName(r.method)}, {"error", r.estimate.status().message()}});
+      }
+    }
+    j["compare"] = compare;
+  }
+  j["input"] = run.source;
+  j["created_utc"] = UtcTimestamp();
+  j["tcpcal_version"] = TCPCAL_VERSION;
+  return j;
+}
+
+void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
+                  const std::vector<std::string>& warnings,
+                  const std::optional<QualityGateResult>& gate, const ToolData& tool_data,
+                  const std::optional<ToolFrameView>& frame) {
+  const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
+  const Eigen::Vector3d& t = e.sensor_from_base.translation;
+  if (run.results.size() > 1) {
+    std::cout << "method   tcp_mm (flange frame)              sigma_mm                    "
+                 "95% radius  rms      poses\n";
+    for (const MethodResult& r : run.results) {
+      std::printf("%-8s ", TcpMethodName(r.method));
+      if (!r.estimate.ok()) {
+        std::printf("no result: %s\n", r.estimate.status().message().c_str());
+        continue;
+      }
+      const TcpEstimate& m = *r.estimate;
+      std::printf("%-34s %-27s %-11s %s %-4s %zu\n", Vec(m.tcp_in_flange, 4).c_str(),
+                  Vec(m.tcp_sigma_mm, 4).c_str(), Fixed(m.tcp_95_radius_mm, 4).c_str(),
+                  Fixed(m.rms, 4).c_str(), m.residual_unit.c_str(), m.poses_used.size());
+    }
+    std::cout << "\nresult (" << TcpMethodName(e.method) << "):\n";
+  } else {
+    std::cout << "method " << TcpMethodName(e.method) << "\n";
+  }
+  std::cout << "tcp_mm (flange frame):      " << Vec(e.tcp_in_flange, 4) << "\n"
+            << "tcp_sigma_mm:               " << Vec(e.tcp_sigma_mm, 4) << "\n"
+            << "tcp_95_radius_mm:           " << Fixed(e.tcp_95_radius_mm, 4)
+            << "  (sphere holding 95 % of the 3-D error)\n"
+            << "sensor_from_base q_wxyz:    [" << Fixed(q.w(), 6) << ", " << Fixed(q.x(), 6) << ", "
+            << Fixed(q.y(), 6) << ", " << Fixed(q.z(), 6) << "]\n"
+            << "sensor_from_base t_mm:      " << Vec(t, 3) << "\n"
+            << "rms_" << e.residual_unit << ":                     " << Fixed(e.rms, 4) << " over "
+            << e.poses_used.size() << " poses\n";
+  if (!e.rejected_poses.empty()) {
+    std::cout << "rejected poses:            ";
+    for (const std::string& id : e.rejected_poses) std::cout << " " << id;
+    std::cout << "\n";
+  }
+  if (frame) {
+    std::cout << "\ntool frame (all targets in one fit):\n";
+    for (const ReportKeyValue& row : ToolFrameRows(*frame))
+      std::printf("  %-34s %s\n", (row.key + ":").c_str(), row.value.c_str());
+  }
+  for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
+  std::cout << "\ntool data:\n" << ToolDataText(tool_data);
+  if (gate) {
+    std::cout << "\nquality gate " << (gate->passed ? "PASSED" : "FAILED") << ": "
+              << gate->criterion << "; " << gate->detail << "\n";
+  }
+}
+
+CalibrationReport BuildReport(const CalibrationRun& run, const CalibrateOptionsCli& cli,
+                              const std::vector<std::string>& warnings,
+                              const std::optional<QualityGateResult>& gate,
+                              const ToolData& tool_data) {
+  CalibrationReport report = run.images ? MakeCalibrationReport(*run.images)
+                                        : MakeCalibrationReport(*run.rig, run.pixels, run.results);
+  report.title = "TCP calibration — " + fs::path(run.source).filename().string();
+  report.dataset = run.source;
+  report.quality_gate = gate;
+  for (const auto& [controller, text] : ToolDataSnippets(tool_data))
+    report.tool_data.push_back({controller, text});
+  // The dataset's own notes are already in the report; add the rest once.
+  for (const std::string& w : warnings) {
+    if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end())
+      report.warnings.push_back(w);
+  }
+  report.versions = {{"tcpcal", TCPCAL_VERSION}, {"OpenCV", cv::getVersionString()}};
+  report.timestamps = {{"calibrated", UtcTimestamp()}};
+  report.settings = {{"--method", cli.method + (cli.compare ? " (--compare)" : "")},
+                     {"noise", "sigma_px " + Fixed(cli.sigma_px, 3) + " (detector covariance " +
+                                   "where available), robot " + Fixed(cli.robot_sigma_mm, 3) +
+                                   " mm / " + Fixed(cli.robot_sigma_deg, 4) + " deg"}};
+  if (run.images) {
+    report.settings.push_back({"centres", cli.no_bias_correction
+                                              ? "raw ellipse centres (--no-bias-correction)"
+                                              : "perspective-bias corrected"});
+  }
+  if (cli.max_sigma_mm > 0.0) {
+    report.settings.push_back({"--max-sigma-mm", Fixed(cli.max_sigma_mm, 4)});
+  }
+  for (const std::string& path : {cli.poses_path, cli.observations_path, cli.rig_path}) {
+    if (path.empty() || !fs::exists(path)) continue;
+    report.inputs.push_back({path, std::to_string(fs::file_size(path)) + " bytes"});
+  }
+  return report;
+}
+
+// The tool frame as the outputs show it, when several targets gave one; the convention flags,
+// or the cell file's, applied. InputError for convention flags without a tool frame.
+std::optional<ToolFrameView> FrameView(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  std::string z_from = cli.tool_z_from, x_toward = cli.tool_x_toward;
+  if (z_from.empty() && x_toward.empty() && cli.cell) {
+    z_from = cli.cell->tool.z_from;
+    x_toward = cli.cell->tool.x_toward;
+  }
+  const bool have = RunToolFrame(run) != nullptr;
+  if (!have) {
+    if (!cli.tool_z_from.empty() || !cli.tool_x_toward.empty())
+      throw InputError(
+          "--tool-z-from/--tool-x-toward: need a tool frame, i.e. a dataset folder whose "
+          "dataset.json declares two or more targets" +
+          std::string(
+              run.images && run.images->tool_frame
+                  ? " (the tool frame failed: " + run.images->tool_frame->status().message() + ")"
+                  : ""));
+    return std::nullopt;
+  }
+  return MakeToolFrameView(**run.images->tool_frame, run.images->dataset.targets, z_from, x_toward);
+}
+
+// The one-disk axis (DatasetCalibration::disk_axis); a failure becomes a warning.
+std::optional<NormalAxisEstimate> DiskAxis(const CalibrationRun& run,
+                                           std::vector<std::string>* warnings) {
+  if (!run.images || !run.images->disk_axis) return std::nullopt;
+  if (!run.images->disk_axis->ok()) {
+    warnings->push_back("disk-normal axis: " + run.images->disk_axis->status().message());
+    return std::nullopt;
+  }
+  return **run.images->disk_axis;
+}
+
+nlohmann::ordered_json DiskAxisJson(const NormalAxisEstimate& a) {
+  return {{"axis_in_flange", {a.axis_in_flange.x(), a.axis_in_flange.y(), a.axis_in_flange.z()}},
+          {"sigma_deg", a.sigma_deg},
+          {"angle_to_flange_z_deg", a.angle_to_flange_z_deg},
+          {"scatter_rms_deg", a.scatter_rms_deg},
+          {"poses", a.poses},
+          {"note", "the disk's normal: the tool axis only if the disk is mounted square to it"}};
+}
+
+}  // namespace
+
+const ToolFrameEstimate* RunToolFrame(const CalibrationRun& run) {
+  if (!run.images || !run.images->tool_frame || !run.images->tool_frame->ok()) return nullptr;
+  return &**run.images->tool_frame;
+}
+
+int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  const MethodResult& first = run.results.front();
+  if (!first.estimate.ok()) {
+    const StatusCode code = first.estimate.status().code();
+    const bool refused = code == StatusCode::kDegenerate || code == StatusCode::kInvalidArgument;
+    std::cerr << "tcpcal: calibration " << (refused ? "refused" : "failed") << ": "
+              << first.estimate.status().ToString() << "\n";
+    // A design or dataset that cannot determine the TCP is bad input (exit 2); anything else
+    // is a failed run.
+    return refused ? 2 : 1;
+  }
+  const TcpEstimate& e = *first.estimate;
+  std::vector<std::string> warnings = run.notes;
+  warnings.insert(warnings.end(), e.warnings.begin(), e.warnings.end());
+  for (size_t i = 1; i < run.results.size(); ++i) {
+    if (!run.results[i].estimate.ok())
+      warnings.push_back(std::string(TcpMethodName(run.results[i].method)) +
+                         " gave no result: " + run.results[i].estimate.status().message());
+  }
+  const ToolDataFlags defaults;
+  if (cli.tool.abb_tooldata.empty() && cli.tool.mass_kg == defaults.mass_kg &&
+      cli.tool.cog_mm == defaults.cog_mm)
+    warnings.push_back(
+        "the ABB tooldata's load (1 kg at the flange) is a placeholder: pass the tool's current "
+        "tooldata with --abb-tooldata to keep its load, or give --mass-kg and --cog-mm");
+  const std::optional<QualityGateResult> gate = Gate(cli, e);
+  const std::optional<ToolFrameView> frame = FrameView(run, cli);
+  const Rigid3 flange_from_tool =
+      frame ? frame->user.flange_from_tool : Rigid3::Translation(e.tcp_in_flange);
+  const ToolData tool_data = FormatToolData(flange_from_tool, ToToolDataOptions(cli.tool));
+  // Before ResultJson: a failed disk axis is one of the warnings tool.json lists.
+  const std::optional<NormalAxisEstimate> disk_axis = DiskAxis(run, &warnings);
+  nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  if (disk_axis) j["disk_axis"] = DiskAxisJson(*disk_axis);
+  if (frame) {
+    j["tool_frame"] = ToolFrameJson(*frame);
+    j["flange_from_tool"]["rotation_wxyz"] = j["tool_frame"]["flange_from_tool"]["rotation_wxyz"];
+  }
+  if (cli.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    PrintSummary(run, e, warnings, gate, tool_data, frame);
+    if (disk_axis) {
+      std::cout << "\ndisk normal as the tool axis (valid if the disk is square to the tool):\n"
+                << "  axis in the flange:  " << Vec(disk_axis->axis_in_flange, 6) << " +- "
+                << Fixed(disk_axis->sigma_deg, 4) << " deg, "
+                << Fixed(disk_axis->angle_to_flange_z_deg, 4) << " deg from flange z ("
+                << disk_axis->poses << " poses, scatter " << Fixed(disk_axis->scatter_rms_deg, 4)
+                << " deg RMS)\n";
+    }
+  }
+  if (!cli.out_path.empty()) {
+    WriteFileAtomically(cli.out_path, j.dump(2) + "\n");
+    if (!cli.json) std::cout << "wrote " << cli.out_path << "\n";
+  }
+  if (!cli.report_path.empty()) {
+    CalibrationReport report = BuildReport(run, cli, warnings, gate, tool_data);
+    if (frame) report.tool_frame = ToolFrameRows(*frame);
+    if (disk_axis) {
+      report.tool_frame.push_back(
+          {"disk normal as the tool axis (valid if the disk is square to the tool)",
+           Vec(disk_axis->axis_in_flange, 6) + " +- " + Fixed(disk_axis->sigma_deg, 4) + " deg, " +
+               Fixed(disk_axis->angle_to_flange_z_deg, 4) + " deg from flange z"});
+    }
+    WriteCalibrationReport(cli.report_path, report);
+    if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";
+  }
+  if (gate && !gate->passed) {
+    std::cerr << "tcpcal: quality gate failed: " << gate->criterion << "; " << gate->detail
+              << " (results written, marked failed)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace tcpcal::cli
