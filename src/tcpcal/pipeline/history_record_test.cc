@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tcpcal/pipeline/pipeline_test_scenes.h"
+#include "tcpcal/pipeline/recalibration.h"
 
 namespace tcpcal {
 namespace {
