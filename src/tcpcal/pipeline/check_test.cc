@@ -27,8 +27,14 @@ TEST(CheckTool, PassesTheUnchangedToolAndFailsTheBumpedOne) {
   ASSERT_TRUE(pass.ok()) << pass.status().ToString();
   EXPECT_TRUE(pass->passed) << pass->verdict;
   EXPECT_EQ(pass->poses.size(), 3u);
-  EXPECT_FALSE(pass->axis.has_value());  // one target: the axis is not tested
-  EXPECT_THAT(pass->notes, ::testing::Contains(::testing::HasSubstr("have one target")));
+  EXPECT_FALSE(pass->axis.has_value());  // the cell stores the TCP only
+  EXPECT_TRUE(pass->notes.empty());
+  CellFile with_axis = cell;  // a cell with an orientation, checked with one target: a note
+  with_axis.tool.frame = "full";
+  const StatusOr<ToolCheck> one_target = CheckTool(same, with_axis, Options());
+  ASSERT_TRUE(one_target.ok());
+  EXPECT_FALSE(one_target->axis.has_value());
+  EXPECT_THAT(one_target->notes, ::testing::Contains(::testing::HasSubstr("have one target")));
   // One test only: the whole significance.
   EXPECT_EQ(pass->significance_per_test, Options().significance);
 

@@ -20,18 +20,33 @@ inline NoiseModel PixelNoise() {
   return noise;
 }
 
-// `tilts` orientation poses (and `translations` pure translations) of the default cell.
+// The first `translations` (0..6) translations and first `tilts` (0..6) tilts of the paper's
+// 12-pose design, measured in one cell: the simulation's sensor_from_base is the same for every
+// seed and TCP (the sensor is placed for the default TCP, then kept), so that a cell file made
+// from one scene holds for the others.
 inline SyntheticScene Scene(
     int translations, int tilts, uint64_t seed,
     const Eigen::Vector3d& gt_tcp_in_flange = SyntheticSceneOptions{}.gt_tcp_in_flange) {
-  PaperDesignOptions design;
-  design.num_translations = translations;
-  design.num_tilts = tilts;
+  const TcpDesign design = PaperDesign();
+  const Rigid3 sensor_from_base = SyntheticSensorFromBase(design, SyntheticSceneOptions{});
   SyntheticSceneOptions o;
   o.noise = PixelNoise();
   o.seed = seed;
   o.gt_tcp_in_flange = gt_tcp_in_flange;
-  return SimulateTcpScene(PaperDesign(design), o, &PaperRig());
+  o.tcp_in_sensor_at_first_pose =
+      sensor_from_base * (design.base_from_flange.front() * gt_tcp_in_flange);
+  SyntheticScene all = SimulateTcpScene(design, o, &PaperRig());
+  SyntheticScene s = all;
+  s.pixels.clear();
+  s.points.clear();
+  for (size_t i = 0; i < all.pixels.size(); ++i) {
+    const bool keep =
+        static_cast<int>(i) < translations || (i >= 6 && static_cast<int>(i) < 6 + tilts);
+    if (!keep) continue;
+    s.pixels.push_back(all.pixels[i]);
+    s.points.push_back(all.points[i]);
+  }
+  return s;
 }
 
 // The cell file of a full calibration on 6 translations and 6 tilts.
