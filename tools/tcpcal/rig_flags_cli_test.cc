@@ -62,7 +62,10 @@ TEST(RigFlagsCli, PresetOneFileAndTwoFileRigs) {
                                      (dir / "extrinsics.yml").string()}) {
     const Result r = Tcpcal("triangulate --json " + rig + " " + kPixels);
     ASSERT_EQ(r.exit_code, 0) << Describe(r);
-    EXPECT_NE(r.out.find("1000"), std::string::npos) << r.out;  // z of the point, mm
+    // z of the point, 1000 mm, as JSON prints the nearest double.
+    EXPECT_TRUE(r.out.find("999.99999") != std::string::npos ||
+                r.out.find("1000.0") != std::string::npos)
+        << r.out;
   }
 }
 
