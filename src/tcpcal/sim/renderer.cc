@@ -143,14 +143,14 @@ struct PrimitiveOnCanvas {
 };
 
 // Rectangles grown by `grow` (clipped to the canvas), merged until no two overlap.
-std::vector<cv::Rect> MergedGrownRects(const std::vector<PrimitiveOnCanvas>& items, int grow,
+std::vector<cv::Rect> MergedGrownRects(const std::vector<cv::Rect>& rois, int grow,
                                        const cv::Size& canvas) {
   const cv::Rect canvas_rect(0, 0, canvas.width, canvas.height);
   std::vector<cv::Rect> rects;
-  for (const PrimitiveOnCanvas& item : items) {
-    rects.push_back(cv::Rect(item.roi.x - grow, item.roi.y - grow, item.roi.width + 2 * grow,
-                             item.roi.height + 2 * grow) &
-                    canvas_rect);
+  for (const cv::Rect& roi : rois) {
+    rects.push_back(
+        cv::Rect(roi.x - grow, roi.y - grow, roi.width + 2 * grow, roi.height + 2 * grow) &
+        canvas_rect);
   }
   bool merged = true;
   while (merged) {
@@ -334,19 +334,16 @@ std::optional<ScenePrimitive> MakeMarkerPrimitive(const Camera& camera, const Ta
   return primitive;
 }
 
-cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& primitives,
-                    const RenderOptions& options, std::mt19937_64& rng) {
-  options.Check();
+std::vector<cv::Rect> RasterizePrimitives(const Camera& camera,
+                                          const std::vector<ScenePrimitive>& primitives,
+                                          int supersample, int pad, double miss_dn, cv::Mat* canvas,
+                                          cv::Mat* coverage) {
   TCPCAL_CHECK_MSG(camera.HasImageSize(), "rendering needs the camera's image size");
-  const int kernel_radius =
-      options.blur_sigma_px > 0.0
-          ? static_cast<int>(std::ceil(kBlurKernelSigmas * options.blur_sigma_px))
-          : 0;
-  // The canvas is the image with a border of the kernel radius (plus one pixel) so that the
-  // blur sees the scene, not a guess, beyond the image edge.
-  const int pad = kernel_radius > 0 ? kernel_radius + 1 : 0;
+  TCPCAL_CHECK(supersample >= 1 && pad >= 0);
   const cv::Size canvas_size(camera.width + 2 * pad, camera.height + 2 * pad);
-  cv::Mat canvas(canvas_size, CV_64FC1, cv::Scalar(options.background_dn));
+  TCPCAL_CHECK(canvas->type() == CV_64FC1 && canvas->size() == canvas_size);
+  TCPCAL_CHECK(coverage == nullptr ||
+               (coverage->type() == CV_64FC1 && coverage->size() == canvas_size));
 
   // 0: background only; 1: a primitive's box, uniform pixel; 2: edge pixel.
   cv::Mat mask = cv::Mat::zeros(canvas_size, CV_8UC1);
@@ -361,14 +358,16 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
     MarkEdgePixels(primitive.edges_px, pad, roi, &mask);
   }
 
-  // The DN seen through one point of the canvas (pixel coordinates + pad).
+  // The DN seen through one point of the canvas (pixel coordinates + pad); `hits` counts the
+  // rays that met a primitive.
   std::vector<const ScenePrimitive*> candidates;
+  int hits = 0;
   const auto shade = [&](double u_canvas, double v_canvas) {
     const Eigen::Vector2d uv(u_canvas - pad, v_canvas - pad);
     const StatusOr<Eigen::Vector3d> ray = camera.RayFromPixel(uv);
     TCPCAL_CHECK_MSG(ray.ok(), "cannot render through this lens: " << ray.status().ToString());
     double depth = std::numeric_limits<double>::infinity();
-    double dn = options.background_dn;
+    double dn = miss_dn;
     for (const ScenePrimitive* primitive : candidates) {
       const std::optional<RayHit> hit = primitive->intersect(*ray);
       if (hit.has_value() && hit->depth_mm < depth) {
@@ -376,23 +375,27 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
         dn = hit->dn;
       }
     }
+    if (depth < std::numeric_limits<double>::infinity()) ++hits;
     return dn;
   };
 
-  const int n = options.supersample;
+  const int n = supersample;
   cv::Rect all;
   for (const PrimitiveOnCanvas& item : items) all = all.area() == 0 ? item.roi : (all | item.roi);
   for (int y = all.y; y < all.y + all.height; ++y) {
     const uint8_t* mask_row = mask.ptr<uint8_t>(y);
-    double* row = canvas.ptr<double>(y);
+    double* row = canvas->ptr<double>(y);
+    double* coverage_row = coverage != nullptr ? coverage->ptr<double>(y) : nullptr;
     for (int x = all.x; x < all.x + all.width; ++x) {
       if (mask_row[x] == 0) continue;
       candidates.clear();
       for (const PrimitiveOnCanvas& item : items) {
         if (item.roi.contains(cv::Point(x, y))) candidates.push_back(item.primitive);
       }
+      hits = 0;
       if (mask_row[x] == 1) {
         row[x] = shade(x, y);
+        if (coverage_row != nullptr) coverage_row[x] = hits;
         continue;
       }
       // Sub-samples at the centres of an n x n grid over the pixel's square.
@@ -402,22 +405,18 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
         for (int i = 0; i < n; ++i) sum += shade(x + (i + 0.5) / n - 0.5, y + dv);
       }
       row[x] = sum / (n * n);
+      if (coverage_row != nullptr) coverage_row[x] = static_cast<double>(hits) / (n * n);
     }
   }
+  std::vector<cv::Rect> rois;
+  for (const PrimitiveOnCanvas& item : items) rois.push_back(item.roi);
+  return rois;
+}
 
-  if (kernel_radius > 0) {
-    // Outside the grown boxes the canvas is uniform background, which a normalised blur keeps.
-    // Each box is blurred in isolation with its (background) border replicated, which is exact
-    // because the content lies at least a kernel radius inside it.
-    const cv::Size ksize(2 * kernel_radius + 1, 2 * kernel_radius + 1);
-    for (const cv::Rect& rect : MergedGrownRects(items, kernel_radius + 1, canvas_size)) {
-      cv::Mat blurred;
-      cv::GaussianBlur(canvas(rect), blurred, ksize, options.blur_sigma_px, options.blur_sigma_px,
-                       cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-      blurred.copyTo(canvas(rect));
-    }
-  }
-
+cv::Mat QuantizeWithNoise(const Camera& camera, const cv::Mat& canvas, int pad,
+                          const RenderOptions& options, std::mt19937_64& rng) {
+  TCPCAL_CHECK(canvas.type() == CV_64FC1 &&
+               canvas.size() == cv::Size(camera.width + 2 * pad, camera.height + 2 * pad));
   // Noise everywhere, drawn row by row in a fixed order, then quantisation.
   cv::Mat image(camera.height, camera.width, CV_8UC1);
   StandardNormal normal;
@@ -455,6 +454,37 @@ cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& pri
     }
   }
   return image;
+}
+
+cv::Mat RenderScene(const Camera& camera, const std::vector<ScenePrimitive>& primitives,
+                    const RenderOptions& options, std::mt19937_64& rng) {
+  options.Check();
+  TCPCAL_CHECK_MSG(camera.HasImageSize(), "rendering needs the camera's image size");
+  const int kernel_radius =
+      options.blur_sigma_px > 0.0
+          ? static_cast<int>(std::ceil(kBlurKernelSigmas * options.blur_sigma_px))
+          : 0;
+  // The canvas is the image with a border of the kernel radius (plus one pixel) so that the
+  // blur sees the scene, not a guess, beyond the image edge.
+  const int pad = kernel_radius > 0 ? kernel_radius + 1 : 0;
+  const cv::Size canvas_size(camera.width + 2 * pad, camera.height + 2 * pad);
+  cv::Mat canvas(canvas_size, CV_64FC1, cv::Scalar(options.background_dn));
+  const std::vector<cv::Rect> rois = RasterizePrimitives(
+      camera, primitives, options.supersample, pad, options.background_dn, &canvas, nullptr);
+
+  if (kernel_radius > 0) {
+    // Outside the grown boxes the canvas is uniform background, which a normalised blur keeps.
+    // Each box is blurred in isolation with its (background) border replicated, which is exact
+    // because the content lies at least a kernel radius inside it.
+    const cv::Size ksize(2 * kernel_radius + 1, 2 * kernel_radius + 1);
+    for (const cv::Rect& rect : MergedGrownRects(rois, kernel_radius + 1, canvas_size)) {
+      cv::Mat blurred;
+      cv::GaussianBlur(canvas(rect), blurred, ksize, options.blur_sigma_px, options.blur_sigma_px,
+                       cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+      blurred.copyTo(canvas(rect));
+    }
+  }
+  return QuantizeWithNoise(camera, canvas, pad, options, rng);
 }
 
 cv::Mat RenderMarkers(const Camera& camera, const std::vector<TargetInCamera>& views,

@@ -92,6 +92,24 @@ std::optional<std::vector<Eigen::Vector2d>> ProjectCurve(
 std::optional<ScenePrimitive> MakeMarkerPrimitive(const Camera& camera, const TargetInCamera& view,
                                                   const RenderOptions& options);
 
+// Step 1 alone, for renderers that composite layers (cluttered_scene.h), on a canvas that is the
+// image grown by `pad` pixels on every side (canvas pixel (x, y) is image pixel (x - pad,
+// y - pad)). Every canvas pixel a primitive may cover gets the mean DN over its square, where
+// sub-samples that hit nothing count `miss_dn`; `coverage` (CV_64FC1 of the canvas's size, or
+// null), gets the fraction of those sub-samples that hit something. Other pixels of both are
+// left as they are. `canvas` is CV_64FC1. Returns the canvas rectangles the primitives may
+// cover. CHECKs as RenderScene.
+std::vector<cv::Rect> RasterizePrimitives(const Camera& camera,
+                                          const std::vector<ScenePrimitive>& primitives,
+                                          int supersample, int pad, double miss_dn, cv::Mat* canvas,
+                                          cv::Mat* coverage);
+
+// Step 3 alone: the image (camera.width x camera.height, CV_8UC1) of a CV_64FC1 canvas of DN
+// grown by `pad` on every side, with options' shot and read noise drawn from rng row by row,
+// rounded (ties to even) and clipped to 0..255.
+cv::Mat QuantizeWithNoise(const Camera& camera, const cv::Mat& canvas, int pad,
+                          const RenderOptions& options, std::mt19937_64& rng);
+
 // Renders primitives over a uniform background_dn (steps 1-3 above). CV_8UC1 of the camera's
 // size. CHECKs the camera has an image size and that RayFromPixel converges over the rendered
 // regions (a lens whose polynomial folds inside the image cannot be rendered).

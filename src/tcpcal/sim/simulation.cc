@@ -20,6 +20,7 @@ void SimulationOptions::Check() const {
   kinematic_error_sizes.Check();
   repeatability.Check();
   render.Check();
+  scene.Check();
   TCPCAL_CHECK(bump_translation_mm.allFinite());
   TCPCAL_CHECK(std::isfinite(bump_rotation_x_rad));
 }

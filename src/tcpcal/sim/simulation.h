@@ -26,6 +26,7 @@
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/sim/renderer.h"
+#include "tcpcal/sim/scene.h"
 #include "tcpcal/sim/trajectory.h"
 #include "tcpcal/util/status.h"
 
@@ -51,6 +52,8 @@ struct SimulationOptions {
   bool render_images = true;
   // Image formation (levels, super-sampling, blur sigma, read noise, shot noise).
   RenderOptions render = DefaultSimulationRenderOptions();
+  // What else the cameras see (scene.h): clean (the default) renders the markers alone.
+  SceneOptions scene;
   // A "bump" (a collision after the reference calibration): the true tool becomes
   //   gt_flange_from_tool = Rigid3(R_ref * Rx(bump_rotation_x_rad), t_ref + bump_translation_mm)
   // where (R_ref, t_ref) = cell.gt_flange_from_tool: the TCP moves by bump_translation_mm in
