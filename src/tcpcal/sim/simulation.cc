@@ -1,6 +1,7 @@
 #include "tcpcal/sim/simulation.h"
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "tcpcal/util/check.h"
@@ -57,6 +58,10 @@ StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
   std::seed_seq image_seed{static_cast<std::uint32_t>(options.seed),
                            static_cast<std::uint32_t>(options.seed >> 32), std::uint32_t{1}};
   std::mt19937_64 image_rng(image_seed);
+  std::optional<ClutteredScene> cluttered;
+  if (options.render_images && options.scene.kind == SceneKind::kCluttered) {
+    cluttered.emplace(*cell, options.scene, options.render, options.seed);
+  }
 
   SimulatedDataset dataset{.options = options,
                            .cell = *cell,
@@ -103,7 +108,14 @@ StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
       pose.gt_targets.push_back(t);
     }
 
-    if (options.render_images) {
+    if (cluttered.has_value()) {
+      ClutteredPose rendered = cluttered->Render(left_from_tool, right_from_tool, image_rng);
+      pose.left_image = std::move(rendered.left_image);
+      pose.right_image = std::move(rendered.right_image);
+      pose.scene_left = std::move(rendered.left);
+      pose.scene_right = std::move(rendered.right);
+      pose.scene_cable = rendered.cable;
+    } else if (options.render_images) {
       std::vector<TargetInCamera> left_views;
       std::vector<TargetInCamera> right_views;
       for (const ToolTarget& marker : cell->markers) {

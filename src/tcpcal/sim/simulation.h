@@ -15,7 +15,9 @@
 // Random streams, all from `seed`: the robot's kinematic errors and then the per-move noise
 // come from SimulatedController(seed); the images from one std::mt19937_64 seeded with
 // std::seed_seq{low 32 bits of seed, high 32 bits, 1}, used left then right for each pose
-// in order. Same options, same dataset, bit for bit.
+// in order; a cluttered scene (cluttered_scene.h) lays itself out and draws its per-pose
+// glints and cables from streams 2 and 3 of the same seed, so the clean images never change.
+// Same options, same dataset, bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +27,7 @@
 
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/cell.h"
+#include "tcpcal/sim/cluttered_scene.h"
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/sim/scene.h"
 #include "tcpcal/sim/trajectory.h"
@@ -95,6 +98,12 @@ struct SimulatedPose {
   // CV_8UC1 images; empty when SimulationOptions::render_images is false.
   cv::Mat left_image;
   cv::Mat right_image;
+  // A cluttered scene's record of what each camera saw besides the targets (distractors,
+  // glints, the cable's occlusion) and whether the cable crossed the target; empty for a clean
+  // scene or without images.
+  SceneView scene_left;
+  SceneView scene_right;
+  bool scene_cable = false;
 };
 
 struct SimulatedDataset {
