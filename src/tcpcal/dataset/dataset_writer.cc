@@ -47,6 +47,50 @@ ordered_json Transform(const Rigid3& t) {
                       {"translation_mm", Vector(t.translation)}};
 }
 
+ordered_json SceneItemsJson(const std::vector<SceneItem>& items) {
+  ordered_json array = ordered_json::array();
+  for (const SceneItem& item : items) {
+    array.push_back({{"kind", SceneItemKindName(item.kind)},
+                     {"uv_px", Vector(item.uv_px)},
+                     {"radius_px", item.radius_px},
+                     {"dn", item.dn},
+                     {"in_image", item.in_image}});
+  }
+  return array;
+}
+
+// The cluttered scene's parameters (scene.h), with the focus depths it derived.
+ordered_json SceneJson(const SceneOptions& scene, const Cell& cell) {
+  const Eigen::Vector3d focus = cell.TcpInSensor(cell.start_base_from_flange);
+  return {{"kind", SceneKindName(scene.kind)},
+          {"background", scene.background_name},
+          {"background_distance_mm", scene.background_distance_mm},
+          {"background_mean_dn", scene.background_mean_dn},
+          {"background_contrast_dn", scene.background_contrast_dn},
+          {"background_features", scene.background_features},
+          {"focal_length_mm", scene.focal_length_mm},
+          {"f_number", scene.f_number},
+          {"focus_depth_mm", {focus.z(), (cell.rig.right_from_left * focus).z()}},
+          {"plate_side_mm", scene.plate_side_mm},
+          {"plate_dn", scene.plate_dn},
+          {"screw_diameter_mm", scene.screw_diameter_mm},
+          {"screw_inset_mm", scene.screw_inset_mm},
+          {"screw_dn", scene.screw_dn},
+          {"tool_features", scene.tool_features},
+          {"tool_body_diameter_mm", scene.tool_body_diameter_mm},
+          {"tool_body_dn", scene.tool_body_dn},
+          {"flange_diameter_mm", scene.flange_diameter_mm},
+          {"flange_dn", scene.flange_dn},
+          {"flange_bolts", scene.flange_bolts},
+          {"glints", scene.glints},
+          {"rim_glint_fraction", scene.rim_glint_fraction},
+          {"illumination_gradient", scene.illumination_gradient},
+          {"vignetting_exponent", scene.vignetting_exponent},
+          {"occlusion_fraction", scene.occlusion_fraction},
+          {"cable_width_mm", scene.cable_width_mm},
+          {"cable_dn", scene.cable_dn}};
+}
+
 std::string ImageName(const SimulatedPose& pose) { return pose.id + ".png"; }
 
 bool IsOurTemporary(const std::string& name) {
@@ -167,6 +211,10 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
                      {"reference_flange_from_tool", Transform(o.cell.gt_flange_from_tool)}};
   }
 
+  const bool cluttered = o.scene.kind == SceneKind::kCluttered;
+  // Only cluttered datasets carry the key, so clean truth files stay byte-identical.
+  if (cluttered) truth["scene"] = SceneJson(o.scene, cell);
+
   ordered_json robot;
   robot["model"] = cell.nominal_robot.name();
   robot["start_q_controller_deg"] = Vector(cell.start_q_controller * kRadToDeg);
@@ -231,6 +279,16 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
         targets.push_back(target);
       }
       p["gt_targets"] = targets;
+    }
+    if (cluttered) {
+      p["scene"] = {{"cable", pose.scene_cable},
+                    {"rim_glint", pose.scene_left.rim_glint    ? "left"
+                                  : pose.scene_right.rim_glint ? "right"
+                                                               : "none"},
+                    {"occluded_fraction_left", pose.scene_left.occluded_fraction},
+                    {"occluded_fraction_right", pose.scene_right.occluded_fraction},
+                    {"items_left", SceneItemsJson(pose.scene_left.items)},
+                    {"items_right", SceneItemsJson(pose.scene_right.items)}};
     }
     poses.push_back(p);
   }
