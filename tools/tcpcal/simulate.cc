@@ -2,14 +2,12 @@
 // as a dataset folder (docs/formats.md). Flags are in mm, degrees, px and DN; the library works
 // in mm and radians.
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
+#include "scene_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
@@ -46,13 +44,7 @@ struct SimulateOptions {
   double marker_diameter_mm = 0.0;  // 0: 6 mm for a disk, 10 mm for a sphere
   double margin_px = 20.0;
   double max_facing_deg = 60.0;
-  std::string scene = "clean";
-  std::string background;  // picture file; empty: procedural
-  double background_distance_mm = SceneOptions{}.background_distance_mm;
-  double f_number = SceneOptions{}.f_number;
-  double rim_glint_fraction = SceneOptions{}.rim_glint_fraction;
-  double occlusion_fraction = SceneOptions{}.occlusion_fraction;
-  std::string cluttered_flag_given;  // the first cluttered-only flag on the command line
+  SceneFlags scene;
   bool json = false;
 };
 
@@ -158,39 +150,7 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   s.render.blur_sigma_px = o.blur_px;
   s.render.shot_noise = o.shot_noise;
 
-  const std::optional<SceneKind> scene = SceneKindFromName(o.scene);
-  if (!scene) throw InputError("--scene: expected clean or cluttered, got '" + o.scene + "'");
-  s.scene.kind = *scene;
-  const bool cluttered = s.scene.kind == SceneKind::kCluttered;
-  if (!o.cluttered_flag_given.empty() && !cluttered) {
-    throw InputError(o.cluttered_flag_given + ": only with --scene cluttered");
-  }
-  Require(std::isfinite(o.background_distance_mm) && o.background_distance_mm > 0,
-          "--background-distance-mm", "must be > 0 mm", o.background_distance_mm);
-  Require(std::isfinite(o.f_number) && o.f_number >= 0.5, "--f-number", "must be >= 0.5",
-          o.f_number);
-  Require(
-      std::isfinite(o.rim_glint_fraction) && o.rim_glint_fraction >= 0 && o.rim_glint_fraction <= 1,
-      "--rim-glint-fraction", "must be in [0, 1]", o.rim_glint_fraction);
-  Require(
-      std::isfinite(o.occlusion_fraction) && o.occlusion_fraction >= 0 && o.occlusion_fraction <= 1,
-      "--occlusion-fraction", "must be in [0, 1]", o.occlusion_fraction);
-  s.scene.background_distance_mm = o.background_distance_mm;
-  s.scene.f_number = o.f_number;
-  s.scene.rim_glint_fraction = o.rim_glint_fraction;
-  s.scene.occlusion_fraction = o.occlusion_fraction;
-  if (!o.background.empty()) {
-    s.scene.background_image = cv::imread(o.background, cv::IMREAD_GRAYSCALE);
-    if (s.scene.background_image.empty()) {
-      throw InputError(o.background + ": --background: cannot read the picture");
-    }
-    s.scene.background_name = std::filesystem::path(o.background).filename().string();
-  }
-  if (cluttered && s.cell.markers.front().type != TargetType::kDisk) {
-    throw InputError(
-        "--scene cluttered: the first target must be a disk (it is printed on the "
-        "plate); got --marker sphere or --tool sphere");
-  }
+  s.scene = ToSceneOptions(o.scene, s.cell.markers.front().type);
   return s;
 }
 
@@ -292,30 +252,10 @@ void RegisterSimulate(CLI::App& app, RunFn& run) {
   cmd->add_option("--max-facing-deg", o->max_facing_deg,
                   "largest angle between a disk's normal and the direction to a camera, deg")
       ->capture_default_str();
-  cmd->add_option("--scene", o->scene,
-                  "what else the cameras see: clean (the targets alone) or cluttered (plate, "
-                  "screws, bolts, textured defocused background, glints, lighting; docs/cli.md)")
-      ->capture_default_str();
-  cmd->add_option("--background", o->background,
-                  "cluttered: a grey picture (PNG, JPEG) for the background plane instead of the "
-                  "procedural one");
-  cmd->add_option("--background-distance-mm", o->background_distance_mm,
-                  "cluttered: background plane behind the TCP, mm")
-      ->capture_default_str();
-  cmd->add_option("--f-number", o->f_number, "cluttered: lens f-number of the defocus model")
-      ->capture_default_str();
-  cmd->add_option("--rim-glint-fraction", o->rim_glint_fraction,
-                  "cluttered: fraction of poses with a glint on the target's rim in one camera")
-      ->capture_default_str();
-  cmd->add_option("--occlusion-fraction", o->occlusion_fraction,
-                  "cluttered: fraction of poses with a cable across the target")
-      ->capture_default_str();
+  AddSceneFlags(cmd, o->scene);
   cmd->add_flag("--json", o->json, "print a JSON summary");
   cmd->callback([o, cmd, &run] {
-    for (const char* flag : {"--background", "--background-distance-mm", "--f-number",
-                             "--rim-glint-fraction", "--occlusion-fraction"}) {
-      if (o->cluttered_flag_given.empty() && cmd->count(flag) > 0) o->cluttered_flag_given = flag;
-    }
+    NoteSceneFlagsGiven(*cmd, o->scene);
     run = [o] { return RunSimulate(*o); };
   });
 }
