@@ -11,7 +11,8 @@
 //   3. the exact projections of the true TCP (the tool origin) through both cameras
 //      (gt_uv_left, gt_uv_right: noise-free, what observations.csv holds);
 //   4. optionally the left and right images of every marker, rendered from the TRUE pose
-//      (renderer.h), with defocus and read noise.
+//      (renderer.h), with defocus and read noise, alone (a clean scene) or in a cluttered
+//      cell (options.scene, cluttered_scene.h), whose record of what it drew is kept per pose.
 // Random streams, all from `seed`: the robot's kinematic errors and then the per-move noise
 // come from SimulatedController(seed); the images from one std::mt19937_64 seeded with
 // std::seed_seq{low 32 bits of seed, high 32 bits, 1}, used left then right for each pose
