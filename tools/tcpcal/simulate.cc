@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "scene_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
@@ -43,6 +44,7 @@ struct SimulateOptions {
   double marker_diameter_mm = 0.0;  // 0: 6 mm for a disk, 10 mm for a sphere
   double margin_px = 20.0;
   double max_facing_deg = 60.0;
+  SceneFlags scene;
   bool json = false;
 };
 
@@ -147,6 +149,8 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   s.render.read_noise_dn = o.image_noise_dn;
   s.render.blur_sigma_px = o.blur_px;
   s.render.shot_noise = o.shot_noise;
+
+  s.scene = ToSceneOptions(o.scene, s.cell.markers.front().type);
   return s;
 }
 
@@ -248,8 +252,12 @@ void RegisterSimulate(CLI::App& app, RunFn& run) {
   cmd->add_option("--max-facing-deg", o->max_facing_deg,
                   "largest angle between a disk's normal and the direction to a camera, deg")
       ->capture_default_str();
+  AddSceneFlags(cmd, o->scene);
   cmd->add_flag("--json", o->json, "print a JSON summary");
-  cmd->callback([o, &run] { run = [o] { return RunSimulate(*o); }; });
+  cmd->callback([o, cmd, &run] {
+    NoteSceneFlagsGiven(*cmd, o->scene);
+    run = [o] { return RunSimulate(*o); };
+  });
 }
 
 }  // namespace

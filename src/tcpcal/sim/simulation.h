@@ -11,11 +11,14 @@
 //   3. the exact projections of the true TCP (the tool origin) through both cameras
 //      (gt_uv_left, gt_uv_right: noise-free, what observations.csv holds);
 //   4. optionally the left and right images of every marker, rendered from the TRUE pose
-//      (renderer.h), with defocus and read noise.
+//      (renderer.h), with defocus and read noise, alone (a clean scene) or in a cluttered
+//      cell (options.scene, cluttered_scene.h), whose record of what it drew is kept per pose.
 // Random streams, all from `seed`: the robot's kinematic errors and then the per-move noise
 // come from SimulatedController(seed); the images from one std::mt19937_64 seeded with
 // std::seed_seq{low 32 bits of seed, high 32 bits, 1}, used left then right for each pose
-// in order. Same options, same dataset, bit for bit.
+// in order; a cluttered scene (cluttered_scene.h) lays itself out and draws its per-pose
+// glints and cables from streams 2 and 3 of the same seed, so the clean images never change.
+// Same options, same dataset, bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +28,9 @@
 
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/cell.h"
+#include "tcpcal/sim/cluttered_scene.h"
 #include "tcpcal/sim/renderer.h"
+#include "tcpcal/sim/scene.h"
 #include "tcpcal/sim/trajectory.h"
 #include "tcpcal/util/status.h"
 
@@ -51,6 +56,8 @@ struct SimulationOptions {
   bool render_images = true;
   // Image formation (levels, super-sampling, blur sigma, read noise, shot noise).
   RenderOptions render = DefaultSimulationRenderOptions();
+  // What else the cameras see (scene.h): clean (the default) renders the markers alone.
+  SceneOptions scene;
   // A "bump" (a collision after the reference calibration): the true tool becomes
   //   gt_flange_from_tool = Rigid3(R_ref * Rx(bump_rotation_x_rad), t_ref + bump_translation_mm)
   // where (R_ref, t_ref) = cell.gt_flange_from_tool: the TCP moves by bump_translation_mm in
@@ -92,6 +99,12 @@ struct SimulatedPose {
   // CV_8UC1 images; empty when SimulationOptions::render_images is false.
   cv::Mat left_image;
   cv::Mat right_image;
+  // A cluttered scene's record of what each camera saw besides the targets (distractors,
+  // glints, the cable's occlusion) and whether the cable crossed the target; empty for a clean
+  // scene or without images.
+  SceneView scene_left;
+  SceneView scene_right;
+  bool scene_cable = false;
 };
 
 struct SimulatedDataset {
