@@ -1,10 +1,9 @@
 #include "tcpcal/calib/tool_frame.h"
 
-#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
-#include <ceres/rotation.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -159,41 +158,95 @@ std::optional<Eigen::MatrixXd> Whitening(const Eigen::MatrixXd& sigma) {
       Eigen::MatrixXd::Identity(sigma.rows(), sigma.cols())));
 }
 
-// Whitened residuals of one pose: blocks (q0_wxyz, T0, q_ft_wxyz, T_ft).
-struct ToolPoseCost {
-  const StereoRigParams* rig;
-  std::vector<Eigen::Vector3d> p_in_tool;  // per sighting
-  Rigid3 base_from_flange;
-  Eigen::VectorXd measured;
-  Eigen::MatrixXd whitening;
+// d(dtheta)/d(q) for a rotation R(q / |q|) = R(q_hat) Exp(dtheta): dq = q_hat (0, dtheta / 2)
+// to first order, so dtheta = 2 vec(conj(q_hat) dq) = 2 [-v | w I - [v]x] dq, divided by |q|
+// for the normalisation (whose radial direction it annihilates). 3 x 4, columns (w, x, y, z).
+Eigen::Matrix<double, 3, 4> TangentFromQuaternion(const double* q_wxyz) {
+  const double norm = std::sqrt(q_wxyz[0] * q_wxyz[0] + q_wxyz[1] * q_wxyz[1] +
+                                q_wxyz[2] * q_wxyz[2] + q_wxyz[3] * q_wxyz[3]);
+  const double w = q_wxyz[0] / norm;
+  const Eigen::Vector3d v = Eigen::Vector3d(q_wxyz[1], q_wxyz[2], q_wxyz[3]) / norm;
+  Eigen::Matrix<double, 3, 4> m;
+  m.col(0) = -v;
+  m.rightCols<3>() = w * Eigen::Matrix3d::Identity() - Hat(v);
+  return (2.0 / norm) * m;
+}
 
-  template <typename T>
-  bool operator()(T const* const* blocks, T* residuals) const {
-    const int n = static_cast<int>(measured.size());
-    std::vector<T> error(n);
-    for (size_t s = 0; s < p_in_tool.size(); ++s) {
-      const T p[3] = {T(p_in_tool[s].x()), T(p_in_tool[s].y()), T(p_in_tool[s].z())};
-      T in_flange[3];
-      ceres::UnitQuaternionRotatePoint(blocks[2], p, in_flange);
-      for (int k = 0; k < 3; ++k) in_flange[k] += blocks[3][k];
-      T in_sensor[3], uv[4];
-      PredictTcpInSensor(base_from_flange, blocks[0], blocks[1], in_flange,
-                         static_cast<const T*>(nullptr), in_sensor);
-      if (!ProjectStereo(*rig, in_sensor, uv)) return false;
-      for (int c = 0; c < 4; ++c) error[4 * s + c] = T(measured(4 * s + c)) - uv[c];
+Eigen::Quaterniond QuaternionFromWxyz(const double* q_wxyz) {
+  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized();
+}
+
+// Whitened residuals of one pose, W (measured - predicted), over the blocks (q0_wxyz[4], T0[3],
+// q_ft_wxyz[4], T_ft[3]), with the analytic Jacobians of PredictTargetPixels: the tangent
+// columns (right perturbations of R0 and R_ft) times TangentFromQuaternion for the quaternion
+// blocks. The quaternions are normalised here, so the Jacobians' radial direction is zero.
+class ToolPoseCost final : public ceres::CostFunction {
+ public:
+  ToolPoseCost(const StereoRigParams& rig, const Rigid3& base_from_flange,
+               std::vector<Eigen::Vector3d> p_in_tool, Eigen::VectorXd measured_px,
+               Eigen::MatrixXd whitening)
+      : rig_(rig),
+        base_from_flange_(base_from_flange),
+        p_in_tool_(std::move(p_in_tool)),
+        measured_px_(std::move(measured_px)),
+        whitening_(std::move(whitening)) {
+    TCPCAL_CHECK(measured_px_.size() == 4 * static_cast<int>(p_in_tool_.size()));
+    TCPCAL_CHECK(whitening_.rows() == measured_px_.size() &&
+                 whitening_.cols() == measured_px_.size());
+    set_num_residuals(static_cast<int>(measured_px_.size()));
+    *mutable_parameter_block_sizes() = {4, 3, 4, 3};
+  }
+
+  bool Evaluate(double const* const* blocks, double* residuals, double** jacobians) const override {
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const int n = num_residuals();
+    // A step Ceres tries may be non-finite: an invalid step, not a programmer error.
+    for (int b = 0; b < 4; ++b)
+      for (int k = 0; k < parameter_block_sizes()[b]; ++k)
+        if (!std::isfinite(blocks[b][k])) return false;
+    const Rigid3 sensor_from_base(QuaternionFromWxyz(blocks[0]),
+                                  Eigen::Vector3d(blocks[1][0], blocks[1][1], blocks[1][2]));
+    const Rigid3 flange_from_tool(QuaternionFromWxyz(blocks[2]),
+                                  Eigen::Vector3d(blocks[3][0], blocks[3][1], blocks[3][2]));
+    const bool want_jacobians = jacobians != nullptr;
+    Eigen::VectorXd error(n);
+    Eigen::MatrixXd d_params(want_jacobians ? n : 0, 12);
+    for (size_t s = 0; s < p_in_tool_.size(); ++s) {
+      const int row = 4 * static_cast<int>(s);
+      Eigen::Vector4d uv;
+      Eigen::Matrix<double, 4, 12> d;
+      if (!PredictTargetPixels(rig_, base_from_flange_, sensor_from_base, flange_from_tool,
+                               p_in_tool_[s], &uv, want_jacobians ? &d : nullptr, nullptr))
+        return false;
+      error.segment<4>(row) = measured_px_.segment<4>(row) - uv;
+      if (want_jacobians) d_params.middleRows<4>(row) = d;
     }
-    for (int r = 0; r < n; ++r) {
-      residuals[r] = T(0);
-      for (int c = 0; c <= r; ++c) residuals[r] += whitening(r, c) * error[c];
-    }
+    Eigen::Map<Eigen::VectorXd>(residuals, n) = whitening_ * error;
+    if (!want_jacobians) return true;
+    // residual = W (z - h): d residual = -W dh.
+    const Eigen::MatrixXd d_residual = -whitening_ * d_params;
+    if (jacobians[0] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[0], n, 4) =
+          d_residual.leftCols<3>() * TangentFromQuaternion(blocks[0]);
+    if (jacobians[1] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[1], n, 3) = d_residual.middleCols<3>(3);
+    if (jacobians[2] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[2], n, 4) =
+          d_residual.middleCols<3>(kToolRotationIndex) * TangentFromQuaternion(blocks[2]);
+    if (jacobians[3] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[3], n, 3) = d_residual.middleCols<3>(kToolTranslationIndex);
     return true;
   }
+
+ private:
+  StereoRigParams rig_;
+  Rigid3 base_from_flange_;
+  std::vector<Eigen::Vector3d> p_in_tool_;  // per sighting
+  Eigen::VectorXd measured_px_;             // 4 per sighting
+  Eigen::MatrixXd whitening_;               // lower triangular
 };
 
 std::array<double, 4> Wxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-Eigen::Quaterniond FromWxyz(const std::array<double, 4>& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-}
 
 class ToolFrameSolver {
  public:
@@ -273,20 +326,15 @@ class ToolFrameSolver {
         if (!w)
           return InvalidArgument("pose " + poses_[i].id +
                                  ": its covariance is not positive definite");
-        auto* functor = new ToolPoseCost{
-            &rig_params_, {}, poses_[i].base_from_flange, Measured(static_cast<int>(i)), *w};
+        std::vector<Eigen::Vector3d> p_in_tool;
         for (const Sighting& s : poses_[i].sightings)
-          functor->p_in_tool.push_back(targets_[s.target].p_in_tool);
-        auto* cost = new ceres::DynamicAutoDiffCostFunction<ToolPoseCost, 4>(functor);
-        cost->AddParameterBlock(4);
-        cost->AddParameterBlock(3);
-        cost->AddParameterBlock(4);
-        cost->AddParameterBlock(3);
-        cost->SetNumResiduals(static_cast<int>(functor->measured.size()));
+          p_in_tool.push_back(targets_[s.target].p_in_tool);
+        const int n = static_cast<int>(lin.prediction.size());
+        auto* cost = new ToolPoseCost(rig_params_, poses_[i].base_from_flange, std::move(p_in_tool),
+                                      Measured(static_cast<int>(i)), *w);
         // Huber on the pose's whitened norm scale: 3 sigma per residual dimension.
         ceres::LossFunction* loss =
-            robust ? new ceres::HuberLoss(3.0 * std::sqrt(functor->measured.size() / 4.0))
-                   : nullptr;
+            robust ? new ceres::HuberLoss(3.0 * std::sqrt(n / 4.0)) : nullptr;
         problem.AddResidualBlock(cost, loss, q0.data(), t0.data(), qft.data(), tft.data());
       }
       problem.SetManifold(q0.data(), new ceres::QuaternionManifold);
@@ -301,8 +349,8 @@ class ToolFrameSolver {
       const Status solved =
           SolveDenseProblem(&problem, options_.max_iterations, "the tool-frame solve");
       if (!solved.ok()) return solved;
-      current->sensor_from_base = Rigid3(FromWxyz(q0), t0);
-      current->flange_from_tool = Rigid3(FromWxyz(qft), tft);
+      current->sensor_from_base = Rigid3(QuaternionFromWxyz(q0.data()), t0);
+      current->flange_from_tool = Rigid3(QuaternionFromWxyz(qft.data()), tft);
       FixTurnAboutAxis(current);
       if (!t0.allFinite() || !tft.allFinite())
         return NotConverged("the tool-frame solve produced a non-finite result");
@@ -540,6 +588,15 @@ bool PredictTargetPixels(const StereoRig& rig, const Rigid3& base_from_flange,
                          Eigen::Matrix<double, 4, 6>* d_robot) {
   return PredictTargetPixels(StereoRigParams(rig), base_from_flange, sensor_from_base,
                              flange_from_tool, p_in_tool, uv, d_params, d_robot);
+}
+
+std::unique_ptr<ceres::CostFunction> MakeToolPoseCost(const StereoRig& rig,
+                                                      const Rigid3& base_from_flange,
+                                                      const std::vector<Eigen::Vector3d>& p_in_tool,
+                                                      const Eigen::VectorXd& measured_px,
+                                                      const Eigen::MatrixXd& whitening) {
+  return std::make_unique<ToolPoseCost>(StereoRigParams(rig), base_from_flange, p_in_tool,
+                                        measured_px, whitening);
 }
 
 double ToolAxisAngleDeg(const Rigid3& a, const Rigid3& b, const Eigen::Vector3d& axis_in_tool) {

@@ -23,7 +23,10 @@
 //   [9:12) T_ft (mm).
 #pragma once
 
+#include <ceres/cost_function.h>
+
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -137,6 +140,18 @@ bool PredictTargetPixels(const StereoRig& rig, const Rigid3& base_from_flange,
                          const Eigen::Vector3d& p_in_tool, Eigen::Vector4d* uv,
                          Eigen::Matrix<double, 4, 12>* d_params = nullptr,
                          Eigen::Matrix<double, 4, 6>* d_robot = nullptr);
+
+// The cost of one pose in the solve: parameter blocks (q0_wxyz[4], T0[3], q_ft_wxyz[4],
+// T_ft[3]) for sensor_from_base and flange_from_tool (the quaternions on Ceres'
+// QuaternionManifold), residuals W (measured_px - predicted) for the targets at p_in_tool in
+// order, 4 each (u_l, v_l, u_r, v_r), with W (4K x 4K, lower triangular) whitening the pose's
+// covariance. Analytic Jacobians from PredictTargetPixels; Evaluate returns false when a
+// target is behind a camera. Exposed for the test against numeric differences.
+std::unique_ptr<ceres::CostFunction> MakeToolPoseCost(const StereoRig& rig,
+                                                      const Rigid3& base_from_flange,
+                                                      const std::vector<Eigen::Vector3d>& p_in_tool,
+                                                      const Eigen::VectorXd& measured_px,
+                                                      const Eigen::MatrixXd& whitening);
 
 // The estimate in the form the TCP pipeline (tool.json, the quality gate, cell.json, history,
 // the report) consumes: method ml, the TCP = T_ft with the 9x9 covariance of (sensor_from_base,
