@@ -13,6 +13,7 @@
 #include "tcpcal/calib/ceres_solve.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
@@ -118,13 +119,15 @@ class MlSolver {
     return true;
   }
 
-  // Whitened squared residual of pose i at `at` (infinity behind a camera).
-  double Chi2(int i, const CellAndTcp& at) const {
+  // Pose i's whitened squared residual and RMS residual at `at` (infinity and NaN behind a
+  // camera).
+  PoseFit Fit(int i, const CellAndTcp& at) const {
     MatrixK sigma;
     MeasurementJacobians<K> j;
-    if (!Covariance(i, at, &sigma, &j)) return std::numeric_limits<double>::infinity();
+    if (!Covariance(i, at, &sigma, &j))
+      return {std::numeric_limits<double>::infinity(), K, std::numeric_limits<double>::quiet_NaN()};
     const Eigen::Matrix<double, K, 1> r = Traits::Measured(samples_[i]) - j.prediction;
-    return r.dot(sigma.ldlt().solve(r));
+    return {r.dot(sigma.ldlt().solve(r)), K, std::sqrt(r.squaredNorm() / K)};
   }
 
   // Solves with the weights recomputed at the estimate until they stop moving.
@@ -187,20 +190,6 @@ class MlSolver {
   const NoiseModel& noise_;
   const MaximumLikelihoodOptions& options_;
 };
-
-// A design that became unobservable only after outlier rejection: say so, since many
-// rejections point to a systematic error rather than to bad poses.
-Status AfterRejections(const Status& status, const std::vector<std::string>& rejected) {
-  if (rejected.empty()) return status;
-  std::string ids;
-  for (const std::string& id : rejected) ids += (ids.empty() ? "" : ", ") + id;
-  return Status(status.code(),
-                status.message() + " (after rejecting " + std::to_string(rejected.size()) +
-                    " poses as outliers: " + ids +
-                    "; that many rejections usually mean a systematic error, e.g. uncorrected "
-                    "centres, a wrong marker diameter or rig, or a noise model set too low, "
-                    "rather than bad poses)");
-}
 
 template <class Sample>
 std::vector<Rigid3> UsedPoses(const std::vector<Sample>& samples, const std::vector<bool>& used) {
@@ -280,70 +269,30 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   }
 
   const MlSolver<Traits> solver(traits, samples, noise, options);
-  std::vector<bool> used(samples.size(), true);
-  std::vector<std::string> warnings, rejected;
-  const double threshold = ChiSquareQuantile(1.0 - options.outlier_probability, K);
-
-  Status s = solver.Solve(used, options.reject_outliers, &current);
-  if (!s.ok()) return s;
-  while (options.reject_outliers) {
-    int worst = -1;
-    double worst_chi2 = 0.0;
-    int n_used = 0;
-    for (size_t i = 0; i < samples.size(); ++i) {
-      if (!used[i]) continue;
-      ++n_used;
-      const double chi2 = solver.Chi2(static_cast<int>(i), current);
-      if (chi2 > worst_chi2) worst_chi2 = chi2, worst = static_cast<int>(i);
-    }
-    if (worst < 0 || worst_chi2 <= threshold) break;
-    const std::string& id = samples[worst].id;
-    if (n_used - 1 < min_poses) {
-      warnings.push_back("pose " + id + " fails the outlier test (chi2 " + FormatG(worst_chi2) +
-                         " > " + FormatG(threshold) + ", dof " + std::to_string(K) +
-                         ") but was kept: rejecting it would leave fewer than " +
-                         std::to_string(min_poses) + " poses");
-      break;
-    }
-    std::vector<bool> trial = used;
-    trial[worst] = false;
-    Status trial_design =
-        CheckTcpDesign(UsedPoses(samples, trial), min_poses, known, options.observability);
-    if (trial_design.ok()) {
-      const StatusOr<ObservabilityReport> obs =
-          AnalyzeObservability(UsedPoses(samples, trial), current.sensor_from_base,
-                               current.tcp_in_flange, known, options.observability);
-      trial_design = obs.status();
-    }
-    if (!trial_design.ok()) {
-      warnings.push_back("pose " + id + " fails the outlier test (chi2 " + FormatG(worst_chi2) +
-                         ") but was kept: without it " + trial_design.message());
-      break;
-    }
-    used = trial;
-    rejected.push_back(id);
-    const double rms = std::sqrt((Traits::Measured(samples[worst]) -
-                                  [&] {
-                                    MeasurementJacobians<K> j;
-                                    Eigen::Matrix<double, K, K> sigma;
-                                    return solver.Covariance(worst, current, &sigma, &j)
-                                               ? Eigen::Matrix<double, K, 1>(j.prediction)
-                                               : Eigen::Matrix<double, K, 1>::Constant(
-                                                     std::numeric_limits<double>::quiet_NaN());
-                                  }())
-                                     .squaredNorm() /
-                                 K);
-    warnings.push_back("rejected pose " + id + " as an outlier: chi2 " + FormatG(worst_chi2, 4) +
-                       " > " + FormatG(threshold, 4) + " (dof " + std::to_string(K) + ", p < " +
-                       FormatG(options.outlier_probability) + "), RMS residual " + FormatG(rms, 4) +
-                       (K == 4 ? " px" : " mm"));
-    s = solver.Solve(used, true, &current);
-    if (!s.ok()) return s;
-  }
-  // The final solve is plain least squares on the inliers: the ML estimate under the noise
-  // model, whose covariance is the one reported.
-  s = solver.Solve(used, false, &current);
-  if (!s.ok()) return s;
+  std::vector<std::string> ids;
+  for (const auto& sample : samples) ids.push_back(sample.id);
+  OutlierRejectionOptions rejection;
+  rejection.reject_outliers = options.reject_outliers;
+  rejection.outlier_probability = options.outlier_probability;
+  rejection.min_poses = min_poses;
+  rejection.residual_unit = K == 4 ? "px" : "mm";
+  const StatusOr<OutlierRejection> rejected_or = SolveRejectingOutliers(
+      ids, rejection,
+      {.solve = [&](const std::vector<bool>& used,
+                    bool robust) { return solver.Solve(used, robust, &current); },
+       .fit = [&](int i) { return solver.Fit(i, current); },
+       .observable =
+           [&](const std::vector<bool>& used) {
+             const std::vector<Rigid3> poses = UsedPoses(samples, used);
+             const Status design = CheckTcpDesign(poses, min_poses, known, options.observability);
+             if (!design.ok()) return design;
+             return AnalyzeObservability(poses, current.sensor_from_base, current.tcp_in_flange,
+                                         known, options.observability)
+                 .status();
+           }});
+  if (!rejected_or.ok()) return rejected_or.status();
+  const std::vector<bool>& used = rejected_or->used;
+  const std::vector<std::string> rejected = rejected_or->RejectedIds();
 
   const StatusOr<ObservabilityReport> obs =
       AnalyzeObservability(UsedPoses(samples, used), current.sensor_from_base,
@@ -359,9 +308,9 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   estimate.tcp_in_flange = current.tcp_in_flange;
   estimate.SetCovariance(*cov);
   estimate.rejected_poses = rejected;
-  s = evaluate(current, used, num_free, &estimate);
-  if (!s.ok()) return s;
-  estimate.warnings = warnings;
+  const Status evaluated = evaluate(current, used, num_free, &estimate);
+  if (!evaluated.ok()) return evaluated;
+  estimate.warnings = rejected_or->Warnings();
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
   if (estimate.dof > 0) {
     const double cdf = ChiSquareCdf(estimate.chi2, estimate.dof);

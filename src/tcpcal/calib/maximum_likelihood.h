@@ -7,11 +7,12 @@
 // estimate between solves (propagated covariance rather than error-in-variables: see the docs).
 // Points: the same with r_i = p_i,measured - p_i in mm and Sigma_i 3x3.
 //
-// Robustness: the solves run under a Huber loss on the whitened residual; then each used pose's
-// chi-square (its whitened squared residual, dof 4 or 3) is tested against the (1 - alpha)
-// quantile and the worst offender rejected, one at a time, re-solving after each, never below
-// min_poses and never when rejecting would make the design degenerate. The final solve is plain
-// least squares on the inliers, so the reported covariance (J^T Sigma^-1 J)^-1 is the ML one.
+// Robustness (outlier_rejection.h): the solves run under a Huber loss on the whitened residual;
+// then each used pose's chi-square (its whitened squared residual, dof 4 or 3) is tested against
+// the (1 - alpha) quantile and the worst offender rejected, one at a time, re-solving after
+// each, never below min_poses and never when rejecting would make the design degenerate
+// (CheckTcpDesign and AnalyzeObservability without it). The final solve is plain least squares
+// on the inliers, so the reported covariance (J^T Sigma^-1 J)^-1 is the ML one.
 #pragma once
 
 #include <ceres/cost_function.h>

@@ -19,6 +19,8 @@
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/observability.h"
+#include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
@@ -629,40 +631,46 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
                                line.direction);
   const std::vector<PoseData>& data = solver.poses();
-  std::vector<bool> used(data.size(), true);
-  std::vector<std::string> rejected, warnings;
-
-  Status s = solver.Solve(used, options.reject_outliers, &current);
-  if (!s.ok()) return s;
-  while (options.reject_outliers) {
-    int worst = -1, n_used = 0;
-    double worst_p = 1.0, worst_chi2 = 0.0;
-    for (size_t i = 0; i < data.size(); ++i) {
-      if (!used[i]) continue;
-      ++n_used;
-      const double chi2 = solver.Chi2(static_cast<int>(i), current);
-      const int dof = 4 * static_cast<int>(data[i].sightings.size());
-      const double p = std::isfinite(chi2) ? 1.0 - ChiSquareCdf(chi2, dof) : 0.0;
-      if (p < worst_p) worst_p = p, worst = static_cast<int>(i), worst_chi2 = chi2;
-    }
-    if (worst < 0 || worst_p >= options.outlier_probability) break;
-    if (n_used - 1 < min_poses) {
-      warnings.push_back("pose " + data[worst].id + " fails the outlier test (chi2 " +
-                         FormatG(worst_chi2) +
-                         ") but was kept: rejecting it would leave fewer than " +
-                         std::to_string(min_poses) + " poses");
-      break;
-    }
-    used[worst] = false;
-    rejected.push_back(data[worst].id);
-    s = solver.Solve(used, true, &current);
-    if (!s.ok()) return s;
-  }
-  // The final solve is plain least squares on the inliers: its covariance is the ML one.
-  s = solver.Solve(used, false, &current);
-  if (!s.ok()) return s;
+  std::vector<std::string> ids;
+  for (const PoseData& pose : data) ids.push_back(pose.id);
+  OutlierRejectionOptions rejection;
+  rejection.reject_outliers = options.reject_outliers;
+  rejection.outlier_probability = options.outlier_probability;
+  rejection.min_poses = min_poses;
+  rejection.residual_unit = "px";
+  const StatusOr<OutlierRejection> rejected_or = SolveRejectingOutliers(
+      ids, rejection,
+      {.solve = [&](const std::vector<bool>& used,
+                    bool robust) { return solver.Solve(used, robust, &current); },
+       .fit =
+           [&](int i) {
+             PoseFit fit;
+             fit.rms = std::numeric_limits<double>::quiet_NaN();
+             fit.chi2 = solver.Chi2(i, current, &fit.rms);
+             fit.dof = 4 * static_cast<int>(data[i].sightings.size());
+             return fit;
+           },
+       // Without the pose: with the cell unknown, the tilts must still separate the tool from
+       // T0 as for one target (CheckTcpDesign: along a rotation axis common to all poses T_ft
+       // and T0 trade off); and the 12 parameters' information must keep its rank (what the
+       // final covariance needs), judged at the current estimate.
+       .observable =
+           [&](const std::vector<bool>& used) {
+             if (!known) {
+               std::vector<Rigid3> poses;
+               for (size_t i = 0; i < data.size(); ++i)
+                 if (used[i]) poses.push_back(data[i].base_from_flange);
+               const Status design =
+                   CheckTcpDesign(poses, min_poses, false, options.initialisation.observability);
+               if (!design.ok()) return design;
+             }
+             return solver.CovarianceAt(used, current).status();
+           }});
+  if (!rejected_or.ok()) return rejected_or.status();
+  const std::vector<bool>& used = rejected_or->used;
+  const std::vector<std::string> rejected = rejected_or->RejectedIds();
   const StatusOr<Matrix12d> cov = solver.CovarianceAt(used, current);
-  if (!cov.ok()) return cov.status();
+  if (!cov.ok()) return AfterRejections(cov.status(), rejected);
 
   ToolFrameEstimate out;
   out.observability = *observability;
@@ -706,7 +714,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   out.rms_px = std::sqrt(sum_sq / (4.0 * std::max(out.observations, 1)));
   out.dof = 4 * out.observations - solver.NumFree();
   out.rejected_poses = rejected;
-  for (const std::string& w : warnings) out.warnings.push_back(w);
+  for (const std::string& w : rejected_or->Warnings()) out.warnings.push_back(w);
   return out;
 }
 

@@ -55,7 +55,8 @@ struct ToolFrameOptions {
   // Targets whose RMS distance from their best-fit line is below this (mm) are collinear.
   double collinear_tolerance_mm = 0.5;
   // Outlier test on each pose's whitened chi2 (dof = 4 x its targets), one pose at a time,
-  // as in MaximumLikelihoodOptions.
+  // never below the minimum number of poses nor when the poses left would not determine the
+  // frame (outlier_rejection.h, the loop MaximumLikelihoodOptions' solver runs too).
   bool reject_outliers = true;
   double outlier_probability = 1e-3;
   // Never below this many poses (5 with sensor_from_base unknown, 2 known).

@@ -295,6 +295,41 @@ TEST(ToolFrame, RejectsAPoseWithABadTarget) {
             4.0 * e->tcp_sigma_mm.norm());
 }
 
+// The only pose tilting about flange Y is bad: rejecting it would leave every tilt about flange
+// X, along which the TCP and the cell trade off, so it is kept with the reason and the fix.
+TEST(ToolFrame, KeepsABadPoseWhoseRejectionWouldLeaveTheFrameUndetermined) {
+  PaperDesignOptions o;
+  o.num_tilts = 4;  // about flange X, Y, -X, -Y
+  TcpDesign design = PaperDesign(o);
+  design.base_from_flange.erase(design.base_from_flange.begin() + 9);  // the -Y tilt
+  design.kinds.erase(design.kinds.begin() + 9);
+  const NoiseModel noise = Noise(0.05);
+  ToolScene scene = SimulateToolScene(PaperRig(), design, ThreeTargets(),
+                                      SyntheticSensorFromBase(design, SyntheticSceneOptions{}),
+                                      SyntheticFlangeFromTool(), noise, 10);
+  ASSERT_EQ(scene.samples[7].id, "p7");
+  scene.samples[7].targets[1].uv_left += Eigen::Vector2d(3.0, -2.0);
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_TRUE(e->rejected_poses.empty());
+  bool kept = false;
+  for (const std::string& w : e->warnings)
+    kept = kept || (w.find("pose p7 fails the outlier test") != std::string::npos &&
+                    w.find("but was kept: without it") != std::string::npos &&
+                    w.find("add a tilt about the tool's") != std::string::npos);
+  EXPECT_TRUE(kept) << e->BriefReport();
+  // The same error on a pose whose tilt axis is shared is rejected.
+  scene = SimulateToolScene(PaperRig(), design, ThreeTargets(),
+                            SyntheticSensorFromBase(design, SyntheticSceneOptions{}),
+                            SyntheticFlangeFromTool(), noise, 10);
+  scene.samples[6].targets[1].uv_left += Eigen::Vector2d(3.0, -2.0);
+  const StatusOr<ToolFrameEstimate> ok =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(ok.ok()) << ok.status().ToString();
+  EXPECT_THAT(ok->rejected_poses, ::testing::ElementsAre("p6"));
+}
+
 TEST(ToolFrame, ToleratesTargetsMissingAtSomePoses) {
   const NoiseModel noise = Noise(0.05);
   ToolScene scene = MakeScene(ThreeTargets(), noise, 7);

@@ -1,0 +1,130 @@
+#include "tcpcal/calib/outlier_rejection.h"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "tcpcal/util/check.h"
+#include "tcpcal/util/gaussian_statistics.h"
+
+namespace tcpcal {
+namespace {
+
+std::string FormatG(double v, int precision = 3) {
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+// A pose's test: its fit and its upper-tail probability (0 when its chi2 is not finite).
+struct Tested {
+  int index = -1;
+  PoseFit fit;
+  double tail = 1.0;
+};
+
+bool Worse(const Tested& a, const Tested& b) {
+  const bool a_finite = std::isfinite(a.fit.chi2), b_finite = std::isfinite(b.fit.chi2);
+  if (a_finite != b_finite) return !a_finite;
+  if (!a_finite) return false;
+  if (a.fit.dof == b.fit.dof) return a.fit.chi2 > b.fit.chi2;
+  if (a.tail != b.tail) return a.tail < b.tail;
+  return a.fit.chi2 / a.fit.dof > b.fit.chi2 / b.fit.dof;
+}
+
+}  // namespace
+
+void OutlierRejectionOptions::Check() const {
+  TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 1.0);
+  TCPCAL_CHECK(min_poses >= 1);
+}
+
+std::vector<std::string> OutlierRejection::RejectedIds() const {
+  std::vector<std::string> ids;
+  for (const OutlierVerdict& v : verdicts)
+    if (v.rejected) ids.push_back(v.id);
+  return ids;
+}
+
+std::vector<std::string> OutlierRejection::Warnings() const {
+  std::vector<std::string> out;
+  for (const OutlierVerdict& v : verdicts) out.push_back(v.reason);
+  return out;
+}
+
+StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>& pose_ids,
+                                                  const OutlierRejectionOptions& options,
+                                                  const OutlierRejectionCallbacks& callbacks) {
+  options.Check();
+  TCPCAL_CHECK(callbacks.solve && callbacks.fit && callbacks.observable);
+  OutlierRejection out;
+  out.used.assign(pose_ids.size(), true);
+  Status s = callbacks.solve(out.used, options.reject_outliers);
+  if (!s.ok()) return s;
+  while (options.reject_outliers) {
+    Tested worst;
+    int n_used = 0;
+    for (size_t i = 0; i < pose_ids.size(); ++i) {
+      if (!out.used[i]) continue;
+      ++n_used;
+      Tested t{static_cast<int>(i), callbacks.fit(static_cast<int>(i)), 0.0};
+      TCPCAL_CHECK(t.fit.dof >= 1);
+      if (std::isnan(t.fit.chi2)) t.fit.chi2 = std::numeric_limits<double>::infinity();
+      if (std::isfinite(t.fit.chi2)) t.tail = 1.0 - ChiSquareCdf(t.fit.chi2, t.fit.dof);
+      if (worst.index < 0 || Worse(t, worst)) worst = t;
+    }
+    if (worst.index < 0) break;
+    const double threshold = ChiSquareQuantile(1.0 - options.outlier_probability, worst.fit.dof);
+    if (worst.fit.chi2 <= threshold) break;
+
+    OutlierVerdict v{worst.index, pose_ids[worst.index], worst.fit, threshold, false, ""};
+    const std::string& id = v.id;
+    const std::string dof = std::to_string(worst.fit.dof);
+    if (n_used - 1 < options.min_poses) {
+      v.reason = "pose " + id + " fails the outlier test (chi2 " + FormatG(worst.fit.chi2) + " > " +
+                 FormatG(threshold) + ", dof " + dof +
+                 ") but was kept: rejecting it would leave fewer than " +
+                 std::to_string(options.min_poses) + " poses";
+      out.verdicts.push_back(v);
+      break;
+    }
+    std::vector<bool> trial = out.used;
+    trial[worst.index] = false;
+    const Status observable = callbacks.observable(trial);
+    if (!observable.ok()) {
+      v.reason = "pose " + id + " fails the outlier test (chi2 " + FormatG(worst.fit.chi2) +
+                 ") but was kept: without it " + observable.message();
+      out.verdicts.push_back(v);
+      break;
+    }
+    out.used = trial;
+    v.rejected = true;
+    v.reason = "rejected pose " + id + " as an outlier: chi2 " + FormatG(worst.fit.chi2, 4) +
+               " > " + FormatG(threshold, 4) + " (dof " + dof + ", p < " +
+               FormatG(options.outlier_probability) + "), RMS residual " +
+               FormatG(worst.fit.rms, 4) + " " + options.residual_unit;
+    out.verdicts.push_back(v);
+    s = callbacks.solve(out.used, true);
+    if (!s.ok()) return s;
+  }
+  // The final solve is plain least squares on the inliers: the ML estimate under the noise
+  // model, whose covariance is the one reported.
+  s = callbacks.solve(out.used, false);
+  if (!s.ok()) return s;
+  return out;
+}
+
+Status AfterRejections(const Status& status, const std::vector<std::string>& rejected) {
+  if (rejected.empty() || status.ok()) return status;
+  std::string ids;
+  for (const std::string& id : rejected) ids += (ids.empty() ? "" : ", ") + id;
+  return Status(status.code(),
+                status.message() + " (after rejecting " + std::to_string(rejected.size()) +
+                    " poses as outliers: " + ids +
+                    "; that many rejections usually mean a systematic error, e.g. uncorrected "
+                    "centres, a wrong marker diameter or rig, or a noise model set too low, "
+                    "rather than bad poses)");
+}
+
+}  // namespace tcpcal

@@ -1,0 +1,89 @@
+// The outlier rejection of the maximum-likelihood solvers (the TCP's, maximum_likelihood.h, and
+// the tool frame's, tool_frame.h; docs/solvers.md, "Robustness"), one loop for both:
+//
+//   solve (under a robust loss when rejecting); then, while rejecting:
+//     the worst used pose by its chi-square test (whitened squared residual against the
+//     (1 - alpha) quantile of chi-square with its dof); stop when it passes;
+//     keep it, with a warning, when rejecting it would leave fewer than min_poses poses or
+//     when the design without it fails the observability check (the reason is the check's);
+//     otherwise reject it and solve again (robust);
+//   finally a plain least-squares solve on the inliers: the ML estimate whose covariance the
+//   solvers report.
+//
+// "Worst" is the smallest upper-tail probability P(chi-square(dof) > chi2); between poses of
+// the same dof that is the largest chi2, which also orders the gross outliers whose tail
+// probabilities underflow to 0 (between different dofs those go by the largest chi2 / dof). A
+// pose whose chi2 is not finite (not predictable, e.g. behind a camera) is the worst of all.
+//
+// The solvers supply the problem as callbacks that share their current estimate: `solve`
+// updates it, `fit` and `observable` read it.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tcpcal/util/status.h"
+
+namespace tcpcal {
+
+struct OutlierRejectionOptions {
+  // false: no test, two plain solves (the first is not robust either).
+  bool reject_outliers = true;
+  // A pose is an outlier when P(chi-square(dof) > its chi2) < this, in (0, 1).
+  double outlier_probability = 1e-3;
+  // Never reject below this many used poses (>= 1).
+  int min_poses = 5;
+  // The unit of PoseFit::rms in the messages: "px" or "mm".
+  std::string residual_unit = "px";
+  void Check() const;
+};
+
+// One pose's fit at the current estimate.
+struct PoseFit {
+  double chi2 = 0.0;  // whitened squared residual; infinity when the pose cannot be predicted
+  int dof = 0;        // its number of residual components (>= 1)
+  double rms = 0.0;   // RMS of its raw residual components (residual_unit)
+};
+
+struct OutlierRejectionCallbacks {
+  // Solves on the poses marked used, under a robust loss when `robust`.
+  std::function<Status(const std::vector<bool>& used, bool robust)> solve;
+  // Pose i's fit at the current estimate.
+  std::function<PoseFit(int i)> fit;
+  // Whether the poses marked used still determine the estimate, judged at the current one: ok,
+  // or why not with the fix (kDegenerate).
+  std::function<Status(const std::vector<bool>& used)> observable;
+};
+
+// A pose that failed the outlier test.
+struct OutlierVerdict {
+  int index = 0;
+  std::string id;
+  PoseFit fit;
+  double threshold = 0.0;  // the chi-square quantile it exceeded
+  bool rejected = false;   // false: kept, for `reason`
+  // The warning the solvers pass on: "rejected pose 3 as an outlier: chi2 ... > ..., RMS
+  // residual ... px", or "pose 3 fails the outlier test (...) but was kept: ...".
+  std::string reason;
+};
+
+struct OutlierRejection {
+  std::vector<bool> used;                        // per pose, after the rejections
+  std::vector<OutlierVerdict> verdicts;          // in the order they were reached
+  std::vector<std::string> RejectedIds() const;  // in order of rejection
+  std::vector<std::string> Warnings() const;     // every verdict's reason, in order
+};
+
+// Runs the loop above over the poses named pose_ids (all used at the start). A failed solve
+// ends it with that status. CHECKs options.Check() and that every callback is set.
+StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>& pose_ids,
+                                                  const OutlierRejectionOptions& options,
+                                                  const OutlierRejectionCallbacks& callbacks);
+
+// `status` after `rejected` poses were rejected as outliers: unchanged when none were, else
+// with how many and which, and that many rejections usually mean a systematic error rather
+// than bad poses. For a design that turns out undetermined only after rejection.
+Status AfterRejections(const Status& status, const std::vector<std::string>& rejected);
+
+}  // namespace tcpcal
