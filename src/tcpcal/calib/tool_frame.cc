@@ -1,10 +1,9 @@
 #include "tcpcal/calib/tool_frame.h"
 
-#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
-#include <ceres/rotation.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -20,6 +19,8 @@
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/observability.h"
+#include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
@@ -159,41 +160,95 @@ std::optional<Eigen::MatrixXd> Whitening(const Eigen::MatrixXd& sigma) {
       Eigen::MatrixXd::Identity(sigma.rows(), sigma.cols())));
 }
 
-// Whitened residuals of one pose: blocks (q0_wxyz, T0, q_ft_wxyz, T_ft).
-struct ToolPoseCost {
-  const StereoRigParams* rig;
-  std::vector<Eigen::Vector3d> p_in_tool;  // per sighting
-  Rigid3 base_from_flange;
-  Eigen::VectorXd measured;
-  Eigen::MatrixXd whitening;
+// d(dtheta)/d(q) for a rotation R(q / |q|) = R(q_hat) Exp(dtheta): dq = q_hat (0, dtheta / 2)
+// to first order, so dtheta = 2 vec(conj(q_hat) dq) = 2 [-v | w I - [v]x] dq, divided by |q|
+// for the normalisation (whose radial direction it annihilates). 3 x 4, columns (w, x, y, z).
+Eigen::Matrix<double, 3, 4> TangentFromQuaternion(const double* q_wxyz) {
+  const double norm = std::sqrt(q_wxyz[0] * q_wxyz[0] + q_wxyz[1] * q_wxyz[1] +
+                                q_wxyz[2] * q_wxyz[2] + q_wxyz[3] * q_wxyz[3]);
+  const double w = q_wxyz[0] / norm;
+  const Eigen::Vector3d v = Eigen::Vector3d(q_wxyz[1], q_wxyz[2], q_wxyz[3]) / norm;
+  Eigen::Matrix<double, 3, 4> m;
+  m.col(0) = -v;
+  m.rightCols<3>() = w * Eigen::Matrix3d::Identity() - Hat(v);
+  return (2.0 / norm) * m;
+}
 
-  template <typename T>
-  bool operator()(T const* const* blocks, T* residuals) const {
-    const int n = static_cast<int>(measured.size());
-    std::vector<T> error(n);
-    for (size_t s = 0; s < p_in_tool.size(); ++s) {
-      const T p[3] = {T(p_in_tool[s].x()), T(p_in_tool[s].y()), T(p_in_tool[s].z())};
-      T in_flange[3];
-      ceres::UnitQuaternionRotatePoint(blocks[2], p, in_flange);
-      for (int k = 0; k < 3; ++k) in_flange[k] += blocks[3][k];
-      T in_sensor[3], uv[4];
-      PredictTcpInSensor(base_from_flange, blocks[0], blocks[1], in_flange,
-                         static_cast<const T*>(nullptr), in_sensor);
-      if (!ProjectStereo(*rig, in_sensor, uv)) return false;
-      for (int c = 0; c < 4; ++c) error[4 * s + c] = T(measured(4 * s + c)) - uv[c];
+Eigen::Quaterniond QuaternionFromWxyz(const double* q_wxyz) {
+  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized();
+}
+
+// Whitened residuals of one pose, W (measured - predicted), over the blocks (q0_wxyz[4], T0[3],
+// q_ft_wxyz[4], T_ft[3]), with the analytic Jacobians of PredictTargetPixels: the tangent
+// columns (right perturbations of R0 and R_ft) times TangentFromQuaternion for the quaternion
+// blocks. The quaternions are normalised here, so the Jacobians' radial direction is zero.
+class ToolPoseCost final : public ceres::CostFunction {
+ public:
+  ToolPoseCost(const StereoRigParams& rig, const Rigid3& base_from_flange,
+               std::vector<Eigen::Vector3d> p_in_tool, Eigen::VectorXd measured_px,
+               Eigen::MatrixXd whitening)
+      : rig_(rig),
+        base_from_flange_(base_from_flange),
+        p_in_tool_(std::move(p_in_tool)),
+        measured_px_(std::move(measured_px)),
+        whitening_(std::move(whitening)) {
+    TCPCAL_CHECK(measured_px_.size() == 4 * static_cast<int>(p_in_tool_.size()));
+    TCPCAL_CHECK(whitening_.rows() == measured_px_.size() &&
+                 whitening_.cols() == measured_px_.size());
+    set_num_residuals(static_cast<int>(measured_px_.size()));
+    *mutable_parameter_block_sizes() = {4, 3, 4, 3};
+  }
+
+  bool Evaluate(double const* const* blocks, double* residuals, double** jacobians) const override {
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const int n = num_residuals();
+    // A step Ceres tries may be non-finite: an invalid step, not a programmer error.
+    for (int b = 0; b < 4; ++b)
+      for (int k = 0; k < parameter_block_sizes()[b]; ++k)
+        if (!std::isfinite(blocks[b][k])) return false;
+    const Rigid3 sensor_from_base(QuaternionFromWxyz(blocks[0]),
+                                  Eigen::Vector3d(blocks[1][0], blocks[1][1], blocks[1][2]));
+    const Rigid3 flange_from_tool(QuaternionFromWxyz(blocks[2]),
+                                  Eigen::Vector3d(blocks[3][0], blocks[3][1], blocks[3][2]));
+    const bool want_jacobians = jacobians != nullptr;
+    Eigen::VectorXd error(n);
+    Eigen::MatrixXd d_params(want_jacobians ? n : 0, 12);
+    for (size_t s = 0; s < p_in_tool_.size(); ++s) {
+      const int row = 4 * static_cast<int>(s);
+      Eigen::Vector4d uv;
+      Eigen::Matrix<double, 4, 12> d;
+      if (!PredictTargetPixels(rig_, base_from_flange_, sensor_from_base, flange_from_tool,
+                               p_in_tool_[s], &uv, want_jacobians ? &d : nullptr, nullptr))
+        return false;
+      error.segment<4>(row) = measured_px_.segment<4>(row) - uv;
+      if (want_jacobians) d_params.middleRows<4>(row) = d;
     }
-    for (int r = 0; r < n; ++r) {
-      residuals[r] = T(0);
-      for (int c = 0; c <= r; ++c) residuals[r] += whitening(r, c) * error[c];
-    }
+    Eigen::Map<Eigen::VectorXd>(residuals, n) = whitening_ * error;
+    if (!want_jacobians) return true;
+    // residual = W (z - h): d residual = -W dh.
+    const Eigen::MatrixXd d_residual = -whitening_ * d_params;
+    if (jacobians[0] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[0], n, 4) =
+          d_residual.leftCols<3>() * TangentFromQuaternion(blocks[0]);
+    if (jacobians[1] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[1], n, 3) = d_residual.middleCols<3>(3);
+    if (jacobians[2] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[2], n, 4) =
+          d_residual.middleCols<3>(kToolRotationIndex) * TangentFromQuaternion(blocks[2]);
+    if (jacobians[3] != nullptr)
+      Eigen::Map<RowMajor>(jacobians[3], n, 3) = d_residual.middleCols<3>(kToolTranslationIndex);
     return true;
   }
+
+ private:
+  StereoRigParams rig_;
+  Rigid3 base_from_flange_;
+  std::vector<Eigen::Vector3d> p_in_tool_;  // per sighting
+  Eigen::VectorXd measured_px_;             // 4 per sighting
+  Eigen::MatrixXd whitening_;               // lower triangular
 };
 
 std::array<double, 4> Wxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-Eigen::Quaterniond FromWxyz(const std::array<double, 4>& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-}
 
 class ToolFrameSolver {
  public:
@@ -273,20 +328,15 @@ class ToolFrameSolver {
         if (!w)
           return InvalidArgument("pose " + poses_[i].id +
                                  ": its covariance is not positive definite");
-        auto* functor = new ToolPoseCost{
-            &rig_params_, {}, poses_[i].base_from_flange, Measured(static_cast<int>(i)), *w};
+        std::vector<Eigen::Vector3d> p_in_tool;
         for (const Sighting& s : poses_[i].sightings)
-          functor->p_in_tool.push_back(targets_[s.target].p_in_tool);
-        auto* cost = new ceres::DynamicAutoDiffCostFunction<ToolPoseCost, 4>(functor);
-        cost->AddParameterBlock(4);
-        cost->AddParameterBlock(3);
-        cost->AddParameterBlock(4);
-        cost->AddParameterBlock(3);
-        cost->SetNumResiduals(static_cast<int>(functor->measured.size()));
+          p_in_tool.push_back(targets_[s.target].p_in_tool);
+        const int n = static_cast<int>(lin.prediction.size());
+        auto* cost = new ToolPoseCost(rig_params_, poses_[i].base_from_flange, std::move(p_in_tool),
+                                      Measured(static_cast<int>(i)), *w);
         // Huber on the pose's whitened norm scale: 3 sigma per residual dimension.
         ceres::LossFunction* loss =
-            robust ? new ceres::HuberLoss(3.0 * std::sqrt(functor->measured.size() / 4.0))
-                   : nullptr;
+            robust ? new ceres::HuberLoss(3.0 * std::sqrt(n / 4.0)) : nullptr;
         problem.AddResidualBlock(cost, loss, q0.data(), t0.data(), qft.data(), tft.data());
       }
       problem.SetManifold(q0.data(), new ceres::QuaternionManifold);
@@ -301,8 +351,8 @@ class ToolFrameSolver {
       const Status solved =
           SolveDenseProblem(&problem, options_.max_iterations, "the tool-frame solve");
       if (!solved.ok()) return solved;
-      current->sensor_from_base = Rigid3(FromWxyz(q0), t0);
-      current->flange_from_tool = Rigid3(FromWxyz(qft), tft);
+      current->sensor_from_base = Rigid3(QuaternionFromWxyz(q0.data()), t0);
+      current->flange_from_tool = Rigid3(QuaternionFromWxyz(qft.data()), tft);
       FixTurnAboutAxis(current);
       if (!t0.allFinite() || !tft.allFinite())
         return NotConverged("the tool-frame solve produced a non-finite result");
@@ -542,6 +592,15 @@ bool PredictTargetPixels(const StereoRig& rig, const Rigid3& base_from_flange,
                              flange_from_tool, p_in_tool, uv, d_params, d_robot);
 }
 
+std::unique_ptr<ceres::CostFunction> MakeToolPoseCost(const StereoRig& rig,
+                                                      const Rigid3& base_from_flange,
+                                                      const std::vector<Eigen::Vector3d>& p_in_tool,
+                                                      const Eigen::VectorXd& measured_px,
+                                                      const Eigen::MatrixXd& whitening) {
+  return std::make_unique<ToolPoseCost>(StereoRigParams(rig), base_from_flange, p_in_tool,
+                                        measured_px, whitening);
+}
+
 double ToolAxisAngleDeg(const Rigid3& a, const Rigid3& b, const Eigen::Vector3d& axis_in_tool) {
   const Eigen::Vector3d u = (a.rotation * axis_in_tool).normalized();
   const Eigen::Vector3d v = (b.rotation * axis_in_tool).normalized();
@@ -572,40 +631,46 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
                                line.direction);
   const std::vector<PoseData>& data = solver.poses();
-  std::vector<bool> used(data.size(), true);
-  std::vector<std::string> rejected, warnings;
-
-  Status s = solver.Solve(used, options.reject_outliers, &current);
-  if (!s.ok()) return s;
-  while (options.reject_outliers) {
-    int worst = -1, n_used = 0;
-    double worst_p = 1.0, worst_chi2 = 0.0;
-    for (size_t i = 0; i < data.size(); ++i) {
-      if (!used[i]) continue;
-      ++n_used;
-      const double chi2 = solver.Chi2(static_cast<int>(i), current);
-      const int dof = 4 * static_cast<int>(data[i].sightings.size());
-      const double p = std::isfinite(chi2) ? 1.0 - ChiSquareCdf(chi2, dof) : 0.0;
-      if (p < worst_p) worst_p = p, worst = static_cast<int>(i), worst_chi2 = chi2;
-    }
-    if (worst < 0 || worst_p >= options.outlier_probability) break;
-    if (n_used - 1 < min_poses) {
-      warnings.push_back("pose " + data[worst].id + " fails the outlier test (chi2 " +
-                         FormatG(worst_chi2) +
-                         ") but was kept: rejecting it would leave fewer than " +
-                         std::to_string(min_poses) + " poses");
-      break;
-    }
-    used[worst] = false;
-    rejected.push_back(data[worst].id);
-    s = solver.Solve(used, true, &current);
-    if (!s.ok()) return s;
-  }
-  // The final solve is plain least squares on the inliers: its covariance is the ML one.
-  s = solver.Solve(used, false, &current);
-  if (!s.ok()) return s;
+  std::vector<std::string> ids;
+  for (const PoseData& pose : data) ids.push_back(pose.id);
+  OutlierRejectionOptions rejection;
+  rejection.reject_outliers = options.reject_outliers;
+  rejection.outlier_probability = options.outlier_probability;
+  rejection.min_poses = min_poses;
+  rejection.residual_unit = "px";
+  const StatusOr<OutlierRejection> rejected_or = SolveRejectingOutliers(
+      ids, rejection,
+      {.solve = [&](const std::vector<bool>& used,
+                    bool robust) { return solver.Solve(used, robust, &current); },
+       .fit =
+           [&](int i) {
+             PoseFit fit;
+             fit.rms = std::numeric_limits<double>::quiet_NaN();
+             fit.chi2 = solver.Chi2(i, current, &fit.rms);
+             fit.dof = 4 * static_cast<int>(data[i].sightings.size());
+             return fit;
+           },
+       // Without the pose: with the cell unknown, the tilts must still separate the tool from
+       // T0 as for one target (CheckTcpDesign: along a rotation axis common to all poses T_ft
+       // and T0 trade off); and the 12 parameters' information must keep its rank (what the
+       // final covariance needs), judged at the current estimate.
+       .observable =
+           [&](const std::vector<bool>& used) {
+             if (!known) {
+               std::vector<Rigid3> poses;
+               for (size_t i = 0; i < data.size(); ++i)
+                 if (used[i]) poses.push_back(data[i].base_from_flange);
+               const Status design =
+                   CheckTcpDesign(poses, min_poses, false, options.initialisation.observability);
+               if (!design.ok()) return design;
+             }
+             return solver.CovarianceAt(used, current).status();
+           }});
+  if (!rejected_or.ok()) return rejected_or.status();
+  const std::vector<bool>& used = rejected_or->used;
+  const std::vector<std::string> rejected = rejected_or->RejectedIds();
   const StatusOr<Matrix12d> cov = solver.CovarianceAt(used, current);
-  if (!cov.ok()) return cov.status();
+  if (!cov.ok()) return AfterRejections(cov.status(), rejected);
 
   ToolFrameEstimate out;
   out.observability = *observability;
@@ -649,7 +714,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   out.rms_px = std::sqrt(sum_sq / (4.0 * std::max(out.observations, 1)));
   out.dof = 4 * out.observations - solver.NumFree();
   out.rejected_poses = rejected;
-  for (const std::string& w : warnings) out.warnings.push_back(w);
+  for (const std::string& w : rejected_or->Warnings()) out.warnings.push_back(w);
   return out;
 }
 
