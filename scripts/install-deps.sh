@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config clang-format
   libeigen3-dev libopencv-dev libceres-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev libsqlite3-dev
+  libspng-dev libturbojpeg0-dev  # image files (vision/image_file.h)
   libaravis-dev libusb-1.0-0-dev  # capture layer; aravis-0.8.pc requires libusb-1.0.pc
   chromium
 )
