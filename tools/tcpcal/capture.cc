@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 
@@ -20,8 +19,8 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/capture/frame_quality.h"
 #include "tcpcal/capture/gige_camera.h"
-#include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -42,12 +41,6 @@ std::string Saturation(const cv::Mat& image) {
   std::snprintf(buffer, sizeof(buffer), "%.1f %% saturated",
                 100.0 * cv::countNonZero(image == 255) / static_cast<double>(image.total()));
   return buffer;
-}
-
-std::string PngBytes(const cv::Mat& image) {
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw InputError("PNG encoding failed");
-  return std::string(bytes.begin(), bytes.end());
 }
 
 int RunCapture(const CaptureOptionsCli& o) {
@@ -97,8 +90,8 @@ int RunCapture(const CaptureOptionsCli& o) {
       continue;
     }
     for (const std::string& note : frame.value().notes) std::cout << "  " << note << "\n";
-    WriteFileAtomically(fs::path(o.out_dir) / "left" / name, PngBytes(frame.value().left));
-    WriteFileAtomically(fs::path(o.out_dir) / "right" / name, PngBytes(frame.value().right));
+    WritePng(fs::path(o.out_dir) / "left" / name, frame.value().left);
+    WritePng(fs::path(o.out_dir) / "right" / name, frame.value().right);
     std::cout << name << "  ";
     if (rig) {
       std::cout << AssessStereoFrame(frame.value(), *rig, FrameQualityOptions{}).Line() << "\n";

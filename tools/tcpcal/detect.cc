@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -19,6 +18,7 @@
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
+#include "tcpcal/vision/image_file.h"
 #include "tcpcal/vision/target_detector.h"
 
 namespace tcpcal::cli {
@@ -138,11 +138,10 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
   if (!std::filesystem::is_regular_file(path, ec)) return fail("cannot read image (no such file)");
   cv::Mat image;
   try {
-    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    return fail("cannot read image: " + e.err);
+    image = ReadImage(path, ImageDepth::kEightBit);  // the detector takes CV_8UC1
+  } catch (const ImageFileError& e) {
+    return fail("cannot read image (" + e.problem() + ")");
   }
-  if (image.empty()) return fail("cannot read image (missing file or unknown format)");
   const Camera* camera = s.camera ? &*s.camera : nullptr;
   if (camera != nullptr && camera->HasImageSize() &&
       (image.cols != camera->width || image.rows != camera->height)) {

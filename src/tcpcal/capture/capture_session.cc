@@ -3,13 +3,13 @@
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
 #include "tcpcal/dataset/dataset_manifest.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -24,12 +24,6 @@ bool IsPoseId(const std::string& id) {
       return false;
   }
   return true;
-}
-
-std::string PngBytes(const cv::Mat& image) {
-  std::vector<uchar> bytes;
-  TCPCAL_CHECK_MSG(cv::imencode(".png", image, bytes), "PNG encoding failed");
-  return std::string(bytes.begin(), bytes.end());
 }
 
 // A folder a session may write into: missing, empty, or a capture dataset. Returns the poses
@@ -162,8 +156,8 @@ PoseOutcome CaptureSession::AddPose(int index, const std::string& id,
   pose.id = id;
   pose.base_from_flange = base_from_flange;
   try {
-    WriteFileAtomically(options_.out_dir / "left" / (id + ".png"), PngBytes(f.left));
-    WriteFileAtomically(options_.out_dir / "right" / (id + ".png"), PngBytes(f.right));
+    WritePng(options_.out_dir / "left" / (id + ".png"), f.left);
+    WritePng(options_.out_dir / "right" / (id + ".png"), f.right);
     std::vector<RobotPose> poses = accepted_;
     poses.push_back(pose);
     // The commit point: the pose is accepted once poses.csv holds its row.

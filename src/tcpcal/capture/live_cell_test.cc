@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,6 +28,7 @@
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -237,8 +237,8 @@ TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTr
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   EXPECT_NEAR((again->Result().tcp_in_flange - tcp).norm(), 0.0, 1e-4);
   // The images stored are the frames the cameras sent, bit for bit.
-  const cv::Mat stored = cv::imread((dir_ / "left" / "o03.png").string(), cv::IMREAD_UNCHANGED);
-  ASSERT_FALSE(stored.empty());
+  const cv::Mat stored = ReadImage(dir_ / "left" / "o03.png");
+  ASSERT_EQ(stored.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(stored, Cell().poses[8].left_image, cv::NORM_INF), 0.0);
 }
 
@@ -371,9 +371,8 @@ TEST_F(LiveCellTest, IncompleteFramesFromPacketLossAreDroppedReportedAndRetried)
   EXPECT_NE(Log().find("incomplete"), std::string::npos) << Log();
   // What was stored is the complete frame, never a partial one.
   for (size_t i = 0; i < 8; ++i) {
-    const cv::Mat stored =
-        cv::imread((dir_ / "right" / (Cell().poses[i].id + ".png")).string(), cv::IMREAD_UNCHANGED);
-    ASSERT_FALSE(stored.empty());
+    const cv::Mat stored = ReadImage(dir_ / "right" / (Cell().poses[i].id + ".png"));
+    ASSERT_EQ(stored.type(), CV_8UC1);
     EXPECT_EQ(cv::norm(stored, Cell().poses[i].right_image, cv::NORM_INF), 0.0) << i;
   }
 }

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <system_error>
 
@@ -12,6 +11,7 @@
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/units.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -105,13 +105,6 @@ void CreateFolder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create the folder: " + ec.message());
-}
-
-void WriteImage(const fs::path& path, const cv::Mat& image) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) throw InputError(path.string() + ": PNG encoding failed");
-  WriteFileAtomically(path,
-                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 // Images of ids that the new dataset no longer has (a previous, longer trajectory).
@@ -258,8 +251,8 @@ void WriteDataset(const SimulatedDataset& dataset, const fs::path& dir) {
   CreateFolder(dir / "right");
   std::set<std::string> images;
   for (const SimulatedPose& pose : dataset.poses) {
-    WriteImage(dir / "left" / ImageName(pose), pose.left_image);
-    WriteImage(dir / "right" / ImageName(pose), pose.right_image);
+    WritePng(dir / "left" / ImageName(pose), pose.left_image);
+    WritePng(dir / "right" / ImageName(pose), pose.right_image);
     images.insert(ImageName(pose));
   }
   RemoveStaleImages(dir / "left", images);

@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/persistence.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -106,7 +106,7 @@ TEST_F(WrittenDataset, FolderHoldsExactlyTheDocumentedFiles) {
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(ListFiles(tmp.path() / "ds"), sorted);
 
-  const cv::Mat image = cv::imread((tmp.path() / "ds/left/t01.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat image = ReadImage(tmp.path() / "ds/left/t01.png");
   ASSERT_EQ(image.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(image, dataset.poses[0].left_image, cv::NORM_INF), 0.0);
 
@@ -205,7 +205,7 @@ TEST(DatasetWriter, SameSeedGivesByteIdenticalFolders) {
     EXPECT_EQ(ReadFileToString(tmp.path() / "a" / f), ReadFileToString(tmp.path() / "b" / f));
   }
   // Another seed: other noise in the images and the truth, the same commanded poses.
-  const cv::Mat a_left = cv::imread((tmp.path() / "a/left/t01.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat a_left = ReadImage(tmp.path() / "a/left/t01.png");
   EXPECT_GT(cv::norm(a_left, other_seed.poses[0].left_image, cv::NORM_INF), 0.0);
   EXPECT_NE(ReadFileToString(tmp.path() / "a/truth.json"), FormatTruthJson(other_seed));
   EXPECT_EQ(ReadFileToString(tmp.path() / "a/poses.csv"), FormatPosesCsv(other_seed));

@@ -3,37 +3,37 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <thread>
 #include <utility>
 
 #include "tcpcal/dataset/dataset_manifest.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Reads an 8-bit grey image; colour is converted, 16-bit refused. Empty Mat + reason on error.
+// Reads an 8-bit grey image (colour is converted to grey by ReadImage), 16-bit refused. Empty
+// Mat + reason on error. Runs on the loader's threads: ReadImage shares no state between calls.
 cv::Mat ReadGreyImage(const fs::path& path, std::string* reason) {
   if (!fs::exists(path)) {
     *reason = path.string() + ": missing";
     return {};
   }
-  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (image.empty()) {
-    *reason = path.string() + ": unreadable (not an image OpenCV can decode)";
+  cv::Mat image;
+  try {
+    image = ReadImage(path);
+  } catch (const ImageFileError& e) {
+    *reason = path.string() + ": unreadable (" + e.problem() + ")";
     return {};
   }
   if (image.depth() != CV_8U) {
     *reason = path.string() + ": not an 8-bit image";
     return {};
   }
-  if (image.channels() == 3) cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
-  if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
   return image;
 }
 

@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <opencv2/core/eigen.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "tcpcal/calib/maximum_likelihood.h"
 #include "tcpcal/dataset/dataset_writer.h"
@@ -13,6 +12,7 @@
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/units.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -101,8 +101,8 @@ TEST(ImageDatasetTest, MissingAndBlankImagesSkipThePoseWithItsReason) {
   WriteDataset(sim, dir);
   const std::string missing = sim.poses[1].id, blank = sim.poses[7].id, garbage = sim.poses[9].id;
   fs::remove(dir / "left" / (missing + ".png"));
-  cv::imwrite((dir / "right" / (blank + ".png")).string(),
-              cv::Mat(sim.poses[7].right_image.size(), CV_8UC1, cv::Scalar(12)));
+  WritePng(dir / "right" / (blank + ".png"),
+           cv::Mat(sim.poses[7].right_image.size(), CV_8UC1, cv::Scalar(12)));
   WriteFileAtomically(dir / "left" / (garbage + ".png"), "not a png");
 
   const ImageDataset ds = LoadImageDataset(dir);

@@ -1,1 +1,1 @@
-tcpcal_layer(report DEPS tcpcal_pipeline tcpcal_controller LIBS nlohmann_json::nlohmann_json opencv_imgcodecs)
+tcpcal_layer(report DEPS tcpcal_pipeline tcpcal_controller LIBS nlohmann_json::nlohmann_json)

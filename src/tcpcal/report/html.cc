@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 
@@ -71,8 +71,7 @@ std::string Base64Encode(std::string_view bytes) {
 std::string PngDataUri(const cv::Mat& image) {
   TCPCAL_CHECK(!image.empty());
   TCPCAL_CHECK(image.type() == CV_8UC1 || image.type() == CV_8UC3 || image.type() == CV_8UC4);
-  std::vector<unsigned char> png;
-  TCPCAL_CHECK(cv::imencode(".png", image, png));
+  const std::vector<uint8_t> png = EncodePng(image);
   return "data:image/png;base64," +
          Base64Encode(std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }

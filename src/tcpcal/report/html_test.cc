@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "tcpcal/report/testing/xml_check.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -72,7 +72,7 @@ TEST(HtmlTest, PngDataUriDecodesToTheSameImage) {
   ASSERT_EQ(uri.rfind(prefix, 0), 0u);
   const std::string png = Base64Decode(uri.substr(prefix.size()));
   const cv::Mat decoded =
-      cv::imdecode(std::vector<unsigned char>(png.begin(), png.end()), cv::IMREAD_UNCHANGED);
+      DecodeImage(std::span(reinterpret_cast<const uint8_t*>(png.data()), png.size()), "data URI");
   ASSERT_EQ(decoded.type(), CV_8UC1);
   ASSERT_EQ(decoded.size(), image.size());
   EXPECT_EQ(cv::norm(decoded, image, cv::NORM_INF), 0.0);

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "tcpcal/camera/stereo_rig.h"
@@ -21,6 +20,7 @@
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/units.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -380,17 +380,15 @@ TEST(RigCalibrationRenderedTest, PaperRigFromTwelveRenderedStereoPairs) {
     std::snprintf(name, sizeof(name), "%02d.png", i + 1);
     left_files.push_back(dir / "left" / (std::string("left") + name));
     right_files.push_back(dir / "right" / (std::string("right") + name));
-    ASSERT_TRUE(cv::imwrite(left_files.back().string(), left));
-    ASSERT_TRUE(cv::imwrite(right_files.back().string(), right));
+    WritePng(left_files.back(), left);
+    WritePng(right_files.back(), right);
   }
   // Three bad files, each to be named: an unreadable image, a view without the board, and a
   // left image with no right partner.
   std::ofstream(dir / "left" / "left13.png") << "not a PNG";
   std::ofstream(dir / "right" / "right13.png") << "not a PNG either";
-  ASSERT_TRUE(cv::imwrite((dir / "left" / "left14.png").string(),
-                          cv::Mat(kImageSize, CV_8UC1, cv::Scalar(12))));
-  ASSERT_TRUE(cv::imwrite((dir / "right" / "right14.png").string(),
-                          cv::Mat(kImageSize, CV_8UC1, cv::Scalar(12))));
+  WritePng(dir / "left" / "left14.png", cv::Mat(kImageSize, CV_8UC1, cv::Scalar(12)));
+  WritePng(dir / "right" / "right14.png", cv::Mat(kImageSize, CV_8UC1, cv::Scalar(12)));
   std::vector<fs::path> all_left = left_files, all_right = right_files;
   for (const char* name : {"left13.png", "left14.png", "left15.png"}) {
     all_left.push_back(dir / "left" / name);

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
@@ -133,9 +133,12 @@ StereoBoardDetections DetectStereoBoards(const std::vector<StereoImagePair>& pai
     for (int camera = 0; camera < 2; ++camera) {
       const fs::path& path = camera == 0 ? pair.left : pair.right;
       cv::Size& size = camera == 0 ? detections.left_size : detections.right_size;
-      const cv::Mat image = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-      if (image.empty()) {
-        detections.messages.push_back(path.string() + ": unreadable image; pair skipped");
+      cv::Mat image;
+      try {
+        image = ReadImage(path, ImageDepth::kEightBit);
+      } catch (const ImageFileError& e) {
+        detections.messages.push_back(path.string() + ": unreadable image (" + e.problem() +
+                                      "); pair skipped");
         usable = false;
         continue;
       }
