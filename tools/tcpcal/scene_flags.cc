@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/vision/image_file.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -80,9 +80,11 @@ SceneOptions ToSceneOptions(const SceneFlags& flags, TargetType first_target) {
   scene.rim_glint_fraction = flags.rim_glint_fraction;
   scene.occlusion_fraction = flags.occlusion_fraction;
   if (!flags.background.empty()) {
-    scene.background_image = cv::imread(flags.background, cv::IMREAD_GRAYSCALE);
-    if (scene.background_image.empty()) {
-      throw InputError(flags.background + ": --background: cannot read the picture");
+    try {
+      scene.background_image = ReadImage(flags.background, ImageDepth::kEightBit);
+    } catch (const ImageFileError& e) {
+      throw InputError(flags.background + ": --background: cannot read the picture (" +
+                       e.problem() + ")");
     }
     scene.background_name = std::filesystem::path(flags.background).filename().string();
   }
