@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -47,6 +48,7 @@ struct EdgePoint {
   Eigen::Vector2d point;  // in the working image's coordinates
   double high = 0.0;      // inner plateau (target) level, DN in the working polarity
   double low = 0.0;       // outer plateau (background) level
+  double width = std::numeric_limits<double>::quiet_NaN();  // 10-90 % distance, px
 };
 
 enum class EdgeOutcome { kOk, kOffImage, kNoEdge };
@@ -117,6 +119,17 @@ EdgeOutcome EdgeAlongNormal(const cv::Mat& img, const Eigen::Vector2d& p, const 
   out->point = p + s_px * n;
   out->high = high;
   out->low = low;
+  // The 10 % and 90 % crossings nearest the edge, interpolated between samples.
+  const double level_in = high - 0.1 * contrast, level_out = low + 0.1 * contrast;
+  int k_in = best;
+  while (k_in >= 0 && f[k_in] < level_in) --k_in;
+  int k_out = best + 1;
+  while (k_out < num && f[k_out] > level_out) ++k_out;
+  if (k_in >= 0 && k_out < num) {
+    const double s_in = k_in + (f[k_in] - level_in) / std::max(f[k_in] - f[k_in + 1], 1e-9);
+    const double s_out = k_out - (level_out - f[k_out]) / std::max(f[k_out - 1] - f[k_out], 1e-9);
+    out->width = std::max(0.0, s_out - s_in) * step;
+  }
   return EdgeOutcome::kOk;
 }
 
@@ -130,8 +143,10 @@ double Median(std::vector<double> v) {
 struct Candidate {
   Ellipse coarse;  // working-image coordinates
   double area_px = 0.0;
-  double saturated_fraction = 0.0;
+  double contrast_dn = std::numeric_limits<double>::quiet_NaN();
+  double saturated_fraction = std::numeric_limits<double>::quiet_NaN();
   Status rejection;  // OK when accepted
+  CandidateVerdict verdict = CandidateVerdict::kAccepted;
 };
 
 cv::RotatedRect ToRotatedRect(const Ellipse& e, double grow) {
@@ -245,11 +260,12 @@ StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offs
                   *camera, Eigen::Vector2d((fit->ellipse.center.x() - camera->cx) / camera->fx,
                                            (fit->ellipse.center.y() - camera->cy) / camera->fy))
             : fit->ellipse.center;
-    std::vector<double> high, low, contrast;
+    std::vector<double> high, low, contrast, width;
     for (const EdgePoint& e : edges) {
       high.push_back(e.high);
       low.push_back(e.low);
       contrast.push_back(e.high - e.low);
+      if (std::isfinite(e.width)) width.push_back(e.width);
     }
     const bool dark = options.polarity == TargetPolarity::kDark;
     TargetQuality& q = target.quality;
@@ -260,6 +276,7 @@ StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offs
     q.num_edge_points = fit->num_inliers;
     q.num_outliers = static_cast<int>(points.size()) - fit->num_inliers;
     q.saturated_fraction = candidate.saturated_fraction;
+    q.edge_width_px = width.empty() ? std::numeric_limits<double>::quiet_NaN() : Median(width);
   }
   return target;
 }
@@ -291,15 +308,42 @@ void TargetDetectorOptions::Check() const {
   undistort.Check();
 }
 
-StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image,
-                                                            const Camera* camera,
-                                                            const TargetDetectorOptions& options) {
+const char* CandidateVerdictName(CandidateVerdict verdict) {
+  switch (verdict) {
+    case CandidateVerdict::kAccepted:
+      return "accepted";
+    case CandidateVerdict::kTouchesBorder:
+      return "touches_border";
+    case CandidateVerdict::kTooSmall:
+      return "too_small";
+    case CandidateVerdict::kTooLarge:
+      return "too_large";
+    case CandidateVerdict::kNotConvex:
+      return "not_convex";
+    case CandidateVerdict::kNotElliptical:
+      return "not_elliptical";
+    case CandidateVerdict::kLowContrast:
+      return "low_contrast";
+    case CandidateVerdict::kSaturated:
+      return "saturated";
+    case CandidateVerdict::kNoEdge:
+      return "no_edge";
+  }
+  return "?";
+}
+
+TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
+                                   const TargetDetectorOptions& options) {
   TCPCAL_CHECK_MSG(!image.empty() && image.type() == CV_8UC1,
                    "DetectCircularTargets needs a CV_8UC1 image, got type " << image.type());
   options.Check();
+  TargetSearch out;
   const cv::Rect full(0, 0, image.cols, image.rows);
   const cv::Rect region = options.roi ? (*options.roi & full) : full;
-  if (region.empty()) return InvalidArgument("the ROI lies outside the image");
+  if (region.empty()) {
+    out.status = InvalidArgument("the ROI lies outside the image");
+    return out;
+  }
 
   // Working image: the region plus a margin for the edge profiles, bright-target polarity.
   const int margin = static_cast<int>(
@@ -324,7 +368,8 @@ StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image
     std::ostringstream os;
     os << "no target: the " << (region == full ? "image" : "ROI") << " is uniform (" << min_dn
        << ".." << max_dn << " DN, less than min_contrast_dn " << options.min_contrast_dn << ")";
-    return NotFound(os.str());
+    out.status = NotFound(os.str());
+    return out;
   }
   cv::Mat binary;
   if (options.threshold == ThresholdMethod::kOtsu) {
@@ -334,11 +379,19 @@ StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image
                           options.adaptive_block_px, -options.adaptive_offset_dn);
   }
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Vec4i> hierarchy;
+  if (options.nested_blobs) {
+    // Two levels: blobs' outer boundaries (parent -1, at any depth of nesting) and holes.
+    cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  } else {
+    cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  }
 
   const bool region_is_image = region == full;
   std::vector<Candidate> candidates;
-  for (const auto& contour : contours) {
+  for (size_t k = 0; k < contours.size(); ++k) {
+    if (options.nested_blobs && hierarchy[k][3] >= 0) continue;  // a hole
+    const std::vector<cv::Point>& contour = contours[k];
     if (contour.size() < 5) continue;
     const double area = cv::contourArea(contour) + 0.5 * cv::arcLength(contour, true) + 1.0;
     if (area < options.min_blob_area_px) continue;
@@ -366,13 +419,16 @@ StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image
         box.y + box.height >= region.height) {
       c.rejection = OutOfRange(at + " touches the " +
                                std::string(region_is_image ? "image" : "ROI") + " border");
+      c.verdict = CandidateVerdict::kTouchesBorder;
     } else if (2 * b < options.min_diameter_px) {
       std::ostringstream os;
       os.precision(3);
       os << at << " is too small: " << 2 * b << " px across < " << options.min_diameter_px << " px";
       c.rejection = FailedCheck(os.str());
+      c.verdict = CandidateVerdict::kTooSmall;
     } else if (options.max_diameter_px > 0.0 && 2 * a > options.max_diameter_px) {
       c.rejection = FailedCheck(at + " is larger than max_diameter_px");
+      c.verdict = CandidateVerdict::kTooLarge;
     } else {
       std::vector<cv::Point> hull;
       cv::convexHull(contour, hull);
@@ -387,59 +443,85 @@ StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image
         if ((q - fitted.center).norm() > 1e-9) sum_r2 += std::pow(SampsonDistance(params, q), 2);
       }
       const double coarse_rms = std::sqrt(sum_r2 / contour.size());
-      double contrast = 0.0;
-      MeasureRegions(work, c.coarse, &contrast, &c.saturated_fraction);
+      MeasureRegions(work, c.coarse, &c.contrast_dn, &c.saturated_fraction);
       std::ostringstream os;
       os.precision(3);
       if (convexity < options.min_convexity) {
         os << at << " is not convex (area/hull " << convexity << " < " << options.min_convexity
            << ")";
         c.rejection = FailedCheck(os.str());
+        c.verdict = CandidateVerdict::kNotConvex;
       } else if (coarse_rms > options.max_coarse_residual_px) {
         os << at << " is not elliptical (contour residual " << coarse_rms << " px > "
            << options.max_coarse_residual_px << " px)";
         c.rejection = FailedCheck(os.str());
-      } else if (contrast < options.min_contrast_dn) {
-        os << at << " has too little contrast (" << contrast << " DN < " << options.min_contrast_dn
-           << " DN)";
+        c.verdict = CandidateVerdict::kNotElliptical;
+      } else if (c.contrast_dn < options.min_contrast_dn) {
+        os << at << " has too little contrast (" << c.contrast_dn << " DN < "
+           << options.min_contrast_dn << " DN)";
         c.rejection = FailedCheck(os.str());
+        c.verdict = CandidateVerdict::kLowContrast;
       } else if (c.saturated_fraction > options.max_saturated_fraction) {
         os << at << " is saturated (" << 100.0 * c.saturated_fraction << " % of its pixels at "
            << (options.polarity == TargetPolarity::kDark ? 0 : 255) << " DN)";
         c.rejection = FailedCheck(os.str());
+        c.verdict = CandidateVerdict::kSaturated;
       }
     }
     candidates.push_back(c);
   }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& x, const Candidate& y) { return x.area_px > y.area_px; });
+  // Stable: equal areas keep the contour order, so the order does not depend on the sort.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.area_px > y.area_px; });
 
-  std::vector<CircularTarget> targets;
   Status first_rejection;
   for (Candidate& c : candidates) {
+    TargetCandidate record;
+    record.center_px = c.coarse.center + offset;
+    record.major_px = 2.0 * c.coarse.semi_major;
+    record.minor_px = 2.0 * c.coarse.semi_minor;
+    record.contrast_dn = c.contrast_dn;
+    record.saturated_fraction = c.saturated_fraction;
     if (c.rejection.ok()) {
       StatusOr<CircularTarget> t = Refine(work, offset, c, camera, options);
       if (t.ok()) {
-        targets.push_back(std::move(*t));
+        record.target = static_cast<int>(out.targets.size());
+        out.targets.push_back(std::move(*t));
+        out.candidates.push_back(std::move(record));
         continue;
       }
       c.rejection = t.status();
+      c.verdict = t.status().code() == StatusCode::kOutOfRange ? CandidateVerdict::kTouchesBorder
+                                                               : CandidateVerdict::kNoEdge;
     }
+    record.verdict = c.verdict;
+    record.reason = c.rejection.message();
+    out.candidates.push_back(std::move(record));
     if (first_rejection.ok()) first_rejection = c.rejection;
   }
-  if (!targets.empty()) return targets;
+  if (!out.targets.empty()) return out;
   if (!first_rejection.ok()) {
-    return Status(first_rejection.code(),
-                  "no target accepted: " + first_rejection.message() +
-                      (candidates.size() > 1 ? " (and " + std::to_string(candidates.size() - 1) +
-                                                   " smaller candidates rejected)"
-                                             : ""));
+    out.status =
+        Status(first_rejection.code(),
+               "no target accepted: " + first_rejection.message() +
+                   (candidates.size() > 1 ? " (and " + std::to_string(candidates.size() - 1) +
+                                                " smaller candidates rejected)"
+                                          : ""));
+    return out;
   }
-  return NotFound(std::string("no target: no ") +
-                  (options.polarity == TargetPolarity::kDark ? "dark" : "bright") +
-                  " blob in the " + (region_is_image ? "image" : "ROI"));
+  out.status = NotFound(std::string("no target: no ") +
+                        (options.polarity == TargetPolarity::kDark ? "dark" : "bright") +
+                        " blob in the " + (region_is_image ? "image" : "ROI"));
+  return out;
 }
 
+StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image,
+                                                            const Camera* camera,
+                                                            const TargetDetectorOptions& options) {
+  TargetSearch search = SearchCircularTargets(image, camera, options);
+  if (!search.status.ok()) return search.status;
+  return std::move(search.targets);
+}
 StatusOr<CircularTarget> DetectCircularTarget(const cv::Mat& image, const Camera* camera,
                                               const TargetDetectorOptions& options) {
   StatusOr<std::vector<CircularTarget>> all = DetectCircularTargets(image, camera, options);

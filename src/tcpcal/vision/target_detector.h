@@ -4,9 +4,13 @@
 // Pipeline (docs/vision.md has the reasoning and measured figures):
 //  1. Threshold the search region (the ROI hint, else the whole image) by Otsu's method or an
 //     adaptive mean threshold; dark targets are handled by inverting the image first.
-//  2. External contours of the binary blobs; each is a candidate, rejected with a reason when it
-//     is too small (< min_diameter_px across), too large, touches the region's border, is not
-//     convex, is not elliptical (coarse fit residual), lacks contrast or is saturated.
+//  2. The outer boundary of every connected blob of the binary image, at every level of nesting
+//     (a bright disk on a dark plate inside a bright background is a blob inside a hole inside a
+//     blob; cv::findContours RETR_CCOMP lists all of them at its top level). Each is a
+//     candidate, rejected with a reason when it is too small (< min_diameter_px across), too
+//     large, touches the region's border, is not convex, is not elliptical (coarse fit
+//     residual), lacks contrast or is saturated; every candidate and its verdict is kept
+//     (TargetSearch::candidates).
 //  3. Sub-pixel edge points: along the normals of the coarse ellipse, the intensity profile is
 //     sampled (bilinear, 0.25 px steps); the edge is where the profile crosses the mid-level
 //     between its two plateaus, by a straight-line fit over the profile's steep central part.
@@ -59,6 +63,10 @@ struct TargetDetectorOptions {
   // below ~8 px the edge has too few points for 0.02 px (docs/vision.md).
   double min_diameter_px = 8.0;
   double max_diameter_px = 0.0;  // px across the major axis; 0 = no limit
+  // true: blobs at every level of nesting are candidates (a target on a dark plate inside a
+  // brighter background); false: only the outermost blobs (the detector before nesting, kept
+  // for comparisons). Clean scenes give the same candidates either way.
+  bool nested_blobs = true;
   // Blobs of fewer pixels are threshold noise and are dropped without a message.
   int min_blob_area_px = 12;
   double min_contrast_dn = 20.0;  // foreground minus background level, DN
@@ -93,6 +101,10 @@ struct TargetQuality {
   int num_edge_points = 0;          // inliers of the final fit
   int num_outliers = 0;             // edge points the robust fit rejected
   double saturated_fraction = 0.0;  // see TargetDetectorOptions::max_saturated_fraction
+  // Edge sharpness (focus): the median over the edge profiles of the distance between the 10 %
+  // and 90 % levels of the step (px). A Gaussian blur of sigma gives 2.56 sigma; with no blur
+  // the pixel's own area gives ~0.8 px. NaN when no profile was long enough to see both levels.
+  double edge_width_px = 0.0;
 };
 
 struct CircularTarget {
@@ -109,6 +121,50 @@ struct CircularTarget {
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
   TargetQuality quality;
 };
+
+// Why a candidate blob is or is not a target.
+enum class CandidateVerdict {
+  kAccepted,       // a target: in TargetSearch::targets
+  kTouchesBorder,  // cut by the image or ROI border
+  kTooSmall,       // < min_diameter_px across
+  kTooLarge,       // > max_diameter_px across
+  kNotConvex,      // area / hull area < min_convexity
+  kNotElliptical,  // contour residual to its ellipse > max_coarse_residual_px
+  kLowContrast,    // inside minus around < min_contrast_dn
+  kSaturated,      // > max_saturated_fraction of its pixels clipped
+  kNoEdge,         // the sub-pixel edge could not be measured or fitted
+};
+// "accepted", "touches_border", "too_small", "too_large", "not_convex", "not_elliptical",
+// "low_contrast", "saturated", "no_edge" (the JSON spelling).
+const char* CandidateVerdictName(CandidateVerdict verdict);
+
+// One blob of the thresholded image and what the detector made of it.
+struct TargetCandidate {
+  // Centre and axes (full lengths) of the blob's coarse ellipse, image pixels.
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
+  double major_px = 0.0;
+  double minor_px = 0.0;
+  // Mean inside minus mean of a ring around it (DN), and the clipped fraction; NaN when the
+  // candidate was rejected before they were measured (border, size).
+  double contrast_dn = 0.0;
+  double saturated_fraction = 0.0;
+  CandidateVerdict verdict = CandidateVerdict::kAccepted;
+  std::string reason;  // one line naming the candidate; empty when accepted
+  int target = -1;     // index into TargetSearch::targets when accepted
+};
+
+// Everything one search found.
+struct TargetSearch {
+  std::vector<CircularTarget> targets;      // accepted, largest first
+  std::vector<TargetCandidate> candidates;  // every candidate, largest blob first
+  // OK when targets is not empty; else the error DetectCircularTargets returns.
+  Status status;
+};
+
+// Thresholds, lists every candidate with its verdict and refines the accepted ones.
+// camera: nullptr fits in raw pixels. image: CV_8UC1 (CHECKed).
+TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
+                                   const TargetDetectorOptions& options);
 
 // All targets that pass the filters, largest first. When none passes: kNotFound (nothing
 // target-like), or the reason the most target-like candidate was rejected: kOutOfRange

@@ -11,6 +11,7 @@
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
+#include "tcpcal/vision/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {
@@ -299,6 +300,71 @@ TEST(TargetDetectorTest, AdaptiveThresholdUnderUnevenLight) {
   const StatusOr<CircularTarget> t = DetectCircularTarget(img, nullptr, options);
   ASSERT_TRUE(t.ok()) << t.status().ToString();
   EXPECT_LT((t->center_px - Eigen::Vector2d(250.4, 110.7)).norm(), 0.1);
+}
+
+// A 6 mm disk on a dark plate with four screws in front of textured clutter (the cell a new
+// user's first images show): the outermost blob is the background, the disk a blob inside the
+// plate's hole in it. Only nested candidates see the disk; its centre is the clean render's.
+TEST(TargetDetectorTest, DiskOnAPlateInsideClutterIsACandidate) {
+  const Camera full = PaperCamera(/*with_distortion=*/true);
+  const Eigen::Vector3d c(12.0, -8.0, kDistanceMm);
+  const Eigen::Vector3d n = TiltedNormal(c, 20.0 * kDegToRad);
+  const Camera camera = WindowAround(full, c, 200);
+  const TargetInCamera view = DiskView(c, n);
+  ToolTarget disk = view.target;
+  int screws = 0;
+  double worst_px = 0.0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    const cv::Mat image =
+        tcpcal::testing::RenderClutteredView(camera, view.camera_from_tool, {disk}, {}, seed);
+    // A bright background all round the plate: the plate is a hole in one big blob.
+    tcpcal::testing::ClutteredView bright;
+    bright.background_mean_dn = 150.0;
+    bright.background_contrast_dn = 15.0;
+    bright.round_parts = 0;
+    const cv::Mat bright_image =
+        tcpcal::testing::RenderClutteredView(camera, view.camera_from_tool, {disk}, bright, seed);
+    TargetDetectorOptions outer_only;
+    outer_only.nested_blobs = false;
+    const TargetSearch old_way = SearchCircularTargets(bright_image, &camera, outer_only);
+    const TargetSearch nested = SearchCircularTargets(bright_image, &camera, {});
+    ASSERT_TRUE(nested.status.ok()) << nested.status.ToString();
+    EXPECT_LT((nested.targets.front().center_px - *camera.Project(c)).norm(), 1.0);
+    for (const TargetCandidate& k : old_way.candidates) {
+      EXPECT_FALSE(k.verdict == CandidateVerdict::kAccepted &&
+                   (k.center_px - *camera.Project(c)).norm() < 2.0)
+          << "seed " << seed << ": the outermost blobs alone should not see the disk";
+    }
+    const TargetSearch search = SearchCircularTargets(image, &camera, {});
+    ASSERT_TRUE(search.status.ok()) << search.status.ToString();
+    // Every candidate has a verdict; a rejected one says why in a line naming it.
+    int accepted = 0;
+    for (const TargetCandidate& k : search.candidates) {
+      if (k.verdict == CandidateVerdict::kAccepted) {
+        ++accepted;
+        ASSERT_GE(k.target, 0);
+        EXPECT_TRUE(k.reason.empty());
+      } else {
+        EXPECT_NE(k.reason.find("candidate at"), std::string::npos) << k.reason;
+      }
+    }
+    EXPECT_EQ(accepted, static_cast<int>(search.targets.size()));
+    // The disk is the largest accepted; the screws (2.5 mm, ~36 px) are accepted too: telling
+    // them apart is identification's job (stereo_target_measurement.h), not the detector's.
+    const CircularTarget& found = search.targets.front();
+    std::mt19937_64 rng(seed);
+    const cv::Mat clean_image = RenderMarkers(camera, {view}, AcceptanceRender(), rng);
+    const StatusOr<CircularTarget> clean = DetectCircularTarget(clean_image, &camera, {});
+    ASSERT_TRUE(clean.ok());
+    worst_px = std::max(worst_px, (found.center_px - clean->center_px).norm());
+    for (const CircularTarget& t : search.targets) {
+      if (2.0 * t.ellipse.semi_major < 50.0) ++screws;
+    }
+    EXPECT_GT(found.quality.edge_width_px, 1.0);  // 0.7 px blur: ~2 px
+    EXPECT_LT(found.quality.edge_width_px, 3.0);
+  }
+  EXPECT_LT(worst_px, 0.05);  // two noise draws: ~0.01 px each
+  EXPECT_GE(screws, 8);       // most of the 16 screw heads
 }
 
 }  // namespace
