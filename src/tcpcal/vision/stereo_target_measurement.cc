@@ -1,7 +1,9 @@
 #include "tcpcal/vision/stereo_target_measurement.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <utility>
 
@@ -38,17 +40,6 @@ CameraDetection FromTarget(const CircularTarget& target, const cv::Mat& image, c
   d.crop = image(clipped).clone();
   d.crop_origin = clipped.tl();
   return d;
-}
-
-CameraDetection Detect(const cv::Mat& image, const Camera& camera,
-                       const StereoTargetOptions& options, const std::string& name) {
-  auto target = DetectCircularTarget(image, &camera, options.detector);
-  if (!target.ok()) {
-    CameraDetection d;
-    d.message = name + ": " + target.status().message();
-    return d;
-  }
-  return FromTarget(*target, image, camera, options);
 }
 
 // Replaces both cameras' centres of one target by the images of its true centre; for a disk
@@ -91,23 +82,28 @@ void CorrectBias(const StereoRig& rig, const ToolTarget& marker, TargetDetection
   t->normal_in_sensor = (cl.normal_in_cam + right_normal_in_sensor).normalized();
 }
 
-// The diameter (mm) a target of `type` must have for its left ellipse to lie at the distance
-// of p_in_sensor: the conic's pose for a radius r is at a distance proportional to r.
-std::optional<double> StereoDiameterMm(const StereoRig& rig, const CircularTarget& left,
-                                       TargetType type, const Eigen::Vector3d& p_in_sensor) {
-  const Eigen::Matrix3d ql = NormalizedConic(left.conic, rig.left);
+// The diameter (mm) a target of `type` must have for its ellipse in `camera` to lie at the
+// distance of p_in_cam: the conic's pose for a radius r is at a distance proportional to r.
+std::optional<double> DiameterFromConicMm(const Camera& camera, const CircularTarget& found,
+                                          TargetType type, const Eigen::Vector3d& p_in_cam) {
+  const Eigen::Matrix3d q = NormalizedConic(found.conic, camera);
   constexpr double kUnitRadiusMm = 0.5;  // a 1 mm target
   std::optional<Eigen::Vector3d> center_in_cam;
   if (type == TargetType::kSphere) {
-    auto sphere = SphereCentreFromConic(ql, kUnitRadiusMm);
+    auto sphere = SphereCentreFromConic(q, kUnitRadiusMm);
     if (sphere.ok()) center_in_cam = sphere->center_in_cam;
   } else {
-    auto disk = DiskPosesFromConic(ql, kUnitRadiusMm);
+    auto disk = DiskPosesFromConic(q, kUnitRadiusMm);
     // Both candidates have the same distance to first order.
     if (disk.ok()) center_in_cam = (*disk)[0].center_in_cam;
   }
   if (!center_in_cam || !(center_in_cam->norm() > 0.0)) return std::nullopt;
-  return p_in_sensor.norm() / center_in_cam->norm();
+  return p_in_cam.norm() / center_in_cam->norm();
+}
+
+std::optional<double> StereoDiameterMm(const StereoRig& rig, const CircularTarget& left,
+                                       TargetType type, const Eigen::Vector3d& p_in_sensor) {
+  return DiameterFromConicMm(rig.left, left, type, p_in_sensor);
 }
 
 // Several targets: the named target's stereo diameter must be the declared one.
@@ -166,52 +162,452 @@ std::vector<int> NameBySize(const std::vector<CircularTarget>& found,
   return named;
 }
 
-// When an image shows another count of targets than declared (one hidden, a reflection), size
-// order means nothing. Each declared target is then the one left/right pair of ellipses that
-// triangulates (raw centres, max_pair_residual_px) to a point whose stereo diameter is its
-// declared one (max_diameter_mismatch); -1 when no pair or several pairs qualify.
-constexpr double kMaxPairResidualPx = 2.0;  // raw centres carry up to ~0.4 px of bias
-std::vector<std::pair<int, int>> NameByStereo(const StereoRig& rig,
-                                              const std::vector<CircularTarget>& left,
-                                              const std::vector<CircularTarget>& right,
-                                              const std::vector<ToolTarget>& targets,
-                                              const StereoTargetOptions& options) {
-  std::vector<std::pair<int, int>> named(targets.size(), {-1, -1});
-  for (size_t k = 0; k < targets.size(); ++k) {
-    int matches = 0;
-    for (size_t i = 0; i < left.size(); ++i) {
-      for (size_t j = 0; j < right.size(); ++j) {
-        auto point = TriangulateLinear(rig, left[i].center_px, right[j].center_px);
-        if (!point.ok() || point->residual_px.maxCoeff() > kMaxPairResidualPx) continue;
-        const auto d = StereoDiameterMm(rig, left[i], targets[k].type, point->p_in_sensor);
-        if (!d || std::abs(*d / targets[k].diameter_mm - 1.0) > options.max_diameter_mismatch) {
-          continue;
-        }
-        ++matches;
-        named[k] = {static_cast<int>(i), static_cast<int>(j)};
-      }
-    }
-    if (matches != 1) named[k] = {-1, -1};
-  }
-  return named;
+std::string Fixed(double x, int decimals) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << x;
+  return os.str();
 }
 
-// One declared target: the path of one-target datasets, which reports the TCP target's
-// detection and correction failures as the pair's.
-StereoTargetMeasurement MeasureOneTarget(const cv::Mat& left, const cv::Mat& right,
-                                         const StereoRig& rig, const ToolTarget& target,
-                                         const StereoTargetOptions& options,
-                                         const std::string& name) {
+// "2.4-2.6" or "2.5" when the range is one value at this precision.
+std::string Range(double lo, double hi, int decimals) {
+  const std::string a = Fixed(lo, decimals), b = Fixed(hi, decimals);
+  return a == b ? a : a + "-" + b;
+}
+
+// The detector's results for one image, and its share of the per-image account.
+struct ImageSearch {
+  std::string name;  // "left/o03.png"
+  TargetSearch search;
+};
+
+// Fills the quality signals every path reports.
+void SetCandidateCounts(const ImageSearch& image, CameraDetection* d) {
+  d->num_candidates = static_cast<int>(image.search.candidates.size());
+  d->num_accepted = static_cast<int>(image.search.targets.size());
+  d->candidates = image.search.candidates;
+}
+
+// Depth (left camera z, mm) at which the two optical axes pass closest; nullopt when they are
+// parallel or meet behind a camera.
+std::optional<double> AxesConvergenceDepthMm(const StereoRig& rig) {
+  const Rigid3 left_from_right = rig.right_from_left.Inverse();
+  const Eigen::Vector3d c = left_from_right.translation;  // right centre, sensor frame
+  const Eigen::Vector3d d = left_from_right.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  // Closest points s z and c + t d: minimise |s z - c - t d|^2.
+  const double b = z.dot(d);
+  const double denom = 1.0 - b * b;
+  if (denom < 1e-9) return std::nullopt;
+  const double s = (z.dot(c) - b * d.dot(c)) / denom;
+  const double t = (b * z.dot(c) - d.dot(c)) / denom;
+  if (!(s > 0.0) || !(t > 0.0)) return std::nullopt;
+  return s;
+}
+
+// Epipolar distance (px, in the right image, undistorted) of a pair of ellipse centres
+// (undistorted pixels), and its sigma from both centres' covariances (first order).
+void EpipolarDistance(const StereoRig& rig, const CircularTarget& l, const CircularTarget& r,
+                      double* distance_px, double* sigma_px) {
+  const auto k_of = [](const Camera& c) {
+    Eigen::Matrix3d k;
+    k << c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0;
+    return k;
+  };
+  const Eigen::Matrix3d kl_inv = k_of(rig.left).inverse();
+  const Eigen::Matrix3d kr_inv = k_of(rig.right).inverse();
+  const Eigen::Vector3d& t = rig.right_from_left.translation;
+  Eigen::Matrix3d tx;
+  tx << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
+  const Eigen::Matrix3d f = kr_inv.transpose() * tx * rig.right_from_left.RotationMatrix() * kl_inv;
+  const Eigen::Vector3d ul = l.ellipse.center.homogeneous();
+  const Eigen::Vector3d ur = r.ellipse.center.homogeneous();
+  const Eigen::Vector3d line_r = f * ul;              // in the right image
+  const Eigen::Vector3d line_l = f.transpose() * ur;  // in the left image
+  const double nr = line_r.head<2>().norm(), nl = line_l.head<2>().norm();
+  *distance_px = ur.dot(line_r) / std::max(nr, 1e-300);
+  // The distance moves one for one with the right centre along the line's normal, and with the
+  // left centre along its own line's normal scaled by the lines' relative scale.
+  const Eigen::Vector2d dr = line_r.head<2>() / std::max(nr, 1e-300);
+  const Eigen::Vector2d dl = line_l.head<2>() / std::max(nr, 1e-300);
+  (void)nl;
+  *sigma_px =
+      std::sqrt(dr.dot(r.center_covariance_px2 * dr) + dl.dot(l.center_covariance_px2 * dl));
+}
+
+// How far one pair of candidates got for one declared target.
+enum Stage {
+  kFailsStereo = 0,
+  kFailsSize = 1,
+  kFailsNormals = 2,
+  kFailsPrediction = 3,
+  kPasses = 4
+};
+
+struct PairResult {
+  int stage = kFailsStereo;
+  double epipolar_px = std::numeric_limits<double>::quiet_NaN();
+  double epipolar_sigma_px = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d p_in_sensor = Eigen::Vector3d::Zero();
+  double diameter_mm = std::numeric_limits<double>::quiet_NaN();
+  double normal_deg = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Target-independent part: epipolar distance, triangulation and working volume.
+PairResult StereoCheck(const StereoRig& rig, const CircularTarget& l, const CircularTarget& r,
+                       const std::optional<double>& convergence_depth_mm,
+                       const StereoTargetOptions& options) {
+  PairResult out;
+  EpipolarDistance(rig, l, r, &out.epipolar_px, &out.epipolar_sigma_px);
+  if (std::abs(out.epipolar_px) >
+      options.max_epipolar_px + options.epipolar_sigmas * out.epipolar_sigma_px) {
+    return out;
+  }
+  auto point = TriangulateLinear(rig, l.center_px, r.center_px);
+  if (!point.ok()) return out;
+  const Eigen::Vector3d p = point->p_in_sensor;
+  if (!(p.z() > 0.0) || !((rig.right_from_left * p).z() > 0.0)) return out;
+  if (convergence_depth_mm && (p.z() < options.min_depth_fraction * *convergence_depth_mm ||
+                               p.z() > options.max_depth_fraction * *convergence_depth_mm)) {
+    return out;
+  }
+  out.p_in_sensor = p;
+  out.stage = kFailsSize;
+  return out;
+}
+
+const TargetPrediction* FindPrediction(const StereoTargetOptions& options, const std::string& id) {
+  for (const TargetPrediction& p : options.predictions) {
+    if (p.target_id == id) return &p;
+  }
+  return nullptr;
+}
+
+bool InsidePrediction(const std::optional<PredictedImage>& predicted, const CircularTarget& found,
+                      double sigmas) {
+  if (!predicted) return true;
+  const Eigen::Matrix2d cov = predicted->covariance_px2 + found.center_covariance_px2;
+  const Eigen::Vector2d d = found.center_px - predicted->center_px;
+  return d.dot(cov.ldlt().solve(d)) <= sigmas * sigmas;
+}
+
+// Target-dependent part, from a pair that passed StereoCheck.
+void TargetCheck(const StereoRig& rig, const CircularTarget& l, const CircularTarget& r,
+                 const ToolTarget& marker, const StereoTargetOptions& options, PairResult* pair) {
+  const auto dl = DiameterFromConicMm(rig.left, l, marker.type, pair->p_in_sensor);
+  const auto dr =
+      DiameterFromConicMm(rig.right, r, marker.type, rig.right_from_left * pair->p_in_sensor);
+  if (!dl || !dr) return;
+  pair->diameter_mm = 0.5 * (*dl + *dr);
+  if (std::abs(*dl / marker.diameter_mm - 1.0) > options.max_diameter_mismatch ||
+      std::abs(*dr / marker.diameter_mm - 1.0) > options.max_diameter_mismatch) {
+    return;
+  }
+  pair->stage = kFailsNormals;
+  if (marker.type == TargetType::kDisk) {
+    const double radius_mm = 0.5 * marker.diameter_mm;
+    auto pl = DiskPosesFromConic(NormalizedConic(l.conic, rig.left), radius_mm);
+    auto pr = DiskPosesFromConic(NormalizedConic(r.conic, rig.right), radius_mm);
+    if (!pl.ok() || !pr.ok()) return;
+    pair->normal_deg = ChooseDiskPosesByStereo(*pl, *pr, rig.right_from_left).angle_rad * kRadToDeg;
+    if (pair->normal_deg > options.max_normal_disagreement_deg) return;
+  }
+  pair->stage = kFailsPrediction;
+  if (const TargetPrediction* p = FindPrediction(options, marker.id)) {
+    if (!InsidePrediction(p->left, l, options.prediction_sigmas) ||
+        !InsidePrediction(p->right, r, options.prediction_sigmas)) {
+      return;
+    }
+  }
+  pair->stage = kPasses;
+}
+
+// The chosen (left, right) index of each target, -1 when none; by tool geometry among the
+// pairs each target passed. A target the best assignments name differently is -1 and flagged.
+struct Assignment {
+  std::vector<std::pair<int, int>> chosen;
+  std::vector<bool> ambiguous;
+  std::vector<bool> by_geometry;  // more than one pair passed and geometry decided
+};
+
+Assignment AssignByGeometry(const std::vector<ToolTarget>& targets,
+                            const std::vector<std::vector<std::pair<int, int>>>& passing,
+                            const std::vector<std::vector<Eigen::Vector3d>>& points,
+                            const StereoTargetOptions& options) {
+  const size_t n = targets.size();
+  std::vector<int> current(n, -1);
+  std::vector<std::vector<int>> best;
+  int best_count = -1;
+  constexpr int kMaxAssignments = 100000;
+  int visited = 0;
+  const auto consistent = [&](size_t k) {
+    const auto [i, j] = passing[k][current[k]];
+    for (size_t m = 0; m < k; ++m) {
+      if (current[m] < 0) continue;
+      const auto [im, jm] = passing[m][current[m]];
+      if (im == i || jm == j) return false;  // one image blob is one target
+      const double tool = (targets[k].p_in_tool - targets[m].p_in_tool).norm();
+      const double seen = (points[k][current[k]] - points[m][current[m]]).norm();
+      if (std::abs(seen - tool) >
+          options.max_tool_distance_mismatch_mm + options.max_tool_distance_fraction * tool) {
+        return false;
+      }
+    }
+    return true;
+  };
+  std::function<void(size_t, int)> recurse = [&](size_t k, int count) {
+    if (++visited > kMaxAssignments) return;
+    if (k == n) {
+      if (count > best_count) {
+        best_count = count;
+        best.clear();
+      }
+      if (count == best_count) best.push_back(current);
+      return;
+    }
+    for (int c = 0; c < static_cast<int>(passing[k].size()); ++c) {
+      current[k] = c;
+      if (consistent(k)) recurse(k + 1, count + 1);
+    }
+    current[k] = -1;
+    recurse(k + 1, count);
+  };
+  recurse(0, 0);
+  Assignment out;
+  out.chosen.assign(n, {-1, -1});
+  out.ambiguous.assign(n, false);
+  out.by_geometry.assign(n, false);
+  for (size_t k = 0; k < n; ++k) {
+    bool same = true;
+    for (const std::vector<int>& a : best) same = same && a[k] == best.front()[k];
+    if (!same || best.empty()) {
+      out.ambiguous[k] = !best.empty();
+      continue;
+    }
+    const int c = best.front()[k];
+    if (c >= 0) {
+      out.chosen[k] = passing[k][c];
+      out.by_geometry[k] = passing[k].size() > 1;
+    }
+  }
+  return out;
+}
+
+// Identification by evidence (file comment) of every declared target among the accepted
+// candidates of both images. Fills out->targets (already holding the ids).
+void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoRig& rig,
+                        const std::vector<ToolTarget>& targets, const ImageSearch& ls,
+                        const ImageSearch& rs, const StereoTargetOptions& options,
+                        StereoTargetMeasurement* out) {
+  const std::vector<CircularTarget>& lt = ls.search.targets;
+  const std::vector<CircularTarget>& rt = rs.search.targets;
+  const size_t n = targets.size(), nl = lt.size(), nr = rt.size();
+  const std::optional<double> convergence = AxesConvergenceDepthMm(rig);
+  // results[k][i * nr + j]
+  std::vector<std::vector<PairResult>> results(n, std::vector<PairResult>(nl * nr));
+  for (size_t i = 0; i < nl; ++i) {
+    for (size_t j = 0; j < nr; ++j) {
+      const PairResult stereo = StereoCheck(rig, lt[i], rt[j], convergence, options);
+      for (size_t k = 0; k < n; ++k) {
+        PairResult& r = results[k][i * nr + j];
+        r = stereo;
+        if (r.stage >= kFailsSize) TargetCheck(rig, lt[i], rt[j], targets[k], options, &r);
+      }
+    }
+  }
+  std::vector<std::vector<std::pair<int, int>>> passing(n);
+  std::vector<std::vector<Eigen::Vector3d>> points(n);
+  std::vector<std::array<int, 5>> counts(n);  // pairs reaching at least each stage + 1
+  for (size_t k = 0; k < n; ++k) {
+    counts[k].fill(0);
+    for (size_t i = 0; i < nl; ++i) {
+      for (size_t j = 0; j < nr; ++j) {
+        const PairResult& r = results[k][i * nr + j];
+        for (int s = 0; s < r.stage; ++s) ++counts[k][s];
+        if (r.stage == kPasses) {
+          passing[k].push_back({static_cast<int>(i), static_cast<int>(j)});
+          points[k].push_back(r.p_in_sensor);
+        }
+      }
+    }
+  }
+  const Assignment assignment = AssignByGeometry(targets, passing, points, options);
+
+  bool any = false;
+  for (size_t k = 0; k < n; ++k) {
+    const ToolTarget& marker = targets[k];
+    TargetDetection& t = out->targets[k];
+    const std::array<int, 5>& c = counts[k];
+    std::ostringstream text;
+    text << nl << " x " << nr << " pairs: " << c[0] << " on epipolar lines in the working volume, "
+         << c[1] << " of " << Fixed(marker.diameter_mm, 1) << " mm across";
+    if (marker.type == TargetType::kDisk) text << ", " << c[2] << " with agreeing normals";
+    if (FindPrediction(options, marker.id)) text << ", " << c[3] << " inside the prediction";
+    t.evidence_text = text.str();
+    const std::pair<int, int> chosen = assignment.chosen[k];
+    if (chosen.first < 0) {
+      std::ostringstream why;
+      why << "target " << marker.id << ": ";
+      if (n > 1) {
+        why << "not found in both images (" << ls.name << ": " << nl << ", " << rs.name << ": "
+            << nr << " targets, " << n << " declared: " << DescribeTargets(targets) << "); ";
+      }
+      if (assignment.ambiguous[k]) {
+        why << "ambiguous: " << passing[k].size()
+            << " left/right pairs pass every check and nothing tells them apart ("
+            << t.evidence_text << ")";
+      } else if (!passing[k].empty()) {
+        why << "no pair agrees with the tool's distances to the other targets (" << t.evidence_text
+            << ")";
+      } else {
+        why << "no left/right pair passes (" << t.evidence_text << ")";
+      }
+      t.skip_reason = why.str();
+      continue;
+    }
+    const PairResult& r = results[k][chosen.first * nr + chosen.second];
+    t.left = FromTarget(lt[chosen.first], left, rig.left, options);
+    t.right = FromTarget(rt[chosen.second], right, rig.right, options);
+    t.epipolar_px = r.epipolar_px;
+    t.epipolar_sigma_px = r.epipolar_sigma_px;
+    if (assignment.by_geometry[k]) {
+      t.evidence = IdentificationEvidence::kToolGeometry;
+    } else if (c[0] == 1) {
+      t.evidence = IdentificationEvidence::kStereo;
+    } else if (c[1] == 1) {
+      t.evidence = IdentificationEvidence::kMetricSize;
+    } else if (c[2] == 1) {
+      t.evidence = IdentificationEvidence::kNormals;
+    } else {
+      t.evidence = IdentificationEvidence::kPrediction;
+    }
+    if (options.correct_bias) CorrectBias(rig, marker, &t);
+    if (t.used()) CheckAcrossCameras(rig, marker, options, &t);
+    any = any || t.used();
+  }
+
+  // The per-image account: each candidate's furthest stage over every pair and target.
+  for (int side = 0; side < 2; ++side) {
+    const ImageSearch& is = side == 0 ? ls : rs;
+    const size_t count = side == 0 ? nl : nr;
+    std::vector<int> stage(count, kFailsStereo);
+    std::vector<double> d_lo(count, 1e300), d_hi(count, -1e300);
+    std::vector<double> a_lo(count, 1e300), a_hi(count, -1e300);
+    for (size_t k = 0; k < n; ++k) {
+      for (size_t i = 0; i < nl; ++i) {
+        for (size_t j = 0; j < nr; ++j) {
+          const PairResult& r = results[k][i * nr + j];
+          const size_t m = side == 0 ? i : j;
+          stage[m] = std::max(stage[m], r.stage);
+          if (std::isfinite(r.diameter_mm)) {
+            d_lo[m] = std::min(d_lo[m], r.diameter_mm);
+            d_hi[m] = std::max(d_hi[m], r.diameter_mm);
+          }
+          if (std::isfinite(r.normal_deg)) {
+            a_lo[m] = std::min(a_lo[m], r.normal_deg);
+            a_hi[m] = std::max(a_hi[m], r.normal_deg);
+          }
+        }
+      }
+    }
+    std::vector<std::string> chosen_ids(count);
+    for (size_t k = 0; k < n; ++k) {
+      const auto& ch = assignment.chosen[k];
+      const int m = side == 0 ? ch.first : ch.second;
+      if (m >= 0) chosen_ids[m] += (chosen_ids[m].empty() ? "" : ", ") + targets[k].id;
+    }
+    std::array<int, 5> by_stage{};
+    double lo = 1e300, hi = -1e300, alo = 1e300, ahi = -1e300;
+    int accepted = 0, unchosen = 0;
+    std::string accepted_ids;
+    for (size_t m = 0; m < count; ++m) {
+      if (!chosen_ids[m].empty()) {
+        ++accepted;
+        accepted_ids += (accepted_ids.empty() ? "" : ", ") + chosen_ids[m];
+        continue;
+      }
+      if (stage[m] == kPasses) {
+        ++unchosen;
+        continue;
+      }
+      ++by_stage[stage[m]];
+      if (stage[m] == kFailsSize && d_lo[m] <= d_hi[m]) {
+        lo = std::min(lo, d_lo[m]);
+        hi = std::max(hi, d_hi[m]);
+      }
+      if (stage[m] == kFailsNormals && a_lo[m] <= a_hi[m]) {
+        alo = std::min(alo, a_lo[m]);
+        ahi = std::max(ahi, a_hi[m]);
+      }
+    }
+    std::ostringstream m;
+    const int total = static_cast<int>(is.search.candidates.size());
+    m << is.name << ": " << total << " candidate" << (total == 1 ? "" : "s");
+    if (total > static_cast<int>(count)) {
+      m << "; " << total - static_cast<int>(count) << " rejected by the detector";
+    }
+    if (by_stage[kFailsStereo] > 0) {
+      m << "; " << by_stage[kFailsStereo]
+        << " rejected off every epipolar line or outside the working volume";
+    }
+    if (by_stage[kFailsSize] > 0) {
+      m << "; " << by_stage[kFailsSize] << " rejected as ";
+      if (lo <= hi) m << Range(lo, hi, 1) << " mm across";
+      m << " (declared "
+        << (n == 1 ? Fixed(targets[0].diameter_mm, 1) + " mm" : DescribeTargets(targets)) << ")";
+    }
+    if (by_stage[kFailsNormals] > 0) {
+      m << "; " << by_stage[kFailsNormals] << " rejected as the two cameras' normals disagree";
+      if (alo <= ahi) m << " by " << Range(alo, ahi, 0) << " deg";
+    }
+    if (by_stage[kFailsPrediction] > 0) {
+      m << "; " << by_stage[kFailsPrediction] << " rejected outside the predicted region";
+    }
+    if (unchosen > 0) m << "; " << unchosen << " passing every check but not chosen";
+    m << "; " << accepted << " accepted";
+    if (accepted > 0) m << " (" << accepted_ids << ")";
+    const std::string line = m.str();
+    for (TargetDetection& t : out->targets) {
+      CameraDetection& d = side == 0 ? t.left : t.right;
+      SetCandidateCounts(is, &d);
+      d.identification = line;
+    }
+  }
+  if (!any) {
+    out->skip_reason = (n == 1 ? "" : "no target usable: ") + out->targets[0].skip_reason + "; " +
+                       out->targets[0].left.identification + "; " +
+                       out->targets[0].right.identification;
+  }
+}
+
+// The account of an image where nothing had to be chosen.
+std::string PlainAccount(const ImageSearch& is) {
+  const int total = static_cast<int>(is.search.candidates.size());
+  const int accepted = static_cast<int>(is.search.targets.size());
+  std::ostringstream m;
+  m << is.name << ": " << total << " candidate" << (total == 1 ? "" : "s");
+  if (total > accepted) m << "; " << total - accepted << " rejected by the detector";
+  m << "; " << accepted << " accepted";
+  return m.str();
+}
+
+// One declared target and one accepted candidate in each image: the path of clean one-target
+// datasets, which reports the TCP target's correction failure as the pair's.
+StereoTargetMeasurement MeasureOnlyCandidates(const cv::Mat& left, const cv::Mat& right,
+                                              const StereoRig& rig, const ToolTarget& target,
+                                              const ImageSearch& ls, const ImageSearch& rs,
+                                              const StereoTargetOptions& options) {
   TargetDetection t;
   t.target_id = target.id;
   t.tilt_deg = 0.0;
-  t.left = Detect(left, rig.left, options, "left/" + name);
-  t.right = Detect(right, rig.right, options, "right/" + name);
-  if (!t.left.found) {
-    t.skip_reason = t.left.message;
-  } else if (!t.right.found) {
-    t.skip_reason = t.right.message;
-  } else if (options.correct_bias) {
+  t.left = FromTarget(ls.search.targets[0], left, rig.left, options);
+  t.right = FromTarget(rs.search.targets[0], right, rig.right, options);
+  t.evidence = IdentificationEvidence::kOnlyCandidate;
+  t.evidence_text = "one candidate in each image";
+  EpipolarDistance(rig, ls.search.targets[0], rs.search.targets[0], &t.epipolar_px,
+                   &t.epipolar_sigma_px);
+  if (options.correct_bias) {
     TargetDetection corrected = t;
     CorrectBias(rig, target, &corrected);
     if (corrected.used()) {
@@ -226,66 +622,45 @@ StereoTargetMeasurement MeasureOneTarget(const cv::Mat& left, const cv::Mat& rig
   return out;
 }
 
-StereoTargetMeasurement MeasureSeveralTargets(const cv::Mat& left, const cv::Mat& right,
-                                              const StereoRig& rig,
-                                              const std::vector<ToolTarget>& targets,
-                                              const StereoTargetOptions& options,
-                                              const std::string& name) {
-  const size_t n = targets.size();
-  StereoTargetMeasurement out;
-  for (const ToolTarget& m : targets) {
-    TargetDetection t;
-    t.target_id = m.id;
-    out.targets.push_back(std::move(t));
-  }
-  auto found_left = DetectCircularTargets(left, &rig.left, options.detector);
-  auto found_right = found_left.ok() ? DetectCircularTargets(right, &rig.right, options.detector)
-                                     : StatusOr<std::vector<CircularTarget>>(found_left.status());
-  if (!found_left.ok() || !found_right.ok()) {
-    out.skip_reason = (found_left.ok() ? "right/" : "left/") + name + ": " +
-                      (found_left.ok() ? found_right : found_left).status().message();
-    for (TargetDetection& t : out.targets) t.skip_reason = out.skip_reason;
-    return out;
-  }
-  // (left index, right index) of each declared target, -1 when not named.
-  std::vector<std::pair<int, int>> named(n, {-1, -1});
-  std::string unnamed_reason;
-  if (found_left->size() == n && found_right->size() == n) {
-    const std::vector<int> l = NameBySize(*found_left, targets);
-    const std::vector<int> r = NameBySize(*found_right, targets);
-    for (size_t k = 0; k < n; ++k) named[k] = {l[k], r[k]};
-  } else {
-    named = NameByStereo(rig, *found_left, *found_right, targets, options);
-    std::ostringstream m;
-    m << "not found in both images (left/" << name << ": " << found_left->size() << ", right/"
-      << name << ": " << found_right->size() << " targets, " << n
-      << " declared: " << DescribeTargets(targets)
-      << "; named by stereo size, this one matched no single left/right pair)";
-    unnamed_reason = m.str();
-  }
+// Several declared targets and as many accepted candidates in each image: named by size order
+// (the clean path of several targets), each checked across the cameras.
+void NameBySizeOrder(const cv::Mat& left, const cv::Mat& right, const StereoRig& rig,
+                     const std::vector<ToolTarget>& targets, const ImageSearch& ls,
+                     const ImageSearch& rs, const StereoTargetOptions& options,
+                     StereoTargetMeasurement* out) {
+  const std::vector<int> l = NameBySize(ls.search.targets, targets);
+  const std::vector<int> r = NameBySize(rs.search.targets, targets);
   bool any = false;
-  for (size_t k = 0; k < n; ++k) {
-    TargetDetection& t = out.targets[k];
-    if (named[k].first < 0) {
-      t.skip_reason = "target " + t.target_id + ": " + unnamed_reason;
-      continue;
-    }
-    t.left = FromTarget((*found_left)[named[k].first], left, rig.left, options);
-    t.right = FromTarget((*found_right)[named[k].second], right, rig.right, options);
+  for (size_t k = 0; k < targets.size(); ++k) {
+    TargetDetection& t = out->targets[k];
+    t.left = FromTarget(ls.search.targets[l[k]], left, rig.left, options);
+    t.right = FromTarget(rs.search.targets[r[k]], right, rig.right, options);
+    t.evidence = IdentificationEvidence::kImageSize;
+    t.evidence_text = "as many candidates as targets in each image, named by size order";
+    EpipolarDistance(rig, ls.search.targets[l[k]], rs.search.targets[r[k]], &t.epipolar_px,
+                     &t.epipolar_sigma_px);
     if (options.correct_bias) CorrectBias(rig, targets[k], &t);
     if (t.used()) CheckAcrossCameras(rig, targets[k], options, &t);
     any = any || t.used();
   }
-  if (!any) out.skip_reason = "no target usable: " + out.targets[0].skip_reason;
-  return out;
+  if (!any) out->skip_reason = "no target usable: " + out->targets[0].skip_reason;
 }
-
 }  // namespace
 
 void StereoTargetOptions::Check() const {
   TCPCAL_CHECK(crop_margin_px >= 0);
   TCPCAL_CHECK(min_diameter_difference >= 0.0 && min_diameter_difference < 1.0);
   TCPCAL_CHECK(max_diameter_mismatch > 0.0);
+  TCPCAL_CHECK(max_epipolar_px >= 0.0 && epipolar_sigmas >= 0.0);
+  TCPCAL_CHECK(min_depth_fraction > 0.0 && max_depth_fraction > min_depth_fraction);
+  TCPCAL_CHECK(max_normal_disagreement_deg > 0.0 && max_normal_disagreement_deg <= 180.0);
+  TCPCAL_CHECK(max_tool_distance_mismatch_mm >= 0.0 && max_tool_distance_fraction >= 0.0);
+  TCPCAL_CHECK(prediction_sigmas > 0.0);
+  for (const TargetPrediction& p : predictions) {
+    for (const auto& image : {p.left, p.right}) {
+      if (image) TCPCAL_CHECK(image->covariance_px2.determinant() > 0.0);
+    }
+  }
   detector.Check();
 }
 
@@ -306,16 +681,79 @@ std::string TooSimilarDiameters(const std::vector<ToolTarget>& targets, double m
   return {};
 }
 
+const char* IdentificationEvidenceName(IdentificationEvidence evidence) {
+  switch (evidence) {
+    case IdentificationEvidence::kNone:
+      return "none";
+    case IdentificationEvidence::kOnlyCandidate:
+      return "only_candidate";
+    case IdentificationEvidence::kImageSize:
+      return "image_size";
+    case IdentificationEvidence::kStereo:
+      return "stereo";
+    case IdentificationEvidence::kMetricSize:
+      return "metric_size";
+    case IdentificationEvidence::kNormals:
+      return "normals";
+    case IdentificationEvidence::kPrediction:
+      return "prediction";
+    case IdentificationEvidence::kToolGeometry:
+      return "tool_geometry";
+  }
+  return "?";
+}
+
 StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat& right,
                                              const StereoRig& rig,
                                              const std::vector<ToolTarget>& targets,
                                              const StereoTargetOptions& options,
                                              const std::string& image_name) {
   TCPCAL_CHECK(!targets.empty());
-  if (targets.size() == 1) {
-    return MeasureOneTarget(left, right, rig, targets[0], options, image_name);
+  const size_t n = targets.size();
+  StereoTargetMeasurement out;
+  for (const ToolTarget& m : targets) {
+    TargetDetection t;
+    t.target_id = m.id;
+    if (n == 1) t.tilt_deg = 0.0;
+    out.targets.push_back(std::move(t));
   }
-  return MeasureSeveralTargets(left, right, rig, targets, options, image_name);
+  ImageSearch ls{"left/" + image_name, SearchCircularTargets(left, &rig.left, options.detector)};
+  ImageSearch rs{"right/" + image_name, {}};
+  if (ls.search.status.ok() || n == 1) {
+    rs.search = SearchCircularTargets(right, &rig.right, options.detector);
+  }
+  const bool left_ok = ls.search.status.ok();
+  if (!left_ok || !rs.search.status.ok()) {
+    const ImageSearch& failed = left_ok ? rs : ls;
+    const std::string reason = failed.name + ": " + failed.search.status.message();
+    for (TargetDetection& t : out.targets) {
+      t.skip_reason = reason;
+      t.left.message = left_ok ? "" : reason;
+      t.right.message = left_ok ? reason : "";
+      SetCandidateCounts(ls, &t.left);
+      SetCandidateCounts(rs, &t.right);
+      t.left.identification = PlainAccount(ls);
+      t.right.identification = PlainAccount(rs);
+    }
+    out.skip_reason = reason;
+    return out;
+  }
+  const size_t nl = ls.search.targets.size(), nr = rs.search.targets.size();
+  if (n == 1 && nl == 1 && nr == 1) {
+    out = MeasureOnlyCandidates(left, right, rig, targets[0], ls, rs, options);
+  } else if (n > 1 && nl == n && nr == n) {
+    NameBySizeOrder(left, right, rig, targets, ls, rs, options, &out);
+  } else {
+    IdentifyByEvidence(left, right, rig, targets, ls, rs, options, &out);
+    return out;
+  }
+  for (TargetDetection& t : out.targets) {
+    SetCandidateCounts(ls, &t.left);
+    SetCandidateCounts(rs, &t.right);
+    t.left.identification = PlainAccount(ls);
+    t.right.identification = PlainAccount(rs);
+  }
+  return out;
 }
 
 }  // namespace tcpcal

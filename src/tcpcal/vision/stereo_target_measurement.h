@@ -20,6 +20,30 @@
 // agree with the distance its ellipse implies for the declared diameter, within
 // max_diameter_mismatch (a wrong pairing or a wrong declaration shows as a wrong size); a target
 // that fails is left out. The first target is the TCP target.
+//
+// Identification (docs/vision.md, "Cluttered scenes"). When an image holds other candidates
+// than the declared targets (screw heads, bolt heads, round parts, glints), each declared target
+// is chosen from every left/right pair of accepted candidates by evidence, strongest first, and
+// the evidence that left exactly one pair is recorded (IdentificationEvidence):
+//  1. stereo: the pair's ellipse centres lie on each other's epipolar lines (distance <=
+//     max_epipolar_px + epipolar_sigmas * sigma, sigma from both centre covariances) and
+//     triangulate in front of both cameras inside the working volume: a depth (left camera z)
+//     within [min_depth_fraction, max_depth_fraction] of the depth at which the two optical axes
+//     pass closest (the rig's working distance), or only in front of both when they do not
+//     converge in front of the cameras;
+//  2. metric size: the 3-D diameter from each camera's conic and the triangulated distance is
+//     the declared one within max_diameter_mismatch (screws 2.5 mm are not a 6 mm disk);
+//  3. normals (disks): the two cameras' supporting-plane normals agree within
+//     max_normal_disagreement_deg (ChooseDiskPosesByStereo);
+//  4. prediction: when StereoTargetOptions::predictions gives where a target should image in a
+//     camera (from the robot's poses after a first solve), a pair outside prediction_sigmas of
+//     it is refused;
+//  5. tool geometry (several targets): the chosen pairs' 3-D distances must be the tool's
+//     (ToolTarget::p_in_tool) within max_tool_distance_mismatch_mm; among the assignments that
+//     are, the ones naming the most targets win, and a target they name differently is refused.
+// A target with no pair left is not found; one with several that no evidence tells apart is
+// ambiguous and left out, never picked. Each camera gets a one-line account of its candidates
+// (CameraDetection::identification).
 #pragma once
 
 #include <Eigen/Core>
@@ -34,6 +58,34 @@
 #include "tcpcal/vision/target_detector.h"
 
 namespace tcpcal {
+
+// Where a target is expected in one camera's image (image pixels), with its uncertainty.
+struct PredictedImage {
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Identity();  // of center_px, px^2
+};
+
+// A declared target's predicted images; either camera may be missing.
+struct TargetPrediction {
+  std::string target_id;  // ToolTarget::id
+  std::optional<PredictedImage> left;
+  std::optional<PredictedImage> right;
+};
+
+// Which evidence chose a target's left/right pair (file comment).
+enum class IdentificationEvidence {
+  kNone,           // not chosen: TargetDetection::skip_reason says why
+  kOnlyCandidate,  // one target declared and one candidate in each image: nothing to choose
+  kImageSize,      // several targets, as many candidates as targets: named by size order
+  kStereo,         // the only pair on each other's epipolar lines inside the working volume
+  kMetricSize,     // the only stereo pair of the declared 3-D diameter
+  kNormals,        // the only such pair whose two disk normals agree
+  kPrediction,     // the only such pair inside the predicted image region
+  kToolGeometry,   // the only assignment with the tool's distances between targets
+};
+// "none", "only_candidate", "image_size", "stereo", "metric_size", "normals", "prediction",
+// "tool_geometry" (the JSON spelling).
+const char* IdentificationEvidenceName(IdentificationEvidence evidence);
 
 struct StereoTargetOptions {
   // Correct the perspective bias of each centre. Off: the raw ellipse centres are used (for
@@ -52,6 +104,27 @@ struct StereoTargetOptions {
   double max_diameter_mismatch = 0.07;
   // Margin around the target kept as a crop for the report, px.
   int crop_margin_px = 12;
+  // Identification (file comment). Epipolar distance allowed beyond the centres' own noise:
+  // the raw ellipse centres carry up to ~0.4 px of perspective bias each, and a rig
+  // calibration is good to a few tenths of a pixel.
+  double max_epipolar_px = 2.0;
+  double epipolar_sigmas = 3.0;  // plus this many sigmas of the distance
+  // Working volume: depth between these fractions of the optical axes' closest approach.
+  double min_depth_fraction = 0.3;
+  double max_depth_fraction = 3.0;
+  // Angle allowed between the two cameras' disk normals (deg). On clean 6 mm disks at the
+  // paper's geometry the agreement is a few degrees; a near-frontal disk's normal is poorly
+  // determined, hence the margin.
+  double max_normal_disagreement_deg = 30.0;
+  // Tool geometry: a 3-D distance between two chosen targets may differ from the tool's by
+  // this much (mm) plus max_tool_distance_fraction of it.
+  double max_tool_distance_mismatch_mm = 1.0;
+  double max_tool_distance_fraction = 0.05;
+  // Predicted images (the seam for the pipeline's re-detection after a first solve); a pair
+  // whose centre is farther than prediction_sigmas (Mahalanobis, with the prediction's and the
+  // centre's covariances) from a prediction is refused for that target.
+  std::vector<TargetPrediction> predictions;
+  double prediction_sigmas = 4.0;
   void Check() const;
 };
 
@@ -65,6 +138,14 @@ struct CameraDetection {
   cv::Mat crop;           // the image around the target (CV_8UC1), for the report
   cv::Point crop_origin;  // pixel of crop(0, 0) in the image
   std::string message;    // why not found, when !found
+  // Quality signals for the user: every blob the detector saw in this image, how many it
+  // accepted as target-like, and the one-line account of how this target was chosen among
+  // them ("left/o03.png: 5 candidates; 4 rejected as 2.4-2.6 mm across (declared 6 mm), 1
+  // accepted"). Contrast, edge width (focus) and saturation are in target.quality.
+  int num_candidates = 0;
+  int num_accepted = 0;
+  std::vector<TargetCandidate> candidates;
+  std::string identification;
 };
 
 // One declared target in one stereo pair.
@@ -82,6 +163,13 @@ struct TargetDetection {
   // Several targets: the diameter implied by the triangulated distance and the left ellipse
   // (mm), the identity check; NaN when not measured.
   double measured_diameter_mm = std::numeric_limits<double>::quiet_NaN();
+  // Which evidence chose this target's pair, and how it went, in words ("7 x 6 pairs: 6 on
+  // epipolar lines, 1 of 6 mm across").
+  IdentificationEvidence evidence = IdentificationEvidence::kNone;
+  std::string evidence_text;
+  // The chosen pair's epipolar distance (px, right image) and its sigma; NaN when not measured.
+  double epipolar_px = std::numeric_limits<double>::quiet_NaN();
+  double epipolar_sigma_px = std::numeric_limits<double>::quiet_NaN();
   // Empty when both centres are usable; else why this target is left out of this pair.
   std::string skip_reason;
   bool used() const { return skip_reason.empty(); }

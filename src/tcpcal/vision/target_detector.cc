@@ -1,6 +1,7 @@
 #include "tcpcal/vision/target_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -138,6 +139,36 @@ double Median(std::vector<double> v) {
   const auto mid = v.begin() + v.size() / 2;
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
+}
+
+// Otsu's threshold over the histogram bins (first, 255]: the level that best splits the bright
+// class of a first Otsu split into two (a bright disk against bright clutter).
+int OtsuAbove(const cv::Mat& image, int first) {
+  std::array<double, 256> hist{};
+  for (int y = 0; y < image.rows; ++y) {
+    const uchar* row = image.ptr<uchar>(y);
+    for (int x = 0; x < image.cols; ++x) hist[row[x]] += 1.0;
+  }
+  double total = 0.0, sum = 0.0;
+  for (int v = first + 1; v < 256; ++v) {
+    total += hist[v];
+    sum += v * hist[v];
+  }
+  double w0 = 0.0, sum0 = 0.0, best = -1.0;
+  int level = first;
+  for (int v = first + 1; v < 255; ++v) {
+    w0 += hist[v];
+    sum0 += v * hist[v];
+    const double w1 = total - w0;
+    if (w0 <= 0.0 || w1 <= 0.0) continue;
+    const double m0 = sum0 / w0, m1 = (sum - sum0) / w1;
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      level = v;
+    }
+  }
+  return level;
 }
 
 struct Candidate {
@@ -290,6 +321,8 @@ void TargetDetectorOptions::Check() const {
   TCPCAL_CHECK_MSG(min_diameter_px > 0.0, "min_diameter_px=" << min_diameter_px);
   TCPCAL_CHECK_MSG(max_diameter_px == 0.0 || max_diameter_px >= min_diameter_px,
                    "max_diameter_px=" << max_diameter_px);
+  TCPCAL_CHECK_MSG(threshold_levels == 1 || threshold_levels == 2,
+                   "threshold_levels=" << threshold_levels);
   TCPCAL_CHECK_MSG(min_blob_area_px >= 1, "min_blob_area_px=" << min_blob_area_px);
   TCPCAL_CHECK_MSG(min_contrast_dn > 0.0 && min_contrast_dn < 255.0,
                    "min_contrast_dn=" << min_contrast_dn);
@@ -371,26 +404,46 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     out.status = NotFound(os.str());
     return out;
   }
-  cv::Mat binary;
+  // Binary images, the primary one first: Otsu's (or the adaptive) threshold, then, for Otsu
+  // with threshold_levels 2, Otsu's split of the bright class (a disk straight on clutter as
+  // bright as the first level merges with it there, not at the second).
+  std::vector<cv::Mat> binaries(1);
   if (options.threshold == ThresholdMethod::kOtsu) {
-    cv::threshold(search, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    const double level =
+        cv::threshold(search, binaries[0], 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    if (options.threshold_levels > 1) {
+      const int upper = OtsuAbove(search, static_cast<int>(level));
+      if (upper > level + options.min_contrast_dn && upper < max_dn) {
+        binaries.emplace_back();
+        cv::threshold(search, binaries[1], upper, 255, cv::THRESH_BINARY);
+      }
+    }
   } else {
-    cv::adaptiveThreshold(search, binary, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
+    cv::adaptiveThreshold(search, binaries[0], 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
                           options.adaptive_block_px, -options.adaptive_offset_dn);
   }
   std::vector<std::vector<cv::Point>> contours;
-  std::vector<cv::Vec4i> hierarchy;
-  if (options.nested_blobs) {
-    // Two levels: blobs' outer boundaries (parent -1, at any depth of nesting) and holes.
-    cv::findContours(binary, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
-  } else {
-    cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<int> contour_level;
+  for (size_t level = 0; level < binaries.size(); ++level) {
+    std::vector<std::vector<cv::Point>> found;
+    std::vector<cv::Vec4i> hierarchy;
+    if (options.nested_blobs) {
+      // Two levels: blobs' outer boundaries (parent -1, at any depth of nesting) and holes.
+      cv::findContours(binaries[level], found, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+    } else {
+      cv::findContours(binaries[level], found, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    }
+    for (size_t k = 0; k < found.size(); ++k) {
+      if (options.nested_blobs && hierarchy[k][3] >= 0) continue;  // a hole
+      contours.push_back(std::move(found[k]));
+      contour_level.push_back(static_cast<int>(level));
+    }
   }
 
   const bool region_is_image = region == full;
   std::vector<Candidate> candidates;
+  size_t num_primary = 0;
   for (size_t k = 0; k < contours.size(); ++k) {
-    if (options.nested_blobs && hierarchy[k][3] >= 0) continue;  // a hole
     const std::vector<cv::Point>& contour = contours[k];
     if (contour.size() < 5) continue;
     const double area = cv::contourArea(contour) + 0.5 * cv::arcLength(contour, true) + 1.0;
@@ -410,6 +463,16 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     c.coarse.semi_major = a;
     c.coarse.semi_minor = b;
     c.coarse.angle_rad = std::remainder(angle, M_PI);
+    if (contour_level[k] > 0) {
+      // The same blob as a primary candidate (similar centre and size) is that candidate.
+      bool duplicate = false;
+      for (size_t m = 0; m < num_primary && !duplicate; ++m) {
+        const Ellipse& e = candidates[m].coarse;
+        duplicate = (e.center - c.coarse.center).norm() < std::max(2.0, 0.1 * a) &&
+                    std::abs(e.semi_major / a - 1.0) < 0.25;
+      }
+      if (duplicate) continue;
+    }
     const Eigen::Vector2d where = c.coarse.center + offset;
     const std::string at = "candidate at " + FormatPx(where) + " (" +
                            std::to_string(static_cast<int>(std::lround(2 * a))) + " px across)";
@@ -469,6 +532,7 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       }
     }
     candidates.push_back(c);
+    if (contour_level[k] == 0) num_primary = candidates.size();
   }
   // Stable: equal areas keep the contour order, so the order does not depend on the sort.
   std::stable_sort(candidates.begin(), candidates.end(),

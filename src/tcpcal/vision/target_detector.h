@@ -3,7 +3,8 @@
 //
 // Pipeline (docs/vision.md has the reasoning and measured figures):
 //  1. Threshold the search region (the ROI hint, else the whole image) by Otsu's method or an
-//     adaptive mean threshold; dark targets are handled by inverting the image first.
+//     adaptive mean threshold; dark targets are handled by inverting the image first. With
+//     Otsu, a second level splits the bright class again (threshold_levels).
 //  2. The outer boundary of every connected blob of the binary image, at every level of nesting
 //     (a bright disk on a dark plate inside a bright background is a blob inside a hole inside a
 //     blob; cv::findContours RETR_CCOMP lists all of them at its top level). Each is a
@@ -63,6 +64,11 @@ struct TargetDetectorOptions {
   // below ~8 px the edge has too few points for 0.02 px (docs/vision.md).
   double min_diameter_px = 8.0;
   double max_diameter_px = 0.0;  // px across the major axis; 0 = no limit
+  // Otsu only: 1 = one threshold; 2 = also Otsu's split of the pixels above it, whose blobs
+  // are candidates too unless a first-level candidate is the same blob (a bright disk straight
+  // on clutter as bright as the first level merges with it there). Clean scenes give the same
+  // targets either way.
+  int threshold_levels = 2;
   // true: blobs at every level of nesting are candidates (a target on a dark plate inside a
   // brighter background); false: only the outermost blobs (the detector before nesting, kept
   // for comparisons). Clean scenes give the same candidates either way.

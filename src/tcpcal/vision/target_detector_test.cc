@@ -326,6 +326,7 @@ TEST(TargetDetectorTest, DiskOnAPlateInsideClutterIsACandidate) {
         tcpcal::testing::RenderClutteredView(camera, view.camera_from_tool, {disk}, bright, seed);
     TargetDetectorOptions outer_only;
     outer_only.nested_blobs = false;
+    outer_only.threshold_levels = 1;  // the detector before nesting and levels
     const TargetSearch old_way = SearchCircularTargets(bright_image, &camera, outer_only);
     const TargetSearch nested = SearchCircularTargets(bright_image, &camera, {});
     ASSERT_TRUE(nested.status.ok()) << nested.status.ToString();

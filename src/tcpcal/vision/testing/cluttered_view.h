@@ -25,7 +25,7 @@
 namespace tcpcal::testing {
 
 struct ClutteredView {
-  double target_dn = 230.0;  // every declared target
+  double target_dn = 190.0;  // every declared target (x 1.3 of the gradient stays < 255)
   double plate_side_mm = 18.0;
   double plate_dn = 22.0;
   double screw_diameter_mm = 2.5;
