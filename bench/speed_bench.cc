@@ -3,6 +3,11 @@
 //    camera: 6 mm disk, blur 0.7 px, 2 DN), full frame and with an ROI hint around where the
 //    target is expected, beside OpenCV's SimpleBlobDetector and cv::fitEllipse on the Otsu
 //    contour over the full frame (the centre_accuracy program compares their accuracy);
+//  - target detection in one cluttered 1280x1024 image (vision/testing/cluttered_view.h: the
+//    6 mm disk on an 18 mm dark plate with four 2.5 mm screws, textured background with round
+//    parts, lighting gradient, glints; paper-2015 left camera, 165 mm, tilt 20 deg), full frame:
+//    the detector as it is (nested blobs, two Otsu levels), with one level, and the outermost
+//    blobs of one level only (the detector before; it does not find the disk there);
 //  - triangulation of one stereo pair (linear and optimal);
 //  - the `ml` solve on pixel samples (sim/synthetic_scene.h: copies of the paper's 6 + 6
 //    design, 0.05 px centre noise, 0.02 mm robot noise) for 12 to 10,000 poses, with and
@@ -20,13 +25,16 @@
 #include <vector>
 
 #include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/camera/triangulation.h"
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/pipeline/dataset_calibration.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
 #include "tcpcal/vision/target_detector.h"
+#include "tcpcal/vision/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {
@@ -71,6 +79,44 @@ void BM_DetectRoi(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DetectRoi)->Unit(benchmark::kMillisecond);
+
+// One cluttered full-frame image, rendered once.
+const cv::Mat& ClutteredImage() {
+  static const cv::Mat* image = [] {
+    const Camera camera = StereoRigPreset("paper-2015")->left;
+    const Eigen::Vector3d p(20.0, -10.0, 165.0);
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -p.normalized()) *
+        Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * kDegToRad, Eigen::Vector3d::UnitX()));
+    return new cv::Mat(
+        tcpcal::testing::RenderClutteredView(camera, Rigid3(q, p), {ToolTarget{}}, {}, 1));
+  }();
+  return *image;
+}
+
+// Arg: 0 = as it is, 1 = one Otsu level, 2 = outermost blobs of one level (before).
+void BM_DetectClutteredFullFrame(benchmark::State& state) {
+  const cv::Mat& image = ClutteredImage();
+  const Camera camera = StereoRigPreset("paper-2015")->left;
+  TargetDetectorOptions options;
+  if (state.range(0) >= 1) options.threshold_levels = 1;
+  if (state.range(0) >= 2) options.nested_blobs = false;
+  size_t candidates = 0, targets = 0;
+  for (auto _ : state) {
+    TargetSearch search = SearchCircularTargets(image, &camera, options);
+    candidates = search.candidates.size();
+    targets = search.targets.size();
+    benchmark::DoNotOptimize(search);
+  }
+  state.counters["candidates"] = static_cast<double>(candidates);
+  state.counters["accepted"] = static_cast<double>(targets);
+}
+BENCHMARK(BM_DetectClutteredFullFrame)
+    ->ArgName("variant")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 
 // The same parameters as bench/centre_accuracy.cc.
 void BM_OpenCvSimpleBlobDetector(benchmark::State& state) {

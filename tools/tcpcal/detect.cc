@@ -150,6 +150,19 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
                 " px but the " + cli.camera + " camera's calibration is for " +
                 std::to_string(camera->width) + "x" + std::to_string(camera->height));
   }
+  // Every blob the detector saw, with its verdict, whether or not a target is found.
+  const TargetSearch search = SearchCircularTargets(image, camera, s.detector);
+  nlohmann::json listed = nlohmann::json::array();
+  for (const TargetCandidate& c : search.candidates) {
+    const auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; };
+    listed.push_back({{"center_px", Json2(c.center_px)},
+                      {"axes_px", {c.major_px, c.minor_px}},
+                      {"contrast_dn", number(c.contrast_dn)},
+                      {"saturated_fraction", number(c.saturated_fraction)},
+                      {"verdict", CandidateVerdictName(c.verdict)},
+                      {"reason", c.reason}});
+  }
+  (*record)["detector_candidates"] = listed;
   const StatusOr<CircularTarget> found = DetectCircularTarget(image, camera, s.detector);
   if (!found.ok()) return fail(found.status().message());
   const CircularTarget& t = *found;
@@ -169,7 +182,10 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
                   {"background_dn", t.quality.background_dn},
                   {"edge_points", t.quality.num_edge_points},
                   {"outliers", t.quality.num_outliers},
-                  {"saturated_fraction", t.quality.saturated_fraction}};
+                  {"saturated_fraction", t.quality.saturated_fraction},
+                  {"edge_width_px", std::isfinite(t.quality.edge_width_px)
+                                        ? nlohmann::json(t.quality.edge_width_px)
+                                        : nlohmann::json(nullptr)}};
   text << path << ": ellipse centre " << Px(t.center_px) << " px  (sigma " << Px(sigma, 4) << ")\n"
        << "  semi-axes " << Fixed(t.ellipse.semi_major, 3) << " x "
        << Fixed(t.ellipse.semi_minor, 3) << " px, angle "
@@ -177,7 +193,10 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
        << (t.undistorted ? " (fitted in undistorted pixels)" : "") << "\n"
        << "  quality: edge RMS " << Fixed(t.quality.edge_rms_px, 4) << " px, contrast "
        << Fixed(t.quality.contrast_dn, 1) << " DN, " << t.quality.num_edge_points
-       << " edge points, " << t.quality.num_outliers << " outliers\n";
+       << " edge points, " << t.quality.num_outliers << " outliers, edge 10-90 % width "
+       << Fixed(t.quality.edge_width_px, 2) << " px\n"
+       << "  " << search.candidates.size() << " candidates, " << search.targets.size()
+       << " accepted by the detector\n";
   if (camera == nullptr) return true;
 
   const double radius_mm = 0.5 * cli.marker_diameter_mm;
