@@ -1,6 +1,7 @@
 #include "calibrate_output.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -50,6 +51,38 @@ std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpE
   return out;
 }
 
+// Per pose, target and camera: how many candidates the detector saw and accepted, the evidence
+// that chose the target, and the image-quality signals (docs/cli.md, `detection`).
+nlohmann::ordered_json DetectionJson(const ImageDataset& dataset) {
+  const auto number = [](double x) {
+    return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+  };
+  const auto camera = [&](const CameraDetection& d) {
+    nlohmann::ordered_json c = {{"candidates", d.num_candidates},
+                                {"accepted", d.num_accepted},
+                                {"identification", d.identification}};
+    if (d.found) {
+      c["contrast_dn"] = number(d.target.quality.contrast_dn);
+      c["edge_width_px"] = number(d.target.quality.edge_width_px);
+      c["saturated_fraction"] = number(d.target.quality.saturated_fraction);
+    }
+    return c;
+  };
+  nlohmann::ordered_json poses = nlohmann::ordered_json::array();
+  for (const DatasetPose& p : dataset.poses) {
+    nlohmann::ordered_json targets = nlohmann::ordered_json::array();
+    for (const TargetDetection& t : p.targets) {
+      targets.push_back({{"id", t.target_id},
+                         {"evidence", IdentificationEvidenceName(t.evidence)},
+                         {"evidence_detail", t.evidence_text},
+                         {"left", camera(t.left)},
+                         {"right", camera(t.right)}});
+    }
+    poses.push_back({{"id", p.pose.id}, {"used", p.used()}, {"targets", targets}});
+  }
+  return poses;
+}
+
 nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& e,
                                   const std::vector<std::string>& warnings,
                                   const std::optional<QualityGateResult>& gate,
@@ -66,6 +99,7 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
   nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
   for (const auto& [id, reason] : run.skipped) skipped.push_back({{"id", id}, {"reason", reason}});
   j["skipped_poses"] = skipped;
+  if (run.images) j["detection"] = DetectionJson(run.images->dataset);
   if (run.results.size() > 1) {
     nlohmann::ordered_json compare = nlohmann::ordered_json::array();
     for (const MethodResult& r : run.results) {
