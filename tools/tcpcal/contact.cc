@@ -1,5 +1,6 @@
 // tcpcal contact: the contact (4-point / pivot) TCP method from touch-up poses of one fixed
-// point, with RANSAC outlier rejection; the baseline the camera method is compared with.
+// point, with RANSAC outlier rejection (threshold from the data unless given); the baseline the
+// camera method is compared with. Rejections are summarised in one line; --json lists them all.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -26,8 +27,9 @@ struct ContactOptionsCli {
 };
 
 int RunContact(const ContactOptionsCli& cli) {
-  if (!(std::isfinite(cli.inlier_threshold_mm) && cli.inlier_threshold_mm > 0.0))
-    throw InputError("--inlier-threshold-mm: must be a positive number of mm");
+  // 0 is the default: the threshold then comes from the data.
+  if (!(std::isfinite(cli.inlier_threshold_mm) && cli.inlier_threshold_mm >= 0.0))
+    throw InputError("--inlier-threshold-mm: must be a positive number of mm (or 0: automatic)");
   const PoseFileFormat format = ParsePoseFileFormat(cli.pose_format, "--pose-format");
   std::vector<TouchUpPose> poses;
   for (const RobotPose& p : ReadPoseFile(cli.poses_path, format))
@@ -55,6 +57,7 @@ int RunContact(const ContactOptionsCli& cli) {
     j["rms_mm"] = c.rms_mm;
     j["max_mm"] = c.max_mm;
     j["orientation_spread_deg"] = c.orientation_spread_deg;
+    j["inlier_threshold_mm"] = c.inlier_threshold_mm;
     j["poses_used"] = c.poses_used.size();
     j["rejected_poses"] = c.rejected_poses;
     j["warnings"] = c.warnings;
@@ -68,6 +71,14 @@ int RunContact(const ContactOptionsCli& cli) {
             << "residual rms / max:      " << Fixed(c.rms_mm, 4) << " / " << Fixed(c.max_mm, 4)
             << " mm over " << c.poses_used.size() << " touch-ups, orientation spread "
             << Fixed(c.orientation_spread_deg, 1) << " deg\n";
+  if (c.inlier_threshold_mm > 0.0) {
+    std::cout << "inlier threshold:        " << Fixed(c.inlier_threshold_mm, 3) << " mm"
+              << (c.inlier_threshold_automatic
+                      ? " (from the data: " + Fixed(kPivotAutoThresholdFactor, 1) +
+                            " x the residuals' robust sigma " + Fixed(c.robust_sigma_mm, 3) + " mm)"
+                      : std::string(" (--inlier-threshold-mm)"))
+              << ", " << c.rejected_poses.size() << " rejected\n";
+  }
   for (const std::string& w : c.warnings) std::cout << "warning: " << w << "\n";
   return 0;
 }
@@ -82,8 +93,9 @@ void RegisterContact(CLI::App& app, RunFn& run) {
                   "abb (id,x_mm,y_mm,z_mm,q1..q4), kuka, fanuc, yaskawa, ur, or their -text forms")
       ->capture_default_str();
   cmd->add_option("--inlier-threshold-mm", o->inlier_threshold_mm,
-                  "RANSAC: a touch-up is an inlier within this distance of the fixed point, mm")
-      ->capture_default_str();
+                  "RANSAC: a touch-up is an inlier within this distance of the fixed point, mm "
+                  "(default 0: from the data, 4 robust sigmas of a first fit's residuals, at "
+                  "least 0.05 mm)");
   cmd->add_option("--seed", o->seed, "RANSAC random seed (results are reproducible)")
       ->capture_default_str();
   cmd->add_flag("--no-ransac", o->no_ransac, "use every touch-up (no outlier rejection)");

@@ -64,15 +64,10 @@ void Require(bool ok, const std::string& flag, const std::string& what) {
 // or six controller joint angles in degrees for `joints`).
 Rigid3 ParseStart(const PlanCliOptions& o, const SerialChain* robot) {
   const PoseFileFormat format = ParsePoseFileFormat(o.pose_format, "--pose-format");
-  if (format.layout != PoseFileFormat::Layout::kJoints) {
-    return ParseVendorPose(format.convention, o.start, "--start");
+  if (format.layout == PoseFileFormat::Layout::kJoints) {
+    Require(robot != nullptr, "--start", "joint angles need --robot irb2400");
   }
-  Require(robot != nullptr, "--start", "joint angles need --robot irb2400");
-  // The joints form of a pose file, one row: the same parsing, limits and FK.
-  const std::vector<RobotPose> rows =
-      ParsePoseFile("id,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,j6_deg\nstart," + o.start + "\n", format,
-                    "--start", PoseFileOptions{robot});
-  return rows.front().base_from_flange;
+  return ParsePoseString(o.start, format, "--start", PoseFileOptions{robot});
 }
 
 CalibrationPlanOptions ToPlanOptions(const PlanCliOptions& o) {

@@ -100,6 +100,78 @@ TEST(PivotCalibration, RecoversTheTcpWithinThreeSigmaDespiteThirtyPercentOutlier
   EXPECT_NEAR(std::sqrt(sum_trace / sum_sq), 1.0, 0.2);
 }
 
+// Tracked pointer data as a real pivot run has it: 1151 poses pivoting about one point within
+// +-35 deg, each pose's noise 1-3 mm per axis, the pivot point drifting slowly (a 1.5 mm
+// wave and a 1 mm creep over the run), and 12 planted gross outliers of 20-40 mm. A fixed 2 mm
+// threshold rejects about half of such data; the threshold from the data keeps >= 90 % of the
+// inliers and rejects every planted outlier, and the summary stays one line (two with the
+// rejected-fraction warning).
+TEST(PivotCalibration, AutomaticThresholdOnNoisyDriftingTrackedData) {
+  const int n = 1151, planted = 12;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const Eigen::Quaterniond down =
+      QuaternionFromRotationVector(Eigen::Vector3d(std::numbers::pi, 0, 0));
+  std::vector<TouchUpPose> poses;
+  std::vector<bool> outlier(n, false);
+  for (int i = 0; i < planted; ++i) outlier[40 + 90 * i] = true;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d rvec(uniform(rng), uniform(rng), 2.0 * uniform(rng));
+    const Eigen::Quaterniond q =
+        (down * QuaternionFromRotationVector(rvec * 35.0 * kDegToRad)).normalized();
+    const double t = static_cast<double>(i) / n;
+    const Eigen::Vector3d drift(1.5 * std::sin(2.0 * std::numbers::pi * t), 0.0, 1.0 * t);
+    const double sigma_mm = 2.0 + uniform(rng);  // 1 to 3 mm
+    Eigen::Vector3d miss = sigma_mm * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    if (outlier[i])
+      miss += (20.0 + 10.0 * (1.0 + uniform(rng))) *
+              Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    poses.push_back({"t" + std::to_string(i + 1), Rigid3(q, kGtFixed + drift + miss - q * kGtTcp)});
+  }
+  const StatusOr<PivotCalibration> c = CalibratePivot(poses);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_TRUE(c->inlier_threshold_automatic);
+  EXPECT_GT(c->robust_sigma_mm, 1.0);
+  EXPECT_LT(c->robust_sigma_mm, 3.5);
+  int inliers_kept = 0, outliers_rejected = 0;
+  for (int i = 0; i < n; ++i) {
+    const bool rejected =
+        std::count(c->rejected_poses.begin(), c->rejected_poses.end(), poses[i].id) == 1;
+    if (outlier[i]) outliers_rejected += rejected;
+    if (!outlier[i]) inliers_kept += !rejected;
+  }
+  std::printf(
+      "tracked pivot: threshold %.2f mm (sigma %.2f), kept %d of %d inliers, rejected %d "
+      "of %d outliers, TCP error %.3f mm\n",
+      c->inlier_threshold_mm, c->robust_sigma_mm, inliers_kept, n - planted, outliers_rejected,
+      planted, (c->tcp_in_flange - kGtTcp).norm());
+  EXPECT_GE(inliers_kept, 0.9 * (n - planted));
+  EXPECT_EQ(outliers_rejected, planted);
+  EXPECT_LT((c->tcp_in_flange - kGtTcp).norm(), 0.5);
+  ASSERT_EQ(c->warnings.size(), 1u) << (c->warnings.empty() ? "" : c->warnings.back());
+  EXPECT_THAT(c->warnings[0], HasSubstr("touch-ups (residual > "));
+  EXPECT_THAT(c->warnings[0], HasSubstr("; worst "));
+  EXPECT_LT(c->warnings[0].size(), 400u);
+
+  // The fixed 2 mm threshold of old: half the data rejected, and a warning that says so.
+  PivotCalibrationOptions fixed;
+  fixed.inlier_threshold_mm = 2.0;
+  const StatusOr<PivotCalibration> f = CalibratePivot(poses, fixed);
+  ASSERT_TRUE(f.ok()) << f.status().ToString();
+  EXPECT_GT(f->rejected_poses.size(), n / 3u);
+  EXPECT_FALSE(f->inlier_threshold_automatic);
+  ASSERT_EQ(f->warnings.size(), 2u);
+  EXPECT_THAT(f->warnings[1], HasSubstr("% of the touch-ups rejected (more than 20 %)"));
+}
+
+TEST(PivotCalibration, IndexRangesAreCompact) {
+  EXPECT_EQ(FormatIndexRanges({}, 3), "");
+  EXPECT_EQ(FormatIndexRanges({4}, 3), "4");
+  EXPECT_EQ(FormatIndexRanges({1, 2, 3, 7, 9, 10}, 3), "1-3, 7, 9-10");
+  EXPECT_EQ(FormatIndexRanges({1, 2, 3, 7, 9, 10, 12, 13}, 2), "1-3, 7, ... (4 more)");
+}
+
 TEST(PivotCalibration, RefusesDegenerateTouchUps) {
   {  // static: the same pose four times
     std::vector<TouchUpPose> poses(5, {"p", Rigid3::Translation(Eigen::Vector3d(1, 2, 3))});

@@ -7,6 +7,7 @@
 
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/input_limits.h"
 
 namespace tcpcal {
 namespace {
@@ -171,8 +172,13 @@ class RigFile {
   cv::FileNode Node(const std::string& key) const { return fs_[key]; }
 
   int CheckedSize(const std::string& key, double value) const {
-    if (!(value >= 1.0 && value <= 1e6 && value == std::floor(value))) {
+    if (!(value >= 1.0 && value == std::floor(value))) {
       Fail(key, "not a positive whole number of pixels: " + FormatNumber(value));
+    }
+    if (value > kMaxInputImageSide_px) {
+      Fail(key, FormatNumber(value) + " px is beyond " + std::to_string(kMaxInputImageSide_px) +
+                    " px: no camera has so large an image (one frame would be " +
+                    FormatNumber(value * value / (1 << 20)) + " MiB)");
     }
     return static_cast<int>(value);
   }
@@ -199,6 +205,13 @@ Eigen::Matrix<double, 5, 1> ReadDistortion(const RigFile& file, const std::strin
                          "k1, k2, p1, p2, k3");
     }
   }
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 5); ++i) {
+    if (!(std::abs(v[i]) <= kMaxInputDistortion)) {
+      file.Fail(key, "entry " + std::to_string(i) + " = " + FormatNumber(v[i]) + " is beyond +-" +
+                         FormatNumber(kMaxInputDistortion) +
+                         ": no lens has so large a distortion coefficient");
+    }
+  }
   Eigen::Matrix<double, 5, 1> dist = Eigen::Matrix<double, 5, 1>::Zero();
   dist.head(std::min<Eigen::Index>(n, 5)) = v.head(std::min<Eigen::Index>(n, 5));
   return dist;
@@ -216,6 +229,16 @@ Camera ReadCamera(const RigFile& file, const std::string& m_key, const std::stri
     file.Fail(m_key, "focal lengths must be positive, got fx=" + FormatNumber(m(0, 0)) +
                          " fy=" + FormatNumber(m(1, 1)));
   }
+  if (!(m(0, 0) <= kMaxInputFocal_px && m(1, 1) <= kMaxInputFocal_px)) {
+    file.Fail(m_key, "focal length fx=" + FormatNumber(m(0, 0)) + " fy=" + FormatNumber(m(1, 1)) +
+                         " px is beyond " + FormatNumber(kMaxInputFocal_px) +
+                         " px: no lens and sensor give so narrow a view");
+  }
+  if (!(std::abs(m(0, 2)) <= kMaxInputPixel_px && std::abs(m(1, 2)) <= kMaxInputPixel_px)) {
+    file.Fail(m_key, "principal point cx=" + FormatNumber(m(0, 2)) +
+                         " cy=" + FormatNumber(m(1, 2)) + " px is beyond +-" +
+                         FormatNumber(kMaxInputPixel_px) + " px: far outside any image");
+  }
   Camera camera;
   camera.fx = m(0, 0);
   camera.fy = m(1, 1);
@@ -228,6 +251,13 @@ Camera ReadCamera(const RigFile& file, const std::string& m_key, const std::stri
 Rigid3 ReadRightFromLeft(const RigFile& file, std::vector<std::string>& notes) {
   const Eigen::Matrix3d r = file.MatrixOfSize("R", 3, 3);
   const Eigen::Vector3d t = file.Vector3("T");
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(t[i]) <= kMaxInputPosition_mm)) {
+      file.Fail("T", "entry " + std::to_string(i) + " = " + FormatNumber(t[i]) +
+                         " mm is beyond +-" + FormatNumber(kMaxInputPosition_mm) +
+                         " mm: no stereo baseline is 100 m (T is in mm)");
+    }
+  }
   const StatusOr<Rigid3> right_from_left = Rigid3::FromRotationMatrix(r, t);
   if (!right_from_left.ok())
     file.Fail("R", "not a rotation: " + right_from_left.status().message());

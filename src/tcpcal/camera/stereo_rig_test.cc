@@ -316,6 +316,51 @@ TEST(StereoRigTest, BadFilesNameTheFileAndTheKey) {
   }
 }
 
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
+// Finite but absurd numbers are refused with the key and the limit, in both forms: a huge image
+// size would be allocated by the first renderer, a huge T overflows the triangulation.
+TEST(StereoRigTest, AbsurdNumbersAreRefusedWithTheLimit) {
+  const TempDir dir;
+  EXPECT_THAT(LoadError(dir.Write("huge.yml", OneFile("imageSize: [ 1000000, 1024 ]\n"))),
+              HasSubstr("huge.yml: field imageSize: 1e+06 px is beyond 16384 px"));
+  EXPECT_THAT(LoadError(dir.Write("huge2.yml", OneFile("image_width: 1280\nimage_height: "
+                                                       "1e308\n"))),
+              HasSubstr("huge2.yml: field image_height: 1e+308 px is beyond 16384 px"));
+  EXPECT_THAT(
+      LoadError(dir.Write("fx.yml", Replaced(OneFile(), "1000., 0., 640.", "1e308, 0., 640."))),
+      HasSubstr("fx.yml: field M1: focal length fx=1e+308"));
+  EXPECT_THAT(
+      LoadError(dir.Write("cx.yml", Replaced(OneFile(), "1000., 0., 640.", "1000., 0., -1e308"))),
+      HasSubstr("cx.yml: field M1: principal point cx=-1e+308"));
+  EXPECT_THAT(
+      LoadError(dir.Write("t.yml", Replaced(OneFile(), "-100., 0.5, 20.", "-1e308, 0.5, 20."))),
+      HasSubstr("t.yml: field T: entry 0 = -1e+308 mm is beyond +-100000 mm"));
+  EXPECT_THAT(LoadError(dir.Write("d.yml", Replaced(OneFile(), "-0.2, 0.1, 0., 0., 0.",
+                                                    "-0.2, 1e308, 0., 0., 0."))),
+              HasSubstr("d.yml: field D2: entry 1 = 1e+308 is beyond"));
+  EXPECT_THAT(
+      LoadError(dir.Write("inf.yml", Replaced(OneFile(), "-100., 0.5, 20.", "-1e400, 0.5, 20."))),
+      HasSubstr("inf.yml: field T"));
+  // A denormal is a number like any other where it does no harm.
+  EXPECT_EQ(LoadError(dir.Write("tiny.yml",
+                                Replaced(OneFile(), "-100., 0.5, 20.", "-100., 1e-320, 20."))),
+            "no InputError");
+  // The two-file form: the extrinsics file is named.
+  const fs::path intrinsics = dir.Write("intr.yml", kIntrinsicsYaml);
+  const fs::path extrinsics =
+      dir.Write("extr.yml", Replaced(kExtrinsicsYaml, "-100., 0.5, 20.", "1e308, 0.5, 20."));
+  try {
+    LoadStereoRig(intrinsics, extrinsics);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("extr.yml: field T: entry 0 = 1e+308 mm"));
+  }
+}
+
 TEST(StereoRigTest, SaveToUnwritablePathThrowsInputError) {
   EXPECT_THROW(SaveStereoRig(*StereoRigPreset("paper-2015"), "/nonexistent_dir_for_tcpcal/r.yml"),
                InputError);

@@ -27,23 +27,6 @@
 
 namespace tcpcal {
 
-struct RobotLinkRequest {
-  enum class Kind { kHello, kPose, kDone };
-  Kind kind = Kind::kDone;
-  int num_poses = 0;                                 // HELLO
-  PoseConvention convention = PoseConvention::kAbb;  // HELLO
-  int index = 0;                                     // POSE, 1-based
-  std::string id;                                    // POSE
-  Rigid3 base_from_flange;                           // POSE, mm
-};
-
-// Parses one line (without its "\n"; a trailing "\r" is ignored). POSE numbers are read in
-// `convention` (the one the connection's HELLO named). kInvalidArgument naming what is wrong:
-// "unknown request 'FOO' (expected HELLO, POSE or DONE)", "POSE: expected 7 numbers (abb: x y z
-// q1 q2 q3 q4), got 6", "POSE: field q3: 'abc' is not a number", the vendor-pose checks
-// (FromVendorPoseNumbers: quaternion norm, UR metres).
-StatusOr<RobotLinkRequest> ParseRobotLinkRequest(std::string_view line, PoseConvention convention);
-
 struct RobotLinkServerOptions {
   // Address to listen on: "0.0.0.0" (every interface), or one interface's address.
   std::string host = "0.0.0.0";

@@ -26,9 +26,11 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/geometry/rigid3.h"
+#include "tcpcal/util/status.h"
 
 namespace tcpcal {
 
@@ -51,5 +53,23 @@ std::string FormatRobotLinkHello(int num_poses, PoseConvention convention);
 // rad with 6 decimals), ending in "\n". CHECKs convention is kAbb or kUr.
 std::string FormatRobotLinkPose(int index, const std::string& id, const Rigid3& base_from_flange,
                                 PoseConvention convention);
+
+// The server side: one request line parsed (capture/robot_link_server.h answers it).
+struct RobotLinkRequest {
+  enum class Kind { kHello, kPose, kDone };
+  Kind kind = Kind::kDone;
+  int num_poses = 0;                                 // HELLO
+  PoseConvention convention = PoseConvention::kAbb;  // HELLO
+  int index = 0;                                     // POSE, 1-based
+  std::string id;                                    // POSE
+  Rigid3 base_from_flange;                           // POSE, mm
+};
+
+// Parses one line (without its "\n"; a trailing "\r" is ignored). POSE numbers are read in
+// `convention` (the one the connection's HELLO named). kInvalidArgument naming what is wrong:
+// "unknown request 'FOO' (expected HELLO, POSE or DONE)", "POSE: expected 7 numbers (abb: x y z
+// q1 q2 q3 q4), got 6", "POSE: field q3: 'abc' is not a number", the vendor-pose checks
+// (FromVendorPoseNumbers: quaternion norm, UR metres).
+StatusOr<RobotLinkRequest> ParseRobotLinkRequest(std::string_view line, PoseConvention convention);
 
 }  // namespace tcpcal

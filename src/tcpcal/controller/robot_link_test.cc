@@ -177,3 +177,36 @@ TEST(RobotLink, PoseLines) {
 
 }  // namespace
 }  // namespace tcpcal
+
+namespace tcpcal {
+namespace {
+
+std::string RequestError(const std::string& line, PoseConvention convention) {
+  const StatusOr<RobotLinkRequest> r = ParseRobotLinkRequest(line, convention);
+  return r.ok() ? "" : std::string(r.status().message());
+}
+
+// A socket line is input like any file: absurd numbers are refused with the field, never
+// passed on to the session.
+TEST(RobotLinkRequestTest, AbsurdNumbersAreRefusedNamingTheField) {
+  EXPECT_EQ(RequestError("POSE 1 p1 1 2 3 1 0 0 0", PoseConvention::kAbb), "");
+  EXPECT_EQ(RequestError("POSE 1 p1 1e308 2 3 1 0 0 0", PoseConvention::kAbb),
+            "POSE: ABB pose: field x: 1e+308 mm is beyond +-100000 mm: no robot cell is larger "
+            "than 100 m (a unit slip or a corrupt number?)");
+  EXPECT_NE(RequestError("POSE 1 p1 1 -1e308 3 1 0 0 0", PoseConvention::kAbb).find("field y"),
+            std::string::npos);
+  EXPECT_NE(RequestError("POSE 1 p1 1 2 nan 1 0 0 0", PoseConvention::kAbb)
+                .find("field z: 'nan' is not a number"),
+            std::string::npos);
+  EXPECT_NE(RequestError("POSE 1 p1 1 2 3 inf 0 0 0", PoseConvention::kAbb).find("field q1"),
+            std::string::npos);
+  EXPECT_NE(RequestError("POSE 1 p1 p[1e308, 0, 0, 0, 0, 0]", PoseConvention::kUr).find("field x"),
+            std::string::npos);
+  EXPECT_NE(RequestError("POSE 99999999999 p1 1 2 3 1 0 0 0", PoseConvention::kAbb).find("index"),
+            std::string::npos);
+  EXPECT_NE(RequestError("HELLO 99999999999 abb", PoseConvention::kAbb).find("pose count"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace tcpcal

@@ -12,6 +12,7 @@
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/input_limits.h"
 
 namespace tcpcal {
 namespace {
@@ -324,6 +325,31 @@ Rigid3 FromVendorPoseNumbers(PoseConvention convention, const std::vector<double
   }
   for (size_t i = 0; i < numbers.size(); ++i) {
     if (!std::isfinite(numbers[i])) errors.Fail(names[i], "not a finite number");
+  }
+  // Bounds before any arithmetic: 1e308 is finite, but a rotation or a product of it is not.
+  if (convention != PoseConvention::kUr) {
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(numbers[i]) > kMaxInputPosition_mm) {
+        char buffer[200];
+        std::snprintf(buffer, sizeof(buffer),
+                      "%g mm is beyond +-%g mm: no robot cell is larger than 100 m (a unit slip "
+                      "or a corrupt number?)",
+                      numbers[i], kMaxInputPosition_mm);
+        errors.Fail(names[i], buffer);
+      }
+    }
+  }
+  if (convention == PoseConvention::kKuka || convention == PoseConvention::kFanuc ||
+      convention == PoseConvention::kYaskawa) {
+    for (int i = 3; i < 6; ++i) {
+      if (std::abs(numbers[i]) > kMaxInputAngle_deg) {
+        char buffer[200];
+        std::snprintf(buffer, sizeof(buffer),
+                      "%g deg is beyond +-%g deg: more than ten turns is no controller's angle",
+                      numbers[i], kMaxInputAngle_deg);
+        errors.Fail(names[i], buffer);
+      }
+    }
   }
   const Eigen::Vector3d xyz(numbers[0], numbers[1], numbers[2]);
   switch (convention) {

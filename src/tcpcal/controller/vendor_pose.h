@@ -75,7 +75,8 @@ std::vector<double> ToVendorPoseNumbers(const Rigid3& target_from_source,
 // InputError, prefixed with `context` (e.g. "poses.txt:7"), naming the field for: a wrong count,
 // a non-finite number, an ABB quaternion whose norm is off by more than
 // kAbbQuaternionNormTolerance, a UR translation beyond kUrMaxPlausibleMetres ("UR poses are in
-// metres"), or a UR rotation vector beyond kUrMaxPlausibleRotationVector.
+// metres"), a UR rotation vector beyond kUrMaxPlausibleRotationVector, a position beyond
+// kMaxInputPosition_mm or an Euler angle beyond kMaxInputAngle_deg (util/input_limits.h).
 Rigid3 FromVendorPoseNumbers(PoseConvention convention, const std::vector<double>& numbers,
                              const std::string& context = "");
 

@@ -515,3 +515,48 @@ TEST(VendorPoseTest, NumberErrors) {
 
 }  // namespace
 }  // namespace tcpcal
+
+namespace tcpcal {
+namespace {
+
+std::string ParseError(PoseConvention convention, const std::string& text) {
+  try {
+    ParseVendorPose(convention, text, "poses.txt:3");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Finite but absurd numbers are refused where they are read, naming the field and the limit:
+// 1e308 mm used to pass and overflow inside the solvers.
+TEST(VendorPoseLimitsTest, HugePositionsAreRefusedWithTheField) {
+  EXPECT_EQ(ParseError(PoseConvention::kAbb, "[[1e308,0,0],[1,0,0,0]]"),
+            "poses.txt:3: ABB pose: field x: 1e+308 mm is beyond +-100000 mm: no robot cell is "
+            "larger than 100 m (a unit slip or a corrupt number?)");
+  EXPECT_NE(ParseError(PoseConvention::kKuka, "{X 0,Y -1e308,Z 0,A 0,B 0,C 0}")
+                .find("field Y: -1e+308 mm is beyond"),
+            std::string::npos);
+  EXPECT_NE(ParseError(PoseConvention::kFanuc, "X 0 Y 0 Z 100001 W 0 P 0 R 0").find("field Z"),
+            std::string::npos);
+  EXPECT_EQ(ParseError(PoseConvention::kAbb, "[[1e-320,0,0],[1,0,0,0]]"), "");
+  EXPECT_EQ(ParseError(PoseConvention::kAbb, "[[-100000,0,0],[1,0,0,0]]"), "");
+}
+
+TEST(VendorPoseLimitsTest, HugeAnglesAndQuaternionsAreRefused) {
+  EXPECT_NE(ParseError(PoseConvention::kKuka, "{X 0,Y 0,Z 0,A 1e308,B 0,C 0}")
+                .find("field A: 1e+308 deg is beyond +-3600 deg"),
+            std::string::npos);
+  EXPECT_NE(ParseError(PoseConvention::kAbb, "[[0,0,0],[1e308,0,0,0]]").find("unit quaternion"),
+            std::string::npos);
+  EXPECT_NE(ParseError(PoseConvention::kAbb, "[[0,0,0],[1e-320,0,0,0]]").find("unit quaternion"),
+            std::string::npos);
+  EXPECT_NE(ParseError(PoseConvention::kUr, "p[0,0,0,1e308,0,0]").find("rotation vector"),
+            std::string::npos);
+  EXPECT_NE(ParseError(PoseConvention::kUr, "p[nan,0,0,0,0,0]").find("not"), std::string::npos);
+  EXPECT_NE(ParseError(PoseConvention::kAbb, "[[inf,0,0],[1,0,0,0]]").find("not"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace tcpcal

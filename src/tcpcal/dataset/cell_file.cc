@@ -1,13 +1,16 @@
 #include "tcpcal/dataset/cell_file.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/input_limits.h"
 
 namespace tcpcal {
 namespace {
@@ -60,6 +63,18 @@ class Reader {
     if (!std::isfinite(x)) Fail(key, "not finite");
     return x;
   }
+  // Number with |x| <= limit (util/input_limits.h), `why` saying what the limit stands for.
+  double Bounded(const json& j, const std::string& key, double limit, const std::string& unit,
+                 const std::string& why) const {
+    const double x = Number(j, key);
+    if (!(std::abs(x) <= limit)) {
+      char buffer[160];
+      std::snprintf(buffer, sizeof(buffer), "%g %s is beyond +-%g %s: ", x, unit.c_str(), limit,
+                    unit.c_str());
+      Fail(key, buffer + why);
+    }
+    return x;
+  }
   std::string String(const json& j, const std::string& key) const {
     if (!j.is_string()) Fail(key, "expected a string, got " + j.dump());
     return j.get<std::string>();
@@ -88,10 +103,22 @@ class Reader {
     if (std::abs(q.norm() - 1.0) > 1e-6)
       Fail(key + ".rotation_wxyz", "not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
     const Eigen::Vector3d t = VectorOf(At(j, key, "translation_mm"), key + ".translation_mm", 3);
+    for (int i = 0; i < 3; ++i) {
+      if (!(std::abs(t[i]) <= kMaxInputPosition_mm)) {
+        Bounded(At(j, key, "translation_mm")[i], key + ".translation_mm", kMaxInputPosition_mm,
+                "mm", "no robot cell is larger than 100 m");
+      }
+    }
     return Rigid3(Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized(), t);
   }
   Eigen::MatrixXd Covariance(const json& j, const std::string& key, int n) const {
     const Eigen::MatrixXd m = MatrixOf(j, key, n, n);
+    // Variances of mm and rad: a standard deviation beyond 100 m (or 1e5 rad) is no estimate.
+    constexpr double kMaxCovariance = kMaxInputPosition_mm * kMaxInputPosition_mm;
+    if (!(m.cwiseAbs().maxCoeff() <= kMaxCovariance)) {
+      Fail(key, "an entry's magnitude " + std::to_string(m.cwiseAbs().maxCoeff()) +
+                    " is beyond 1e10 (a standard deviation beyond 100 m)");
+    }
     const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
     if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) Fail(key, "not symmetric");
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
@@ -106,14 +133,24 @@ class Reader {
          {std::pair{"width", &c.width}, std::pair{"height", &c.height}}) {
       const double x = Number(At(j, key, name), key + "." + name);
       if (x < 0 || x != std::floor(x)) Fail(key + "." + name, "expected a whole number >= 0");
+      if (x > kMaxInputImageSide_px)
+        Fail(key + "." + name, std::to_string(static_cast<long long>(std::min(x, 9e18))) +
+                                   " px is beyond " + std::to_string(kMaxInputImageSide_px) +
+                                   " px: no camera has so large an image");
       *field = static_cast<int>(x);
     }
-    c.fx = Number(At(j, key, "fx"), key + ".fx");
-    c.fy = Number(At(j, key, "fy"), key + ".fy");
-    c.cx = Number(At(j, key, "cx"), key + ".cx");
-    c.cy = Number(At(j, key, "cy"), key + ".cy");
+    const std::string focal_why = "beyond any lens and sensor (a 1 degree field of view)";
+    const std::string pixel_why = "far outside any image";
+    c.fx = Bounded(At(j, key, "fx"), key + ".fx", kMaxInputFocal_px, "px", focal_why);
+    c.fy = Bounded(At(j, key, "fy"), key + ".fy", kMaxInputFocal_px, "px", focal_why);
+    c.cx = Bounded(At(j, key, "cx"), key + ".cx", kMaxInputPixel_px, "px", pixel_why);
+    c.cy = Bounded(At(j, key, "cy"), key + ".cy", kMaxInputPixel_px, "px", pixel_why);
     if (c.fx <= 0 || c.fy <= 0) Fail(key + ".fx", "focal lengths must be positive");
-    c.dist = VectorOf(At(j, key, "dist_k1_k2_p1_p2_k3"), key + ".dist_k1_k2_p1_p2_k3", 5);
+    const std::string dist_key = key + ".dist_k1_k2_p1_p2_k3";
+    c.dist = VectorOf(At(j, key, "dist_k1_k2_p1_p2_k3"), dist_key, 5);
+    for (int i = 0; i < 5; ++i)
+      Bounded(At(j, key, "dist_k1_k2_p1_p2_k3")[i], dist_key, kMaxInputDistortion, "",
+              "no lens has so large a distortion coefficient");
     return c;
   }
 
@@ -212,10 +249,20 @@ CellFile ParseCellJson(const std::string& text, const std::string& file) {
   const Reader r(file);
   if (r.String(r.At(j, "", "format"), "format") != "tcpcal-cell")
     r.Fail("format", "expected \"tcpcal-cell\"");
-  const double version = r.Number(r.At(j, "", "version"), "version");
-  if (version != kCellFileVersion)
-    r.Fail("version", "this tcpcal reads version " + std::to_string(kCellFileVersion) + ", got " +
-                          std::to_string(version));
+  // A cell file without a version key is version 1 (the first format had one, but a
+  // hand-written file may not); newer versions come from a newer tcpcal and are refused whole,
+  // since a key this build does not know may change what the others mean.
+  if (j.contains("version")) {
+    const json& version = j.at("version");
+    if (!version.is_number_integer() || version.get<long long>() < 1)
+      r.Fail("version", "expected a whole number >= 1, got " + version.dump());
+    if (version.get<long long>() > kCellFileVersion)
+      throw InputError(file + ": format version " + version.dump() +
+                       " is newer than this build of tcpcal reads (versions 1 to " +
+                       std::to_string(kCellFileVersion) +
+                       "): a newer tcpcal wrote it; use that "
+                       "version");
+  }
   CellFile cell;
   cell.created_utc = r.String(r.At(j, "", "created_utc"), "created_utc");
   const json& rig = r.At(j, "", "rig");

@@ -127,7 +127,19 @@ TEST(CellFile, MalformedFilesNameTheKey) {
   };
   const std::vector<Case> cases = {
       {"/format", "tcpcal-truth", "cell.json: key format: expected \"tcpcal-cell\""},
-      {"/version", 2, "key version: this tcpcal reads version 1"},
+      {"/version", 99,
+       "cell.json: format version 99 is newer than this build of tcpcal reads (versions 1 to 1)"},
+      {"/version", 0, "key version: expected a whole number >= 1, got 0"},
+      {"/version", 1.5, "key version: expected a whole number >= 1, got 1.5"},
+      {"/tool/flange_from_tool/translation_mm/2", 1e308,
+       "key tool.flange_from_tool.translation_mm: 1e+308 mm is beyond +-100000 mm"},
+      {"/sensor_from_base/translation_mm/0", -1e308,
+       "key sensor_from_base.translation_mm: -1e+308 mm is beyond"},
+      {"/tool/tcp_covariance_mm2/0/0", 1e308, "key tool.tcp_covariance_mm2: an entry's magnitude"},
+      {"/rig/left/width", 1e9, "key rig.left.width: 1000000000 px is beyond 16384 px"},
+      {"/rig/right/fx", 1e308, "key rig.right.fx: 1e+308 px is beyond"},
+      {"/rig/right/cy", -1e308, "key rig.right.cy: -1e+308 px is beyond"},
+      {"/rig/left/dist_k1_k2_p1_p2_k3/0", 1e300, "key rig.left.dist_k1_k2_p1_p2_k3: 1e+300"},
       {"/tool/flange_from_tool/translation_mm", {1, 2}, "key tool.flange_from_tool.translation_mm"},
       {"/tool/flange_from_tool/rotation_wxyz", {1, 1, 0, 0}, "not a unit quaternion"},
       {"/tool/tcp_covariance_mm2/0/1", 5.0, "key tool.tcp_covariance_mm2: not symmetric"},
@@ -145,6 +157,10 @@ TEST(CellFile, MalformedFilesNameTheKey) {
       EXPECT_THAT(e.what(), HasSubstr(c.message)) << c.pointer;
     }
   }
+  // Files without a version key are version 1.
+  nlohmann::json unversioned = good;
+  unversioned.erase("version");
+  EXPECT_EQ(ParseCellJson(unversioned.dump(), "cell.json").tool.name, "torch-1");
   nlohmann::json missing = good;
   missing["tool"].erase("tcp_covariance_mm2");
   EXPECT_THROW(

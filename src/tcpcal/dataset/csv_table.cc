@@ -9,6 +9,7 @@
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/input_limits.h"
 
 namespace tcpcal {
 namespace {
@@ -128,6 +129,14 @@ double CsvTable::Number(const CsvRow& row, int column) const {
     ThrowInputError(file_, row.line, header_[column], "not a number '" + cell + "'");
   if (!std::isfinite(value))
     ThrowInputError(file_, row.line, header_[column], "not finite '" + cell + "'");
+  return value;
+}
+
+double CsvTable::BoundedNumber(const CsvRow& row, int column, double limit, const std::string& unit,
+                               const std::string& why) const {
+  const double value = Number(row, column);
+  RequireMagnitudeAtMost(value, limit, unit, InputLocation(file_, row.line, ""), header_[column],
+                         why);
   return value;
 }
 

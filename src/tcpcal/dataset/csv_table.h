@@ -38,6 +38,9 @@ class CsvTable {
   const std::string& Cell(const CsvRow& row, int column) const;
   // A finite number; InputError "FILE:LINE: field NAME: not a number 'abc'" otherwise.
   double Number(const CsvRow& row, int column) const;
+  // Number, also refused (util/input_limits.h's message) when its magnitude exceeds `limit`.
+  double BoundedNumber(const CsvRow& row, int column, double limit, const std::string& unit,
+                       const std::string& why) const;
   // A non-empty identifier; InputError otherwise.
   const std::string& Id(const CsvRow& row, int column) const;
 

@@ -5,6 +5,7 @@
 
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/input_limits.h"
 
 namespace tcpcal {
 namespace {
@@ -24,6 +25,7 @@ Eigen::Vector3d Vector3(const json& value, const std::string& where) {
   const auto c = value.get<std::vector<double>>();
   const Eigen::Vector3d v(c[0], c[1], c[2]);
   if (!v.allFinite()) throw InputError(where + ": expected finite numbers");
+  for (int i = 0; i < 3; ++i) RequirePosition_mm(v[i], where, "");
   return v;
 }
 
@@ -46,6 +48,14 @@ ToolTarget ParseTarget(const json& m, bool new_format, const std::string& where)
     throw InputError(where + ".diameter_mm: must be positive, got " +
                      std::to_string(target.diameter_mm));
   }
+  // A target is a marker on a tool: 1 m across is no marker, and the fits divide by it.
+  RequireMagnitudeAtMost(target.diameter_mm, kMaxInputTargetDiameter_mm, "mm",
+                         where + ".diameter_mm", "", "no tool carries a marker over 1 m across");
+  if (target.diameter_mm < kMinInputTargetDiameter_mm) {
+    throw InputError(where + ".diameter_mm: " + std::to_string(target.diameter_mm) +
+                     " mm is below " + std::to_string(kMinInputTargetDiameter_mm) +
+                     " mm: no camera of a robot cell resolves so small a marker (metres?)");
+  }
   const std::string position_key = new_format ? "position_in_tool_mm" : "center_in_tool_mm";
   if (new_format || m.contains(position_key)) {
     target.p_in_tool = Vector3(RequiredKey(m, position_key, where), where + "." + position_key);
@@ -63,12 +73,15 @@ ordered_json Vector(const Eigen::Vector3d& v) { return ordered_json::array({v.x(
 }  // namespace
 
 DatasetManifest ReadDatasetManifest(const fs::path& path) {
+  if (!fs::exists(path)) return DatasetManifest();
+  return ParseDatasetManifest(ReadFileToString(path), path.string());
+}
+
+DatasetManifest ParseDatasetManifest(std::string_view contents, const std::string& file) {
   DatasetManifest out;
-  if (!fs::exists(path)) return out;
-  const std::string file = path.string();
   json j;
   try {
-    j = json::parse(ReadFileToString(path));
+    j = json::parse(contents);
   } catch (const json::parse_error& e) {
     throw InputError(file + ": not valid JSON: " + e.what());
   }
@@ -76,11 +89,12 @@ DatasetManifest ReadDatasetManifest(const fs::path& path) {
   try {
     if (j.contains("version")) {
       const json& version = j.at("version");
-      if (!version.is_number_integer() || version.get<int>() < 1) {
+      // As double: a 20-digit integer must be refused, not wrap around in an int.
+      if (!version.is_number_integer() || version.get<double>() < 1) {
         throw InputError(file + ": key version: expected a whole number >= 1, got " +
                          version.dump());
       }
-      if (version.get<int>() > kDatasetFormatVersion) {
+      if (version.get<double>() > kDatasetFormatVersion) {
         throw InputError(file + ": format version " + version.dump() + " is newer than this " +
                          "build of tcpcal reads (versions 1 to " +
                          std::to_string(kDatasetFormatVersion) +

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tcpcal/tool/tool_target.h"
@@ -46,6 +47,8 @@ struct DatasetManifest {
 // type, diameter_mm or position_in_tool_mm, a duplicate id, a non-positive diameter, both
 // `targets` and the older `markers`, ...
 DatasetManifest ReadDatasetManifest(const std::filesystem::path& path);
+// The same for the text of a dataset.json; `file` names it in every message.
+DatasetManifest ParseDatasetManifest(std::string_view contents, const std::string& file);
 
 // The JSON text of a manifest as tcpcal writes it: format, version, source, pose_format,
 // pose_frame, rig, rig_name, targets (never the older key), ids. Ends with a newline.

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 
 #include "tcpcal/util/atomic_file.h"
@@ -94,9 +95,19 @@ HistoryDb::HistoryDb(const fs::path& path) : path_(path) {
       Exec("COMMIT");
       version = SchemaVersion();
     }
-    if (version != std::to_string(kHistorySchemaVersion))
-      throw InputError(path.string() + ": history schema version " + version.value_or("none") +
-                       ", this tcpcal reads " + std::to_string(kHistorySchemaVersion));
+    // Every older schema is read (there is one so far); a newer one came from a newer tcpcal,
+    // whose rows this build could misread or, worse, write in the old layout.
+    int number = 0;
+    const std::string& text = *version;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), number);
+    if (error != std::errc() || end != text.data() + text.size() || number < 1)
+      throw InputError(path.string() + ": history schema version '" + text.substr(0, 40) +
+                       "' is not a whole number >= 1 (not a tcpcal history database?)");
+    if (number > kHistorySchemaVersion)
+      throw InputError(path.string() + ": history schema version " + text +
+                       " is newer than this build of tcpcal reads (versions 1 to " +
+                       std::to_string(kHistorySchemaVersion) +
+                       "): a newer tcpcal wrote it; use that version");
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -101,6 +102,41 @@ TEST(History, NotADatabaseIsInputErrorNamingThePath) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr(path.string()));
   }
   EXPECT_THROW(HistoryDb("/nonexistent/folder/history.db"), InputError);
+  fs::remove(path);
+}
+
+void SetSchemaVersion(const fs::path& path, const std::string& version) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  const std::string sql = "UPDATE meta SET value = '" + version + "' WHERE key = 'schema_version'";
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+}
+
+std::string OpenError(const fs::path& path) {
+  try {
+    HistoryDb db(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(History, NewerSchemaIsRefusedOlderIsRead) {
+  const fs::path path = TempDb("version");
+  {
+    HistoryDb db(path);
+    db.Append(Numbered(1));
+  }
+  // Version 1 is what every tcpcal so far wrote: read with its records.
+  EXPECT_EQ(HistoryDb(path).List("").size(), 1u);
+  SetSchemaVersion(path, "99");
+  EXPECT_EQ(OpenError(path), path.string() +
+                                 ": history schema version 99 is newer than this build of tcpcal "
+                                 "reads (versions 1 to 1): a newer tcpcal wrote it; use that "
+                                 "version");
+  SetSchemaVersion(path, "one");
+  EXPECT_THAT(OpenError(path), ::testing::HasSubstr("schema version 'one' is not a whole number"));
   fs::remove(path);
 }
 

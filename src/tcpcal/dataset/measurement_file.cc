@@ -6,6 +6,7 @@
 #include "tcpcal/dataset/csv_table.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/input_limits.h"
 
 namespace tcpcal {
 namespace {
@@ -65,8 +66,12 @@ std::vector<StereoObservation> ParseObservationsCsv(std::string_view contents,
   for (const CsvRow& row : table.rows()) {
     StereoObservation o;
     o.id = table.Id(row, id);
-    o.uv_left = Eigen::Vector2d(table.Number(row, ul), table.Number(row, vl));
-    o.uv_right = Eigen::Vector2d(table.Number(row, ur), table.Number(row, vr));
+    const auto pixel = [&](int column) {
+      return table.BoundedNumber(row, column, kMaxInputPixel_px, "px",
+                                 "far outside any image (kMaxInputImageSide_px is 16384)");
+    };
+    o.uv_left = Eigen::Vector2d(pixel(ul), pixel(vl));
+    o.uv_right = Eigen::Vector2d(pixel(ur), pixel(vr));
     o.line = row.line;
     out.push_back(o);
   }
@@ -88,8 +93,12 @@ std::vector<PointObservation> ParsePointsCsv(std::string_view contents, const st
   for (const CsvRow& row : table.rows()) {
     PointObservation p;
     p.id = table.Id(row, id);
-    p.p_in_sensor =
-        Eigen::Vector3d(table.Number(row, x), table.Number(row, y), table.Number(row, z));
+    const auto position = [&](int column) {
+      return table.BoundedNumber(row, column, kMaxInputPosition_mm, "mm",
+                                 "no sensor measures beyond 100 m (a unit slip or a corrupt "
+                                 "number?)");
+    };
+    p.p_in_sensor = Eigen::Vector3d(position(x), position(y), position(z));
     p.line = row.line;
     out.push_back(p);
   }

@@ -63,6 +63,22 @@ TEST(MeasurementFile, ErrorsNameFileLineAndField) {
               HasSubstr("no rows"));
 }
 
+TEST(MeasurementFile, AbsurdNumbersNameTheLimit) {
+  EXPECT_EQ(ErrorOf([] { ParsePointsCsv("id,x_mm,y_mm,z_mm\n1,1,1e308,3\n", "p.csv"); }),
+            "p.csv:2: field y_mm: 1e+308 mm is beyond +-100000 mm: no sensor measures beyond "
+            "100 m (a unit slip or a corrupt number?)");
+  EXPECT_THAT(ErrorOf([] { ParsePointsCsv("id,x_mm,y_mm,z_mm\n1,-1e308,1,3\n", "p.csv"); }),
+              HasSubstr("p.csv:2: field x_mm: -1e+308 mm is beyond"));
+  EXPECT_THAT(ErrorOf([] { ParsePointsCsv("id,x_mm,y_mm,z_mm\n1,1,inf,3\n", "p.csv"); }),
+              HasSubstr("p.csv:2: field y_mm: not"));
+  EXPECT_THAT(ErrorOf([] { ParsePointsCsv("id,x_mm,y_mm,z_mm\n1,1,1e400,3\n", "p.csv"); }),
+              HasSubstr("p.csv:2: field y_mm: not a number"));
+  EXPECT_THAT(ErrorOf([] {
+                ParseObservationsCsv("id,u_left,v_left,u_right,v_right\n1,1,2,3,-2e6\n", "o.csv");
+              }),
+              HasSubstr("o.csv:2: field v_right: -2e+06 px is beyond +-1e+06 px"));
+}
+
 TEST(MeasurementFile, JoinsByIdAndNamesStrays) {
   std::vector<RobotPose> poses(3);
   for (int i = 0; i < 3; ++i) {

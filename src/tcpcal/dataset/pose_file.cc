@@ -431,6 +431,24 @@ std::vector<RobotPose> ReadPoseFile(const std::filesystem::path& path, const Pos
   return ParsePoseFile(ReadFileToString(path), format, path.string(), options);
 }
 
+Rigid3 ParsePoseString(std::string_view text, const PoseFileFormat& format,
+                       const std::string& context, const PoseFileOptions& options) {
+  if (format.layout != PoseFileFormat::Layout::kJoints) {
+    return ParseVendorPose(format.convention, text, context);
+  }
+  if (options.robot == nullptr) ThrowInputError(context, 0, "", "joint angles need a robot model");
+  // A newline would start a second row of the one-row file below.
+  if (text.find_first_of("\r\n") != std::string_view::npos) {
+    ThrowInputError(context, 0, "", "expected one line of six joint angles");
+  }
+  std::string csv = "id,";
+  for (const std::string& c : PoseCsvColumns(format)) {
+    if (c != "id") csv += c + (c == "j6_deg" ? "\n" : ",");
+  }
+  csv += "start," + std::string(text) + "\n";
+  return ParsePoseFile(csv, format, context, options).front().base_from_flange;
+}
+
 std::string FormatPoseCsv(const std::vector<RobotPose>& poses, PoseConvention convention) {
   const std::vector<std::string> columns = CsvColumnsFor(convention);
   const bool euler = convention == PoseConvention::kKuka || convention == PoseConvention::kFanuc ||

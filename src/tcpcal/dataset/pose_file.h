@@ -94,6 +94,13 @@ std::vector<RobotPose> ParsePoseFile(std::string_view contents, const PoseFileFo
 std::vector<RobotPose> ReadPoseFile(const std::filesystem::path& path, const PoseFileFormat& format,
                                     const PoseFileOptions& options = {});
 
+// One pose given as a string (`tcpcal plan --start`): the vendor text of `format`'s convention
+// (ParseVendorPose, for the CSV and text layouts alike), or for `joints` six comma-separated
+// controller joint angles in degrees, read as one row of a joints file (the same limits and
+// FK). `context` prefixes every message ("--start: ...").
+Rigid3 ParsePoseString(std::string_view text, const PoseFileFormat& format,
+                       const std::string& context, const PoseFileOptions& options = {});
+
 // The CSV of a kCsv format for `poses` (header, then one row per pose with six decimals, as
 // FormatVendorPose prints them; the kind column when any pose has a kind). Reading it back
 // with ParsePoseFile gives the poses to the printed precision (docs/vendor-poses.md).

@@ -286,6 +286,66 @@ TEST(PoseFileErrors, ValuesOutOfRangeOrInTheWrongUnit) {
               HasSubstr("field x_m: unknown column 'x_m': pose format kuka has x_mm"));
 }
 
+// 1e308 used to pass the parser and abort the calibration with a CHECK in FitToRotation: every
+// format refuses it (and its relatives) at the line and field that hold it.
+TEST(PoseFileErrors, AbsurdNumbersInEveryFormat) {
+  const SerialChain robot = Irb2400();
+  for (const char* bad : {"1e308", "-1e308", "nan", "inf", "-inf", "1e400"}) {
+    const std::string b = bad;
+    EXPECT_THAT(CsvError("id,x_mm,y_mm,z_mm,q1,q2,q3,q4\na,1," + b + ",3,1,0,0,0\n"),
+                HasSubstr("poses.csv:2:"))
+        << bad;
+    EXPECT_THAT(CsvError("id,x_mm,y_mm,z_mm,q1,q2,q3,q4\na,1," + b + ",3,1,0,0,0\n"),
+                HasSubstr("y"))
+        << bad;
+    EXPECT_THAT(CsvError("id,x_mm,y_mm,z_mm,a_deg,b_deg,c_deg\na,1,2,3,0," + b + ",0\n", "kuka"),
+                HasSubstr("poses.csv:2:"))
+        << bad;
+    EXPECT_THAT(CsvError("id,x_mm,y_mm,z_mm,w_deg,p_deg,r_deg\na," + b + ",2,3,0,0,0\n", "fanuc"),
+                HasSubstr("poses.csv:2:"))
+        << bad;
+    EXPECT_THAT(
+        CsvError("id,x_mm,y_mm,z_mm,rx_deg,ry_deg,rz_deg\na,1,2," + b + ",0,0,0\n", "yaskawa"),
+        HasSubstr("poses.csv:2:"))
+        << bad;
+    EXPECT_THAT(CsvError("id,x_m,y_m,z_m,rx_rad,ry_rad,rz_rad\na,0.1,0,0," + b + ",0,0\n", "ur"),
+                HasSubstr("poses.csv:2:"))
+        << bad;
+    EXPECT_THAT(CsvError("id,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,j6_deg\na,0,0,0," + b + ",0,0\n",
+                         "joints", &robot),
+                HasSubstr("poses.csv:2: field j4_deg"))
+        << bad;
+    EXPECT_THAT(CsvError("p1 := [[0,0," + b + "],[1,0,0,0]];\n", "abb-text"),
+                HasSubstr("poses.csv:1: ABB pose: field z"))
+        << bad;
+  }
+  EXPECT_EQ(CsvError("id,x_mm,y_mm,z_mm,q1,q2,q3,q4\na,1,1e308,3,1,0,0,0\n"),
+            "poses.csv:2: ABB pose: field y: 1e+308 mm is beyond +-100000 mm: no robot cell is "
+            "larger than 100 m (a unit slip or a corrupt number?)");
+}
+
+TEST(PoseFileString, VendorTextOrJoints) {
+  const SerialChain robot = Irb2400();
+  const Rigid3 abb = ParsePoseString("[[1,2,3],[1,0,0,0]]", ParsePoseFileFormat("abb"), "--start");
+  EXPECT_EQ(abb.translation, Eigen::Vector3d(1, 2, 3));
+  const Rigid3 joints =
+      ParsePoseString("0,0,0,0,0,0", ParsePoseFileFormat("joints"), "--start", {&robot});
+  EXPECT_GT(joints.translation.norm(), 100.0);
+  EXPECT_THAT(ErrorOf([&] {
+                ParsePoseString("0,0,0,0,0,0\nb,1,2,3,4,5,6", ParsePoseFileFormat("joints"),
+                                "--start", {&robot});
+              }),
+              HasSubstr("--start: expected one line"));
+  EXPECT_THAT(
+      ErrorOf([&] { ParsePoseString("0,0,0,0,0,0", ParsePoseFileFormat("joints"), "--start"); }),
+      HasSubstr("--start: joint angles need a robot model"));
+  EXPECT_THAT(ErrorOf([&] {
+                ParsePoseString("{X 1e308,Y 0,Z 0,A 0,B 0,C 0}", ParsePoseFileFormat("kuka"),
+                                "--start");
+              }),
+              HasSubstr("--start: KUKA pose: field X: 1e+308 mm is beyond"));
+}
+
 TEST(PoseFileErrors, Joints) {
   const SerialChain robot = Irb2400();
   const std::string header = "id,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,j6_deg\n";

@@ -11,6 +11,13 @@
 namespace tcpcal {
 namespace {
 
+// A calibration board's corner grid and pitch: printed boards have at most a few dozen corners
+// a side and squares of millimetres to a decimetre. Beyond these the spec is a typo (and a
+// 100000x100000 grid would allocate 10^10 object points).
+constexpr int kMaxBoardSide = 1000;
+constexpr double kMinBoardPitch_mm = 0.1;
+constexpr double kMaxBoardPitch_mm = 1000.0;
+
 constexpr const char* kGrammar =
     "expected chessboard:COLSxROWS:SQUARE_MM or circles:COLSxROWS:SPACING_MM[:asym] "
     "(e.g. chessboard:9x6:25)";
@@ -112,11 +119,22 @@ BoardSpec ParseBoardSpec(std::string_view text, const std::string& field) {
                         "' is not COLSxROWS with both at least 2 (for a chessboard, count inner "
                         "corners)");
   }
+  if (*cols > kMaxBoardSide || *rows > kMaxBoardSide) {
+    ThrowInputError("", 0, field,
+                    quoted + ": size '" + std::string(parts[1]) + "' has a side beyond " +
+                        std::to_string(kMaxBoardSide) + ": no printed board has so many corners");
+  }
   const std::optional<double> pitch_mm = ParseLength(parts[2]);
   if (!pitch_mm || !std::isfinite(*pitch_mm) || *pitch_mm <= 0.0) {
     ThrowInputError(
         "", 0, field,
         quoted + ": pitch '" + std::string(parts[2]) + "' is not a positive length in mm");
+  }
+  if (*pitch_mm < kMinBoardPitch_mm || *pitch_mm > kMaxBoardPitch_mm) {
+    ThrowInputError("", 0, field,
+                    quoted + ": pitch '" + std::string(parts[2]) +
+                        "' mm is outside [0.1, 1000] mm: no printed board has such squares "
+                        "(metres or micrometres?)");
   }
   board.cols = *cols;
   board.rows = *rows;

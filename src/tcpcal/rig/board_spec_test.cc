@@ -50,6 +50,13 @@ TEST(BoardSpecTest, RejectsMalformedTextNamingThePart) {
       {"chessboard:9x6:25mm", "pitch '25mm'"},
       {"circles:4x11:15:asymm", "unexpected 'asymm'"},
       {"", "expected chessboard"},
+      {"chessboard:100000x100000:25", "has a side beyond 1000"},
+      {"chessboard:99999999999x6:25", "size '99999999999x6'"},
+      {"chessboard:9x6:1e308", "outside [0.1, 1000] mm"},
+      {"chessboard:9x6:-1e308", "pitch '-1e308'"},
+      {"chessboard:9x6:1e-320", "pitch '1e-320'"},
+      {"chessboard:9x6:nan", "pitch 'nan'"},
+      {"chessboard:9x6:inf", "pitch 'inf'"},
   };
   for (const auto& [text, expected] : cases) {
     try {
