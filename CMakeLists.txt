@@ -13,6 +13,20 @@ option(TCPCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(TCPCAL_BUILD_TESTS "Build the unit tests" ON)
 option(TCPCAL_BUILD_BENCH "Build the benchmarks" ON)
 option(TCPCAL_REQUIRE_TESTS "Fail the configure when the test tools are missing" OFF)
+option(TCPCAL_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh) and only them" OFF)
+if(TCPCAL_FUZZ)
+  # A separate build (build-fuzz) of the layers the parsers live in, every object instrumented
+  # for coverage and checked by ASan + UBSan; no tests, no CLI, no benchmarks.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TCPCAL_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(TCPCAL_BUILD_TESTS OFF)
+  set(TCPCAL_BUILD_BENCH OFF)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=alignment,null
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # as TCPCAL_SANITIZE, below
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings are errors for our own code only (third-party headers come in as SYSTEM).
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
@@ -64,12 +78,20 @@ include(cmake/TcpcalHelpers.cmake)
 # Layers, bottom to top (docs/architecture.md). Each links only the ones below it.
 set(TCPCAL_LAYERS util geometry camera robot tool vision rig calib sim plan controller dataset pipeline
     report capture)
+if(TCPCAL_FUZZ)
+  # The parsers' layers and what they link (dataset is the highest).
+  set(TCPCAL_LAYERS util geometry camera robot tool vision rig calib sim controller dataset)
+endif()
 foreach(layer IN LISTS TCPCAL_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/tcpcal/${layer}/CMakeLists.txt)
     add_subdirectory(src/tcpcal/${layer})
   endif()
 endforeach()
 
+if(TCPCAL_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(tools/tcpcal)
 # The report's rendering check needs Debian's chromium (scripts/install-deps.sh); label chromium.
 if(TCPCAL_BUILD_TESTS AND TARGET tcpcal_report)

@@ -17,6 +17,7 @@ if [ "${1:-}" = "--test" ]; then
   packages+=(
     clang-format libgtest-dev libgmock-dev googletest libbenchmark-dev
     chromium  # the report's rendering check
+    clang-14 libfuzzer-14-dev libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
   )
 fi
 

@@ -21,6 +21,7 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/capture/frame_quality.h"
 #include "tcpcal/capture/gige_camera.h"
+#include "tcpcal/capture/prompt_stop.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 
@@ -74,7 +75,11 @@ int RunCapture(const CaptureOptionsCli& o) {
   const bool interactive = o.interval_s == 0.0 && isatty(STDIN_FILENO) != 0;
   int next = 1;
   int failures = 0;
-  for (int k = 0; k < o.count; ++k) {
+  // A stop signal ends the loop before the next pair; the pairs written are kept, and the
+  // process exits within kPromptStopDeadline_s even in a grab from a camera that has gone.
+  PromptStop::SetExit(0);
+  PromptStop::Install(nullptr);
+  for (int k = 0; k < o.count && !PromptStop::Requested(); ++k) {
     char name[16];
     while (true) {
       std::snprintf(name, sizeof(name), "%03d.png", next);
@@ -95,6 +100,7 @@ int RunCapture(const CaptureOptionsCli& o) {
     if (!frame.ok()) {
       std::cout << "pair " << (k + 1) << ": grab failed: " << frame.status().message() << "\n";
       ++failures;
+      PromptStop::SetExit(1);
       continue;
     }
     for (const std::string& note : frame.value().notes) std::cout << "  " << note << "\n";

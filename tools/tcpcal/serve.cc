@@ -5,7 +5,6 @@
 // the TCP with its sigma is sent back. Runs until Ctrl-C (or, with --once, the first
 // successful calibration). Exit 0; 1 when --once ended without a calibration; 2 bad input
 // (including a camera that is not found, with the cameras Aravis sees).
-#include <csignal>
 #include <ctime>
 #include <iostream>
 #include <memory>
@@ -18,6 +17,7 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/capture/capture_session.h"
 #include "tcpcal/capture/gige_camera.h"
+#include "tcpcal/capture/prompt_stop.h"
 #include "tcpcal/capture/robot_link_server.h"
 #include "tcpcal/controller/tool_data.h"
 #include "tcpcal/util/input_error.h"
@@ -88,16 +88,22 @@ int RunServe(const ServeOptionsCli& o) {
   };
   RobotLinkServer server(server_options, &session);
   g_server = &server;
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  // A stop signal ends Serve() at once; the process exits within kPromptStopDeadline_s even
+  // when closing cameras that have gone away would keep it waiting for Aravis.
+  const std::string no_calibration =
+      "no calibration (the robot program did not send DONE); the poses are kept in " + o.out_dir +
+      ": `tcpcal calibrate " + o.out_dir + "` when complete";
+  PromptStop::SetExit(o.once ? 1 : 0, no_calibration);
+  PromptStop::Install(OnSignal);
   server.Serve();
   g_server = nullptr;
 
   if (!server.calibration()) {
-    std::cout << "no calibration (the robot program did not send DONE); the poses are kept in "
-              << o.out_dir << ": `tcpcal calibrate " << o.out_dir << "` when complete\n";
+    std::cout << no_calibration << "\n" << std::flush;
+    PromptStop::SetExit(o.once ? 1 : 0);
     return o.once ? 1 : 0;
   }
+  PromptStop::SetExit(0);
   const TcpEstimate& e = server.calibration()->Result();
   std::cout << "\nTCP " << Vec(e.tcp_in_flange, 4) << " ± " << Vec(e.tcp_sigma_mm, 4)
             << " mm, 95%: " << Fixed(e.tcp_95_radius_mm, 4) << " mm\n\nTool data:\n"

@@ -251,11 +251,11 @@ Camera ReadCamera(const RigFile& file, const std::string& m_key, const std::stri
 Rigid3 ReadRightFromLeft(const RigFile& file, std::vector<std::string>& notes) {
   const Eigen::Matrix3d r = file.MatrixOfSize("R", 3, 3);
   const Eigen::Vector3d t = file.Vector3("T");
+  static_assert(kMaxInputPosition_mm == 1e5, "the message below says 100000 mm");
   for (int i = 0; i < 3; ++i) {
     if (!(std::abs(t[i]) <= kMaxInputPosition_mm)) {
       file.Fail("T", "entry " + std::to_string(i) + " = " + FormatNumber(t[i]) +
-                         " mm is beyond +-" + FormatNumber(kMaxInputPosition_mm) +
-                         " mm: no stereo baseline is 100 m (T is in mm)");
+                         " mm is beyond +-100000 mm: no stereo baseline is 100 m (T is in mm)");
     }
   }
   const StatusOr<Rigid3> right_from_left = Rigid3::FromRotationMatrix(r, t);

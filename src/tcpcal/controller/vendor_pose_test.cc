@@ -345,7 +345,8 @@ TEST(VendorPoseTest, FormatsInEachVendorsSyntax) {
   const Rigid3 far(Eigen::Quaterniond::Identity(), {-1e300, 0, 0});
   const std::string text = FormatVendorPose(far, PoseConvention::kKuka);
   EXPECT_EQ(text.find('e'), std::string::npos) << text;
-  EXPECT_EQ(ParseVendorPose(PoseConvention::kKuka, text).translation.x(), -1e300);
+  // Reading it back is refused: no cell is that large (kMaxInputPosition_mm).
+  EXPECT_THROW(ParseVendorPose(PoseConvention::kKuka, text), InputError);
 }
 
 // ---------------------------------------------------------------------------------------------
