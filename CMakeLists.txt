@@ -30,7 +30,10 @@ endif()
 
 # Warnings are errors for our own code only (third-party headers come in as SYSTEM).
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
-set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
+set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND TCPCAL_WARNINGS -Wno-restrict)
+endif()
 if(TCPCAL_SANITIZE)
   # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++'s <regex> when the
   # sanitizers instrument it at -O1; the Release build keeps the warning as an error.

@@ -81,7 +81,8 @@ struct PoseFileOptions {
 
 // Parses `contents` of `format`; `file` names the source in every message. Throws InputError
 // "FILE:LINE: field FIELD: ..." for: a missing or unknown column, a row with the wrong number
-// of cells, a malformed or non-finite number, a quaternion that is not unit within 1e-3, a UR
+// of cells, a malformed or non-finite number, a position or angle beyond util/input_limits.h's
+// limits (1e5 mm, 3600 deg), a quaternion that is not unit within 1e-3, a UR
 // length beyond 5 m (millimetres), a UR column header in mm (x_mm) or a vendor header in
 // metres, an unknown kind, an empty or duplicate id, a joint outside the robot's limits,
 // `joints` without a robot, a text statement that is no pose of the vendor, and a file without
