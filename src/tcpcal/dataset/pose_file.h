@@ -81,7 +81,8 @@ struct PoseFileOptions {
 
 // Parses `contents` of `format`; `file` names the source in every message. Throws InputError
 // "FILE:LINE: field FIELD: ..." for: a missing or unknown column, a row with the wrong number
-// of cells, a malformed or non-finite number, a quaternion that is not unit within 1e-3, a UR
+// of cells, a malformed or non-finite number, a position or angle beyond util/input_limits.h's
+// limits (1e5 mm, 3600 deg), a quaternion that is not unit within 1e-3, a UR
 // length beyond 5 m (millimetres), a UR column header in mm (x_mm) or a vendor header in
 // metres, an unknown kind, an empty or duplicate id, a joint outside the robot's limits,
 // `joints` without a robot, a text statement that is no pose of the vendor, and a file without
@@ -93,6 +94,13 @@ std::vector<RobotPose> ParsePoseFile(std::string_view contents, const PoseFileFo
 // ReadFileToString + ParsePoseFile (throws InputError naming the path when unreadable).
 std::vector<RobotPose> ReadPoseFile(const std::filesystem::path& path, const PoseFileFormat& format,
                                     const PoseFileOptions& options = {});
+
+// One pose given as a string (`tcpcal plan --start`): the vendor text of `format`'s convention
+// (ParseVendorPose, for the CSV and text layouts alike), or for `joints` six comma-separated
+// controller joint angles in degrees, read as one row of a joints file (the same limits and
+// FK). `context` prefixes every message ("--start: ...").
+Rigid3 ParsePoseString(std::string_view text, const PoseFileFormat& format,
+                       const std::string& context, const PoseFileOptions& options = {});
 
 // The CSV of a kCsv format for `poses` (header, then one row per pose with six decimals, as
 // FormatVendorPose prints them; the kind column when any pose has a kind). Reading it back
