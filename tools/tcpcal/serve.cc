@@ -41,7 +41,7 @@ struct ServeOptionsCli {
 
 RobotLinkServer* g_server = nullptr;
 
-void OnSignal(int) {
+void OnSignal() {
   if (g_server != nullptr) g_server->Stop();
 }
 

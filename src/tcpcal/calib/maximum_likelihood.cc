@@ -216,6 +216,37 @@ StatusOr<CellAndTcp> Initialise(const std::vector<PointSample>& points,
   return SolveLinearMethod(points, options.linear);
 }
 
+// The final misfit test: the residuals against the noise model (chi2/dof at p < 1e-3). When they
+// exceed it, the warning gives the factor and the likely causes, and the covariance is inflated
+// by chi2/dof when options ask (the sigma the observed scatter supports).
+void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& covariance,
+                      TcpEstimate* estimate) {
+  if (estimate->dof <= 0) return;
+  const double cdf = ChiSquareCdf(estimate->chi2, estimate->dof);
+  const double ratio = estimate->chi2 / estimate->dof;
+  const double factor = std::sqrt(ratio);
+  if (cdf > 1.0 - kMisfitProbability) {
+    estimate->misfit_factor = factor;
+    std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " + FormatG(factor) +
+                    " (chi2 " + FormatG(estimate->chi2, 4) + " for " +
+                    std::to_string(estimate->dof) + " dof, p < " + FormatG(kMisfitProbability) +
+                    "): the robot's kinematic model is off (its error is systematic: every "
+                    "pose's residual grows alike), or the noise model (pixel noise, robot "
+                    "repeatability) is set too low";
+    if (options.inflate_covariance_on_misfit) {
+      estimate->SetCovariance(covariance * ratio);
+      w += "; the reported sigmas are inflated by that factor, to the scatter the residuals show";
+    } else {
+      w += "; the reported sigmas assume the noise model and are likely too small by that factor";
+    }
+    estimate->warnings.push_back(w);
+  } else if (cdf < kMisfitProbability) {
+    estimate->warnings.push_back(
+        "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
+        FormatG(factor) + "): the reported sigmas are likely pessimistic by about that factor");
+  }
+}
+
 template <class Traits>
 StatusOr<TcpEstimate> RunMl(const Traits& traits,
                             const std::vector<typename Traits::Sample>& samples,
@@ -276,6 +307,7 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   rejection.outlier_probability = options.outlier_probability;
   rejection.min_poses = min_poses;
   rejection.residual_unit = K == 4 ? "px" : "mm";
+  rejection.num_parameters = num_free;
   const StatusOr<OutlierRejection> rejected_or = SolveRejectingOutliers(
       ids, rejection,
       {.solve = [&](const std::vector<bool>& used,
@@ -312,23 +344,7 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   if (!evaluated.ok()) return evaluated;
   estimate.warnings = rejected_or->Warnings();
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
-  if (estimate.dof > 0) {
-    const double cdf = ChiSquareCdf(estimate.chi2, estimate.dof);
-    const double factor = std::sqrt(estimate.chi2 / estimate.dof);
-    if (cdf > 1.0 - 1e-3) {
-      estimate.warnings.push_back(
-          "the residuals are larger than the noise model predicts (chi2 " +
-          FormatG(estimate.chi2, 4) + " for " + std::to_string(estimate.dof) +
-          " dof, sqrt(chi2/dof) = " + FormatG(factor) +
-          "): the reported sigmas assume the model and are likely too small by about that "
-          "factor; check --sigma-px / --robot-sigma-mm / --robot-sigma-deg, the rig and the "
-          "poses");
-    } else if (cdf < 1e-3) {
-      estimate.warnings.push_back(
-          "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
-          FormatG(factor) + "): the reported sigmas are likely pessimistic by about that factor");
-    }
-  }
+  AddMisfitVerdict(options, *cov, &estimate);
   return estimate;
 }
 

@@ -60,8 +60,19 @@ struct MaximumLikelihoodOptions {
   std::optional<CellAndTcp> initial;
   ObservabilityOptions observability;
   LinearMethodOptions linear;
+  // The outlier test is scaled by the residuals' own chi-square scale (outlier_rejection.h).
+  // When the final residuals exceed the noise model (chi2/dof, p < kMisfitProbability), multiply
+  // the covariance by chi2/dof: the sigma the observed scatter supports (the residuals of a
+  // robot whose kinematic model is off are systematic and inflate every pose alike; the model's
+  // sigma would then claim an accuracy the data contradict). false: keep the model's sigma.
+  bool inflate_covariance_on_misfit = true;
   void Check() const;
 };
+
+// The significance of the final misfit test, and the start of its warning (which the callers
+// may look for).
+inline constexpr double kMisfitProbability = 1e-3;
+inline constexpr const char* kResidualsExceedNoiseModel = "the residuals exceed the noise model";
 
 StatusOr<TcpEstimate> EstimateTcpMaximumLikelihood(const StereoRig& rig,
                                                    const std::vector<PixelSample>& pixels,

@@ -1,5 +1,6 @@
 #include "tcpcal/calib/outlier_rejection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -33,11 +34,36 @@ bool Worse(const Tested& a, const Tested& b) {
   return a.fit.chi2 / a.fit.dof > b.fit.chi2 / b.fit.dof;
 }
 
+double Median(std::vector<double> v) {
+  TCPCAL_CHECK(!v.empty());
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  if (v.size() % 2 == 1) return v[mid];
+  return 0.5 * (v[mid] + *std::max_element(v.begin(), v.begin() + mid));
+}
+
+// The data's chi-square scale over the used poses (see the header), >= 1.
+double DataScale2(const std::vector<PoseFit>& fits, int num_parameters) {
+  if (fits.empty()) return 1.0;
+  std::vector<double> ratios;
+  int components = 0;
+  for (const PoseFit& f : fits) {
+    components += f.dof;
+    ratios.push_back(std::isfinite(f.chi2) ? f.chi2 / ChiSquareMedian(f.dof)
+                                           : std::numeric_limits<double>::infinity());
+  }
+  const double left = 1.0 - static_cast<double>(num_parameters) / components;
+  if (left <= 0.05) return 1.0;  // too few residuals beyond the parameters to judge a scale
+  const double scale2 = Median(ratios) / left;
+  return std::isfinite(scale2) ? std::max(1.0, scale2) : 1.0;
+}
+
 }  // namespace
 
 void OutlierRejectionOptions::Check() const {
   TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 1.0);
   TCPCAL_CHECK(min_poses >= 1);
+  TCPCAL_CHECK(num_parameters >= 0);
 }
 
 std::vector<std::string> OutlierRejection::RejectedIds() const {
@@ -58,24 +84,32 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
                                                   const OutlierRejectionCallbacks& callbacks) {
   options.Check();
   TCPCAL_CHECK(callbacks.solve && callbacks.fit && callbacks.observable);
+  TCPCAL_CHECK(options.excluded.empty() || options.excluded.size() == pose_ids.size());
   OutlierRejection out;
   out.used.assign(pose_ids.size(), true);
+  for (size_t i = 0; i < options.excluded.size(); ++i) out.used[i] = !options.excluded[i];
   Status s = callbacks.solve(out.used, options.reject_outliers);
   if (!s.ok()) return s;
   while (options.reject_outliers) {
     Tested worst;
     int n_used = 0;
+    std::vector<PoseFit> fits;
     for (size_t i = 0; i < pose_ids.size(); ++i) {
       if (!out.used[i]) continue;
       ++n_used;
       Tested t{static_cast<int>(i), callbacks.fit(static_cast<int>(i)), 0.0};
       TCPCAL_CHECK(t.fit.dof >= 1);
       if (std::isnan(t.fit.chi2)) t.fit.chi2 = std::numeric_limits<double>::infinity();
-      if (std::isfinite(t.fit.chi2)) t.tail = 1.0 - ChiSquareCdf(t.fit.chi2, t.fit.dof);
+      fits.push_back(t.fit);
       if (worst.index < 0 || Worse(t, worst)) worst = t;
     }
     if (worst.index < 0) break;
-    const double threshold = ChiSquareQuantile(1.0 - options.outlier_probability, worst.fit.dof);
+    out.scale2 = options.scale_from_data ? DataScale2(fits, options.num_parameters) : 1.0;
+    if (std::isfinite(worst.fit.chi2)) {
+      worst.tail = 1.0 - ChiSquareCdf(worst.fit.chi2 / out.scale2, worst.fit.dof);
+    }
+    const double threshold =
+        ChiSquareQuantile(1.0 - options.outlier_probability, worst.fit.dof) * out.scale2;
     if (worst.fit.chi2 <= threshold) break;
 
     OutlierVerdict v{worst.index, pose_ids[worst.index], worst.fit, threshold, false, ""};
@@ -102,8 +136,10 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
     v.rejected = true;
     v.reason = "rejected pose " + id + " as an outlier: chi2 " + FormatG(worst.fit.chi2, 4) +
                " > " + FormatG(threshold, 4) + " (dof " + dof + ", p < " +
-               FormatG(options.outlier_probability) + "), RMS residual " +
-               FormatG(worst.fit.rms, 4) + " " + options.residual_unit;
+               FormatG(options.outlier_probability) +
+               (out.scale2 > 1.0 ? ", at the residuals' own scale " + FormatG(out.scale2) + " x"
+                                 : std::string()) +
+               "), RMS residual " + FormatG(worst.fit.rms, 4) + " " + options.residual_unit;
     out.verdicts.push_back(v);
     s = callbacks.solve(out.used, true);
     if (!s.ok()) return s;

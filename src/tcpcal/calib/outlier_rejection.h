@@ -3,7 +3,8 @@
 //
 //   solve (under a robust loss when rejecting); then, while rejecting:
 //     the worst used pose by its chi-square test (whitened squared residual against the
-//     (1 - alpha) quantile of chi-square with its dof); stop when it passes;
+//     (1 - alpha) quantile of chi-square with its dof, times the data's own scale below);
+//     stop when it passes;
 //     keep it, with a warning, when rejecting it would leave fewer than min_poses poses or
 //     when the design without it fails the observability check (the reason is the check's);
 //     otherwise reject it and solve again (robust);
@@ -14,6 +15,15 @@
 // the same dof that is the largest chi2, which also orders the gross outliers whose tail
 // probabilities underflow to 0 (between different dofs those go by the largest chi2 / dof). A
 // pose whose chi2 is not finite (not predictable, e.g. behind a camera) is the worst of all.
+//
+// The scale (docs/solvers.md, "Robust start and the scale of the residuals"): a gross outlier is
+// one far outside the bulk of the data at the scale the data show, not at the scale the noise
+// model declares. With scale_from_data, the threshold is multiplied by
+//   scale2 = max(1, median over the used poses of chi2_i / (median of chi-square(dof_i) * c)),
+// c = 1 - num_parameters / (total residual components), the share of the residuals' dof the
+// fit leaves. A set whose residuals are all inflated alike (a kinematic error of the robot, a
+// noise model set too low) then keeps its poses, and the final misfit test (the solver's) says
+// so; a pose far from the bulk is still rejected.
 //
 // The solvers supply the problem as callbacks that share their current estimate: `solve`
 // updates it, `fit` and `observable` read it.
@@ -36,6 +46,13 @@ struct OutlierRejectionOptions {
   int min_poses = 5;
   // The unit of PoseFit::rms in the messages: "px" or "mm".
   std::string residual_unit = "px";
+  // Scale the test by the data's own chi-square scale (above); false: the noise model's.
+  bool scale_from_data = true;
+  // The estimated parameters, for the residual dof of the scale (9 for a TCP and a cell).
+  int num_parameters = 0;
+  // Poses left out from the start (e.g. gross outliers of a robust start): never used, never
+  // tested. Empty, or one entry per pose.
+  std::vector<bool> excluded;
   void Check() const;
 };
 
@@ -70,6 +87,7 @@ struct OutlierVerdict {
 
 struct OutlierRejection {
   std::vector<bool> used;                        // per pose, after the rejections
+  double scale2 = 1.0;                           // the data's chi-square scale at the end
   std::vector<OutlierVerdict> verdicts;          // in the order they were reached
   std::vector<std::string> RejectedIds() const;  // in order of rejection
   std::vector<std::string> Warnings() const;     // every verdict's reason, in order

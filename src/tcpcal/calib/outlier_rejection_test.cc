@@ -56,8 +56,9 @@ std::vector<std::string> Ids(int n) {
   return ids;
 }
 
-// chi2 well inside the test for dof 4 (the 99.9 % quantile is 18.47).
-PoseFit Good(int dof = 4) { return {static_cast<double>(dof), dof, 0.1}; }
+// A pose that fits as a typical good pose does: chi2 at the median of chi-square(dof), well
+// inside the test (the 99.9 % quantile is 18.47 for dof 4), and a data scale of 1.
+PoseFit Good(int dof = 4) { return {ChiSquareMedian(dof), dof, 0.1}; }
 
 TEST(OutlierRejection, RejectsTheWorstOneAtATimeThenSolvesPlainly) {
   FakeSolver fake;
@@ -90,6 +91,34 @@ TEST(OutlierRejection, RejectsTheWorstOneAtATimeThenSolvesPlainly) {
   EXPECT_EQ(r->Warnings()[0],
             "rejected pose p2 as an outlier: chi2 500 > 18.47 (dof 4, p < 0.001), RMS residual "
             "2.5 px");
+}
+
+// A noise model set ten times too low (or a robot whose kinematic model is off) inflates every
+// pose alike: the test follows the data's scale and keeps them all, while a pose far from the
+// bulk is still rejected; with the noise model's scale every pose would fail.
+TEST(OutlierRejection, UniformlyInflatedPosesKeepTheirPlaceAtTheDataScale) {
+  FakeSolver fake;
+  fake.fits.assign(10, {100.0 * ChiSquareMedian(4), 4, 1.0});
+  fake.fits[4] = {100.0 * ChiSquareQuantile(0.99, 4), 4, 4.0};  // inside, at the scale
+  fake.fits[7] = {1e6, 4, 500.0};                               // far outside
+  const StatusOr<OutlierRejection> r =
+      SolveRejectingOutliers(Ids(10), OutlierRejectionOptions{}, fake.Callbacks());
+  ASSERT_TRUE(r.ok());
+  EXPECT_THAT(r->RejectedIds(), ElementsAre("p7"));
+  EXPECT_NEAR(r->scale2, 100.0, 1e-6);
+  EXPECT_THAT(r->Warnings()[0], HasSubstr("at the residuals' own scale 100 x"));
+
+  FakeSolver model_scale;
+  model_scale.fits = fake.fits;
+  OutlierRejectionOptions no_scale;
+  no_scale.scale_from_data = false;
+  no_scale.min_poses = 9;
+  const StatusOr<OutlierRejection> m =
+      SolveRejectingOutliers(Ids(10), no_scale, model_scale.Callbacks());
+  ASSERT_TRUE(m.ok());
+  ASSERT_EQ(m->verdicts.size(), 2u);  // p7 rejected, then the next kept only by min_poses
+  EXPECT_TRUE(m->verdicts[0].rejected);
+  EXPECT_FALSE(m->verdicts[1].rejected);
 }
 
 TEST(OutlierRejection, StopsWhenTheWorstPassesAndOffTestsNothing) {

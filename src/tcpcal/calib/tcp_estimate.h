@@ -54,10 +54,13 @@ struct TcpEstimate {
   // (GaussianBallRadius), mm.
   double tcp_95_radius_mm = 0.0;
 
-  std::string residual_unit = "px";         // "px" (pixel samples) or "mm" (point samples)
-  double rms = 0.0;                         // RMS residual component over the poses used
-  double chi2 = 0.0;                        // sum of whitened squared residuals over the poses used
-  int dof = 0;                              // residual components minus free parameters
+  std::string residual_unit = "px";  // "px" (pixel samples) or "mm" (point samples)
+  double rms = 0.0;                  // RMS residual component over the poses used
+  double chi2 = 0.0;                 // sum of whitened squared residuals over the poses used
+  int dof = 0;                       // residual components minus free parameters
+  // sqrt(chi2 / dof) when the residuals exceed the noise model (the final misfit test failed:
+  // the covariance is then inflated by its square, maximum_likelihood.h); 0 when they do not.
+  double misfit_factor = 0.0;
   std::vector<PoseResidual> residuals;      // every pose, in input order
   std::vector<std::string> poses_used;      // ids
   std::vector<std::string> rejected_poses;  // ids, in order of rejection

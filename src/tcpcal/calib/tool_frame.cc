@@ -638,6 +638,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   rejection.outlier_probability = options.outlier_probability;
   rejection.min_poses = min_poses;
   rejection.residual_unit = "px";
+  rejection.num_parameters = solver.NumFree();
   const StatusOr<OutlierRejection> rejected_or = SolveRejectingOutliers(
       ids, rejection,
       {.solve = [&](const std::vector<bool>& used,

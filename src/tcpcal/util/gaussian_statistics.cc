@@ -162,4 +162,10 @@ double GaussianBallRadius(const Eigen::Matrix3d& covariance, double probability)
   return 0.5 * (lo + hi);
 }
 
+double ChiSquareMedian(double dof) {
+  TCPCAL_CHECK(dof > 0.0);
+  const double a = 2.0 / (9.0 * dof);
+  return dof * std::pow(1.0 - a, 3);
+}
+
 }  // namespace tcpcal

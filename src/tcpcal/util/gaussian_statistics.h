@@ -16,6 +16,11 @@ double ChiSquareCdf(double x, int dof);
 // relative; chi-square(3) at 0.95 is 7.814728.
 double ChiSquareQuantile(double probability, int dof);
 
+// The median of chi-square(dof) for a real dof > 0, by the Wilson-Hilferty approximation
+// dof (1 - 2 / (9 dof))^3 (within 1 % of the exact median for dof >= 1): the scale reference of
+// robust chi-square statistics.
+double ChiSquareMedian(double dof);
+
 // P(|e| <= radius) for e ~ N(0, covariance), a 3x3 symmetric positive semi-definite covariance.
 // |e|^2 = sum_k lambda_k z_k^2 over the covariance's eigenvalues, so the probability is
 //   E_{z2,z3}[ erf( sqrt((r^2 - l2 z2^2 - l3 z3^2) / (2 l1)) ) ]  (l1 the largest),

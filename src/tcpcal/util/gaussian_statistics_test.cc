@@ -54,5 +54,12 @@ TEST(GaussianBall, AnisotropicAgreesWithMonteCarlo) {
   EXPECT_GT(r, 1.959964 * 0.2);
 }
 
+TEST(ChiSquareMedian, MatchesTheDistribution) {
+  for (const double dof : {1.0, 2.0, 3.0, 4.0, 10.0}) {
+    const int k = static_cast<int>(dof);
+    EXPECT_NEAR(ChiSquareCdf(ChiSquareMedian(dof), k), 0.5, 0.01) << dof;
+  }
+}
+
 }  // namespace
 }  // namespace tcpcal
