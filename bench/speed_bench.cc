@@ -3,7 +3,7 @@
 //    camera: 6 mm disk, blur 0.7 px, 2 DN), full frame and with an ROI hint around where the
 //    target is expected, beside OpenCV's SimpleBlobDetector and cv::fitEllipse on the Otsu
 //    contour over the full frame (the centre_accuracy program compares their accuracy);
-//  - target detection in one cluttered 1280x1024 image (vision/testing/cluttered_view.h: the
+//  - target detection in one cluttered 1280x1024 image (sim/testing/cluttered_view.h: the
 //    6 mm disk on an 18 mm dark plate with four 2.5 mm screws, textured background with round
 //    parts, lighting gradient, glints; paper-2015 left camera, 165 mm, tilt 20 deg), full frame:
 //    the detector as it is (nested blobs, two Otsu levels), with one level, and the outermost
@@ -34,7 +34,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/target_detector.h"
-#include "tcpcal/vision/testing/cluttered_view.h"
+#include "tcpcal/sim/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {

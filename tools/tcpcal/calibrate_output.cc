@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "calibrate_json.h"
 #include "cli_format.h"
 #include "history_flags.h"
 #include "tcpcal/controller/tool_data.h"
@@ -23,22 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::ordered_json EstimateJson(const TcpEstimate& e) {
-  const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
-  const Eigen::Vector3d& t = e.sensor_from_base.translation;
-  nlohmann::ordered_json j;
-  j["method"] = TcpMethodName(e.method);
-  j["tcp_mm"] = {e.tcp_in_flange.x(), e.tcp_in_flange.y(), e.tcp_in_flange.z()};
-  j["tcp_sigma_mm"] = {e.tcp_sigma_mm.x(), e.tcp_sigma_mm.y(), e.tcp_sigma_mm.z()};
-  j["tcp_95_radius_mm"] = e.tcp_95_radius_mm;
-  j["sensor_from_base"] = {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                           {"translation_mm", {t.x(), t.y(), t.z()}}};
-  j[e.residual_unit == "px" ? "rms_px" : "rms_mm"] = e.rms;
-  j["poses_used"] = e.poses_used.size();
-  j["rejected_poses"] = e.rejected_poses;
-  return j;
-}
-
 // The quality gate (pipeline/calibration_methods.h TcpSigmaGate) as the outputs word it.
 std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpEstimate& e) {
   const std::optional<SigmaGate> gate = TcpSigmaGate(e, cli.max_sigma_mm);
@@ -49,38 +34,6 @@ std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpE
   out.detail = "largest sigma " + Fixed(gate->largest_mm, 4) + " mm (" +
                std::string(1, "xyz"[gate->axis]) + ")";
   return out;
-}
-
-// Per pose, target and camera: how many candidates the detector saw and accepted, the evidence
-// that chose the target, and the image-quality signals (docs/cli.md, `detection`).
-nlohmann::ordered_json DetectionJson(const ImageDataset& dataset) {
-  const auto number = [](double x) {
-    return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-  };
-  const auto camera = [&](const CameraDetection& d) {
-    nlohmann::ordered_json c = {{"candidates", d.num_candidates},
-                                {"accepted", d.num_accepted},
-                                {"identification", d.identification}};
-    if (d.found) {
-      c["contrast_dn"] = number(d.target.quality.contrast_dn);
-      c["edge_width_px"] = number(d.target.quality.edge_width_px);
-      c["saturated_fraction"] = number(d.target.quality.saturated_fraction);
-    }
-    return c;
-  };
-  nlohmann::ordered_json poses = nlohmann::ordered_json::array();
-  for (const DatasetPose& p : dataset.poses) {
-    nlohmann::ordered_json targets = nlohmann::ordered_json::array();
-    for (const TargetDetection& t : p.targets) {
-      targets.push_back({{"id", t.target_id},
-                         {"evidence", IdentificationEvidenceName(t.evidence)},
-                         {"evidence_detail", t.evidence_text},
-                         {"left", camera(t.left)},
-                         {"right", camera(t.right)}});
-    }
-    poses.push_back({{"id", p.pose.id}, {"used", p.used()}, {"targets", targets}});
-  }
-  return poses;
 }
 
 nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& e,
@@ -238,15 +191,6 @@ std::optional<NormalAxisEstimate> DiskAxis(const CalibrationRun& run,
     return std::nullopt;
   }
   return **run.images->disk_axis;
-}
-
-nlohmann::ordered_json DiskAxisJson(const NormalAxisEstimate& a) {
-  return {{"axis_in_flange", {a.axis_in_flange.x(), a.axis_in_flange.y(), a.axis_in_flange.z()}},
-          {"sigma_deg", a.sigma_deg},
-          {"angle_to_flange_z_deg", a.angle_to_flange_z_deg},
-          {"scatter_rms_deg", a.scatter_rms_deg},
-          {"poses", a.poses},
-          {"note", "the disk's normal: the tool axis only if the disk is mounted square to it"}};
 }
 
 }  // namespace

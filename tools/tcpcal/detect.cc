@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli_format.h"
+#include "number_list.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -41,28 +42,6 @@ struct DetectOptionsCli {
   std::string roi;  // "X,Y,W,H"
   bool json = false;
 };
-
-// Comma-separated numbers; throws InputError naming the flag.
-std::vector<double> ParseNumbers(const std::string& flag, const std::string& text, int count,
-                                 const std::string& example) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string part;
-  auto fail = [&] { throw InputError(flag + ": expected " + example + ", got '" + text + "'"); };
-  while (std::getline(ss, part, ',')) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      fail();
-    }
-    if (part.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v)) fail();
-    values.push_back(v);
-  }
-  if (static_cast<int>(values.size()) != count) fail();
-  return values;
-}
 
 std::string Px(const Eigen::Vector2d& p, int decimals = 3) {
   return "(" + Fixed(p.x(), decimals) + ", " + Fixed(p.y(), decimals) + ")";

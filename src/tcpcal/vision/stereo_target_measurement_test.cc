@@ -7,7 +7,7 @@
 
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/util/units.h"
-#include "tcpcal/vision/testing/cluttered_view.h"
+#include "tcpcal/sim/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {

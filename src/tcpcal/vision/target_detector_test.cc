@@ -11,7 +11,7 @@
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
-#include "tcpcal/vision/testing/cluttered_view.h"
+#include "tcpcal/sim/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {

@@ -1,0 +1,24 @@
+// The JSON pieces of `tcpcal calibrate`'s result (docs/cli.md, "calibrate --json"): an
+// estimate, the per-pose detection record, the one-disk axis.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "tcpcal/calib/normal_axis.h"
+#include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/pipeline/image_dataset.h"
+
+namespace tcpcal::cli {
+
+// method, tcp_mm, tcp_sigma_mm, tcp_95_radius_mm, sensor_from_base, rms_px (or rms_mm),
+// poses_used, rejected_poses.
+nlohmann::ordered_json EstimateJson(const TcpEstimate& e);
+
+// Per pose, target and camera: how many candidates the detector saw and accepted, the evidence
+// that chose the target, and the image-quality signals (docs/cli.md, `detection`).
+nlohmann::ordered_json DetectionJson(const ImageDataset& dataset);
+
+// axis_in_flange, sigma_deg, angle_to_flange_z_deg, scatter_rms_deg, poses, note.
+nlohmann::ordered_json DiskAxisJson(const NormalAxisEstimate& a);
+
+}  // namespace tcpcal::cli
