@@ -31,10 +31,10 @@
 #include "tcpcal/pipeline/dataset_calibration.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/sim/synthetic_scene.h"
+#include "tcpcal/sim/testing/cluttered_view.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/target_detector.h"
-#include "tcpcal/sim/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {

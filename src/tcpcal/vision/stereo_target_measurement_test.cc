@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "tcpcal/camera/stereo_rig.h"
-#include "tcpcal/util/units.h"
 #include "tcpcal/sim/testing/cluttered_view.h"
+#include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {

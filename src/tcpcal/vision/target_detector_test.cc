@@ -9,9 +9,9 @@
 
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/sim/renderer.h"
+#include "tcpcal/sim/testing/cluttered_view.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
-#include "tcpcal/sim/testing/cluttered_view.h"
 
 namespace tcpcal {
 namespace {
