@@ -46,6 +46,7 @@
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/number_format.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 #include "tcpcal/vision/target_detector.h"
@@ -268,18 +269,9 @@ SettingResult RunSetting(const Setting& setting, const Flags& flags) {
   return out;
 }
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
-
 std::string VectorText(const Eigen::Vector3d& v, int digits) {
-  return "(" + Fixed(v.x(), digits) + ", " + Fixed(v.y(), digits) + ", " + Fixed(v.z(), digits) +
-         ")";
+  return "(" + FormatFixed(v.x(), digits) + ", " + FormatFixed(v.y(), digits) + ", " +
+         FormatFixed(v.z(), digits) + ")";
 }
 
 void PrintTableHeader(const std::string& sweep) {
@@ -316,9 +308,9 @@ void PrintSettingRows(const SettingResult& r) {
     }
     const double centre = m == kMlRawMethod ? r.raw_centre_sigma_px : r.centre_sigma_px;
     std::cout << "| " << r.setting.label << " | " << kMethodNames[m] << " | " << ok.size() << "/"
-              << r.simulated << " | " << Fixed(centre, 3) << " | ";
+              << r.simulated << " | " << FormatFixed(centre, 3) << " | ";
     if (ok.empty()) {
-      std::cout << "n/a | n/a | n/a | n/a | " << (r.crlb_mm ? Fixed(*r.crlb_mm, 4) : "n/a")
+      std::cout << "n/a | n/a | n/a | n/a | " << (r.crlb_mm ? FormatFixed(*r.crlb_mm, 4) : "n/a")
                 << " | n/a |\n";
       continue;
     }
@@ -336,9 +328,10 @@ void PrintSettingRows(const SettingResult& r) {
     double spread = 0.0;
     for (const MethodTrial* t : ok) spread += (t->error_mm - mean).squaredNorm();
     const double empirical = ok.size() > 1 ? std::sqrt(spread / (n - 1.0)) : NAN;
-    std::cout << Fixed(rms, 4) << " | " << VectorText(mean, 4) << " | " << Fixed(reported, 4)
-              << " | " << Fixed(empirical, 4) << " | " << (r.crlb_mm ? Fixed(*r.crlb_mm, 4) : "n/a")
-              << " | " << (r.crlb_mm ? Fixed(rms / *r.crlb_mm, 2) : "n/a") << " |\n";
+    std::cout << FormatFixed(rms, 4) << " | " << VectorText(mean, 4) << " | "
+              << FormatFixed(reported, 4) << " | " << FormatFixed(empirical, 4) << " | "
+              << (r.crlb_mm ? FormatFixed(*r.crlb_mm, 4) : "n/a") << " | "
+              << (r.crlb_mm ? FormatFixed(rms / *r.crlb_mm, 2) : "n/a") << " |\n";
   }
 }
 
@@ -370,7 +363,7 @@ std::vector<Sweep> MakeSweeps() {
     for (double dn : {1.0, 2.0, 4.0}) {
       Setting s = Baseline();
       s.sim.render.read_noise_dn = dn;
-      s.label = Fixed(dn, 0) + " DN";
+      s.label = FormatFixed(dn, 0) + " DN";
       w.settings.push_back(s);
     }
     sweeps.push_back(w);
@@ -380,7 +373,7 @@ std::vector<Sweep> MakeSweeps() {
     for (double deg : {15.0, 25.0, 40.0}) {
       Setting s = Baseline();
       s.sim.trajectory.tilt_rad = deg * kDegToRad;
-      s.label = Fixed(deg, 0) + " deg";
+      s.label = FormatFixed(deg, 0) + " deg";
       w.settings.push_back(s);
     }
     sweeps.push_back(w);
@@ -409,7 +402,7 @@ std::vector<Sweep> MakeSweeps() {
       s.robot_sigma_mm = mm;
       s.sim.repeatability.position_sigma_mm = mm;
       s.sim.repeatability.rotation_sigma_rad = mm * kRobotDegPerMm * kDegToRad;
-      s.label = Fixed(mm, 2) + " mm";
+      s.label = FormatFixed(mm, 2) + " mm";
       w.settings.push_back(s);
     }
     sweeps.push_back(w);
@@ -467,7 +460,7 @@ struct Cache {
       if (k == key) return r;
     }
     results.emplace_back(key, RunSetting(s, flags));
-    std::cerr << "  " << s.label << ": " << Fixed(results.back().second.seconds, 1) << " s\n";
+    std::cerr << "  " << s.label << ": " << FormatFixed(results.back().second.seconds, 1) << " s\n";
     return results.back().second;
   }
 };
@@ -521,10 +514,10 @@ void PrintRepeatability(const Flags& flags, Cache* cache) {
     double mean = 0.0;
     for (double v : metrics) mean += v;
     mean /= static_cast<double>(metrics.size());
-    std::cout << "| " << kMethodNames[m] << " | " << metrics.size() << " | " << Fixed(mean, 5)
-              << " | " << Fixed(*std::min_element(metrics.begin(), metrics.end()), 5) << " | "
-              << Fixed(*std::max_element(metrics.begin(), metrics.end()), 5) << " | "
-              << Fixed(0.4411 / mean, 0) << "x |\n";
+    std::cout << "| " << kMethodNames[m] << " | " << metrics.size() << " | " << FormatFixed(mean, 5)
+              << " | " << FormatFixed(*std::min_element(metrics.begin(), metrics.end()), 5) << " | "
+              << FormatFixed(*std::max_element(metrics.begin(), metrics.end()), 5) << " | "
+              << FormatFixed(0.4411 / mean, 0) << "x |\n";
   }
 }
 
@@ -597,10 +590,10 @@ void PrintContact(const Flags& flags) {
     for (double v : metrics) metric += v;
     metric = metrics.empty() ? NAN : metric / static_cast<double>(metrics.size());
     const double n = std::max(ok, 1);
-    std::cout << "| " << Fixed(error_mm, 1) << " mm | " << ok << "/" << runs << " | "
-              << Fixed(std::sqrt(sq / n), 3) << " | " << VectorText(mean / n, 3) << " | "
-              << Fixed(reported / n, 3) << " | " << Fixed(residual / n, 3) << " | "
-              << Fixed(metric, 4) << " |\n";
+    std::cout << "| " << FormatFixed(error_mm, 1) << " mm | " << ok << "/" << runs << " | "
+              << FormatFixed(std::sqrt(sq / n), 3) << " | " << VectorText(mean / n, 3) << " | "
+              << FormatFixed(reported / n, 3) << " | " << FormatFixed(residual / n, 3) << " | "
+              << FormatFixed(metric, 4) << " |\n";
   }
 }
 
@@ -657,7 +650,7 @@ int Main(int argc, char** argv) {
   if (flags.table == "all" || flags.table == "repeatability") PrintRepeatability(flags, &cache);
   if (flags.table == "all" || flags.table == "contact") PrintContact(flags);
   std::cout << "\nTotal wall time: "
-            << Fixed(
+            << FormatFixed(
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                    0)
             << " s\n";

@@ -34,8 +34,10 @@
 
 #include "tcpcal/camera/stereo_geometry.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/number_format.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 #include "tcpcal/vision/target_detector.h"
@@ -106,8 +108,7 @@ std::optional<Eigen::Vector2d> FitEllipseCentre(const cv::Mat& image) {
 
 // camera_from_tool of a disk (normal = tool z) centred at p_in_camera with that normal.
 Rigid3 DiskPose(const Eigen::Vector3d& p_in_camera, const Eigen::Vector3d& normal_in_camera) {
-  return Rigid3(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), normal_in_camera),
-                p_in_camera);
+  return Rigid3(RotationBetween(Eigen::Vector3d::UnitZ(), normal_in_camera), p_in_camera);
 }
 
 struct Errors {
@@ -181,15 +182,6 @@ Errors RunSetting(const StereoRig& rig, const Eigen::Vector3d& centre_in_sensor,
   return out;
 }
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
-
 double Rms(const std::vector<double>& squared) {
   if (squared.empty()) return NAN;
   double sum = 0.0;
@@ -236,7 +228,7 @@ int Main(int argc, char** argv) {
   const Eigen::Vector3d centre = geometry.closest_approach->midpoint_in_sensor;
   const auto start = std::chrono::steady_clock::now();
   std::cout << "## bench/centre_accuracy: " << samples << " samples per row, seed " << seed
-            << "\n\n6 mm disk at " << Fixed(centre.norm(), 0)
+            << "\n\n6 mm disk at " << FormatFixed(centre.norm(), 0)
             << " mm, blur 0.7 px; 2-D RMS error (px) of the left camera's centre against the "
                "exact projection of the disk centre; failures in brackets.\n\n"
             << "| tilt | read noise | ours raw | ours corrected | SimpleBlobDetector | "
@@ -247,20 +239,20 @@ int Main(int argc, char** argv) {
   for (double tilt : {0.0, 30.0, 50.0}) {
     for (double dn : {1.0, 2.0, 4.0}) {
       const Errors e = RunSetting(*rig, centre, tilt, dn, samples, setting_seed++);
-      std::cout << "| " << Fixed(tilt, 0) << " deg | " << Fixed(dn, 0) << " DN |";
+      std::cout << "| " << FormatFixed(tilt, 0) << " deg | " << FormatFixed(dn, 0) << " DN |";
       double rms[kNumMethods];
       for (int m = 0; m < kNumMethods; ++m) {
         rms[m] = Rms(e.squared[m]);
-        std::cout << " " << Fixed(rms[m], 4);
+        std::cout << " " << FormatFixed(rms[m], 4);
         if (e.failed[m] > 0) std::cout << " (" << e.failed[m] << ")";
         std::cout << " |";
       }
-      std::cout << " " << Fixed(rms[kOursRaw] / rms[kOursCorrected], 1) << "x | "
-                << Fixed(rms[kBlobDetector] / rms[kOursCorrected], 1) << "x |\n";
+      std::cout << " " << FormatFixed(rms[kOursRaw] / rms[kOursCorrected], 1) << "x | "
+                << FormatFixed(rms[kBlobDetector] / rms[kOursCorrected], 1) << "x |\n";
     }
   }
   std::cout << "\nTotal wall time: "
-            << Fixed(
+            << FormatFixed(
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                    0)
             << " s\n";

@@ -28,6 +28,7 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/camera/triangulation.h"
 #include "tcpcal/dataset/dataset_writer.h"
+#include "tcpcal/geometry/so3.h"
 #include "tcpcal/pipeline/dataset_calibration.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/sim/synthetic_scene.h"
@@ -86,7 +87,7 @@ const cv::Mat& ClutteredImage() {
     const Camera camera = StereoRigPreset("paper-2015")->left;
     const Eigen::Vector3d p(20.0, -10.0, 165.0);
     const Eigen::Quaterniond q =
-        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -p.normalized()) *
+        RotationBetween(Eigen::Vector3d::UnitZ(), -p.normalized()) *
         Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * kDegToRad, Eigen::Vector3d::UnitX()));
     return new cv::Mat(
         tcpcal::testing::RenderClutteredView(camera, Rigid3(q, p), {ToolTarget{}}, {}, 1));

@@ -61,14 +61,14 @@ int RefuseMovedCell(const CellMovement& m, const CalibrateOptionsCli& cli) {
   if (m.verdict == CellVerdict::kUntestable) return 0;
   if (m.verdict == CellVerdict::kUnchanged) {
     if (!cli.json)
-      std::cout << "cell unchanged: residual chi2/dof " << Fixed(m.chi2_per_dof, 2) << " (limit "
-                << Fixed(m.threshold, 0) << ")\n";
+      std::cout << "cell unchanged: residual chi2/dof " << FormatFixed(m.chi2_per_dof, 2)
+                << " (limit " << FormatFixed(m.threshold, 0) << ")\n";
     return 0;
   }
   std::cerr << "tcpcal: re-calibration refused: the residuals are "
-            << Fixed(std::sqrt(m.chi2_per_dof), 1)
-            << " times their expected size (chi2/dof = " << Fixed(m.chi2_per_dof, 1) << " over "
-            << m.poses << " poses, limit " << Fixed(m.threshold, 0)
+            << FormatFixed(std::sqrt(m.chi2_per_dof), 1)
+            << " times their expected size (chi2/dof = " << FormatFixed(m.chi2_per_dof, 1)
+            << " over " << m.poses << " poses, limit " << FormatFixed(m.threshold, 0)
             << "): the sensor or the robot base has moved since " << cli.cell_path << " was made ("
             << cli.cell->created_utc << "). " << fix << "\n";
   return 2;

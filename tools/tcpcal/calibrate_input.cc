@@ -13,6 +13,7 @@
 #include "tcpcal/pipeline/calibration_methods.h"
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/input_error.h"
+#include "tool_frame_output.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -43,7 +44,7 @@ void CheckConventionTargets(const CalibrateOptionsCli& cli) {
         cli.dataset_dir + " declares one)");
   const StatusOr<Eigen::Matrix3d> frame =
       ToolFromUserFrame(targets, cli.tool_z_from, cli.tool_x_toward);
-  if (!frame.ok()) throw InputError(frame.status().message());
+  if (!frame.ok()) throw InputError(ToolFrameFlagMessage(frame.status()));
 }
 
 void ShowProgress(int done, int total) {

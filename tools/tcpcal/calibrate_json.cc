@@ -1,6 +1,7 @@
 #include "calibrate_json.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "tcpcal/geometry/so3.h"
 

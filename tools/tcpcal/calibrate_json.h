@@ -2,7 +2,7 @@
 // estimate, the per-pose detection record, the one-disk axis.
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "tcpcal/calib/normal_axis.h"
 #include "tcpcal/calib/tcp_estimate.h"

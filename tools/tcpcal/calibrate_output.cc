@@ -30,8 +30,8 @@ std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpE
   if (!gate) return std::nullopt;
   QualityGateResult out;
   out.passed = gate->passed;
-  out.criterion = "max TCP sigma <= " + Fixed(gate->limit_mm, 4) + " mm";
-  out.detail = "largest sigma " + Fixed(gate->largest_mm, 4) + " mm (" +
+  out.criterion = "max TCP sigma <= " + FormatFixed(gate->limit_mm, 4) + " mm";
+  out.detail = "largest sigma " + FormatFixed(gate->largest_mm, 4) + " mm (" +
                std::string(1, "xyz"[gate->axis]) + ")";
   return out;
 }
@@ -88,8 +88,8 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
       }
       const TcpEstimate& m = *r.estimate;
       std::printf("%-34s %-27s %-11s %s %-4s %zu\n", Vec(m.tcp_in_flange, 4).c_str(),
-                  Vec(m.tcp_sigma_mm, 4).c_str(), Fixed(m.tcp_95_radius_mm, 4).c_str(),
-                  Fixed(m.rms, 4).c_str(), m.residual_unit.c_str(), m.poses_used.size());
+                  Vec(m.tcp_sigma_mm, 4).c_str(), FormatFixed(m.tcp_95_radius_mm, 4).c_str(),
+                  FormatFixed(m.rms, 4).c_str(), m.residual_unit.c_str(), m.poses_used.size());
     }
     std::cout << "\nresult (" << TcpMethodName(e.method) << "):\n";
   } else {
@@ -97,13 +97,14 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
   }
   std::cout << "tcp_mm (flange frame):      " << Vec(e.tcp_in_flange, 4) << "\n"
             << "tcp_sigma_mm:               " << Vec(e.tcp_sigma_mm, 4) << "\n"
-            << "tcp_95_radius_mm:           " << Fixed(e.tcp_95_radius_mm, 4)
+            << "tcp_95_radius_mm:           " << FormatFixed(e.tcp_95_radius_mm, 4)
             << "  (sphere holding 95 % of the 3-D error)\n"
-            << "sensor_from_base q_wxyz:    [" << Fixed(q.w(), 6) << ", " << Fixed(q.x(), 6) << ", "
-            << Fixed(q.y(), 6) << ", " << Fixed(q.z(), 6) << "]\n"
+            << "sensor_from_base q_wxyz:    [" << FormatFixed(q.w(), 6) << ", "
+            << FormatFixed(q.x(), 6) << ", " << FormatFixed(q.y(), 6) << ", "
+            << FormatFixed(q.z(), 6) << "]\n"
             << "sensor_from_base t_mm:      " << Vec(t, 3) << "\n"
-            << "rms_" << e.residual_unit << ":                     " << Fixed(e.rms, 4) << " over "
-            << e.poses_used.size() << " poses\n";
+            << "rms_" << e.residual_unit << ":                     " << FormatFixed(e.rms, 4)
+            << " over " << e.poses_used.size() << " poses\n";
   if (!e.rejected_poses.empty()) {
     std::cout << "rejected poses:            ";
     for (const std::string& id : e.rejected_poses) std::cout << " " << id;
@@ -140,17 +141,18 @@ CalibrationReport BuildReport(const CalibrationRun& run, const CalibrateOptionsC
   }
   report.versions = {{"tcpcal", TCPCAL_VERSION}, {"OpenCV", cv::getVersionString()}};
   report.timestamps = {{"calibrated", UtcTimestamp()}};
-  report.settings = {{"--method", cli.method + (cli.compare ? " (--compare)" : "")},
-                     {"noise", "sigma_px " + Fixed(cli.sigma_px, 3) + " (detector covariance " +
-                                   "where available), robot " + Fixed(cli.robot_sigma_mm, 3) +
-                                   " mm / " + Fixed(cli.robot_sigma_deg, 4) + " deg"}};
+  report.settings = {
+      {"--method", cli.method + (cli.compare ? " (--compare)" : "")},
+      {"noise", "sigma_px " + FormatFixed(cli.sigma_px, 3) + " (detector covariance " +
+                    "where available), robot " + FormatFixed(cli.robot_sigma_mm, 3) + " mm / " +
+                    FormatFixed(cli.robot_sigma_deg, 4) + " deg"}};
   if (run.images) {
     report.settings.push_back({"centres", cli.no_bias_correction
                                               ? "raw ellipse centres (--no-bias-correction)"
                                               : "perspective-bias corrected"});
   }
   if (cli.max_sigma_mm > 0.0) {
-    report.settings.push_back({"--max-sigma-mm", Fixed(cli.max_sigma_mm, 4)});
+    report.settings.push_back({"--max-sigma-mm", FormatFixed(cli.max_sigma_mm, 4)});
   }
   for (const std::string& path : {cli.poses_path, cli.observations_path, cli.rig_path}) {
     if (path.empty() || !fs::exists(path)) continue;
@@ -245,10 +247,10 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
     if (disk_axis) {
       std::cout << "\ndisk normal as the tool axis (valid if the disk is square to the tool):\n"
                 << "  axis in the flange:  " << Vec(disk_axis->axis_in_flange, 6) << " +- "
-                << Fixed(disk_axis->sigma_deg, 4) << " deg, "
-                << Fixed(disk_axis->angle_to_flange_z_deg, 4) << " deg from flange z ("
-                << disk_axis->poses << " poses, scatter " << Fixed(disk_axis->scatter_rms_deg, 4)
-                << " deg RMS)\n";
+                << FormatFixed(disk_axis->sigma_deg, 4) << " deg, "
+                << FormatFixed(disk_axis->angle_to_flange_z_deg, 4) << " deg from flange z ("
+                << disk_axis->poses << " poses, scatter "
+                << FormatFixed(disk_axis->scatter_rms_deg, 4) << " deg RMS)\n";
     }
   }
   if (!cli.out_path.empty()) {
@@ -261,8 +263,8 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
     if (disk_axis) {
       report.tool_frame.push_back(
           {"disk normal as the tool axis (valid if the disk is square to the tool)",
-           Vec(disk_axis->axis_in_flange, 6) + " +- " + Fixed(disk_axis->sigma_deg, 4) + " deg, " +
-               Fixed(disk_axis->angle_to_flange_z_deg, 4) + " deg from flange z"});
+           Vec(disk_axis->axis_in_flange, 6) + " +- " + FormatFixed(disk_axis->sigma_deg, 4) +
+               " deg, " + FormatFixed(disk_axis->angle_to_flange_z_deg, 4) + " deg from flange z"});
     }
     WriteCalibrationReport(cli.report_path, report);
     if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";

@@ -145,27 +145,27 @@ void PrintCheck(const ToolCheck& c, const CheckOptionsCli& cli, const CellFile& 
             << " (calibrated " << cell.tool.calibrated_utc << ")\n"
             << "pose  deviation_mm  sigma_mm  p (one pose)\n";
   for (const TcpCheck& p : c.poses) {
-    std::printf("%-5s %-13s %-9s %s\n", p.id.c_str(), Fixed(p.deviation_mm, 4).c_str(),
-                Fixed(p.sigma_along_deviation_mm, 4).c_str(), Sci(p.p_value).c_str());
+    std::printf("%-5s %-13s %-9s %s\n", p.id.c_str(), FormatFixed(p.deviation_mm, 4).c_str(),
+                FormatFixed(p.sigma_along_deviation_mm, 4).c_str(), Sci(p.p_value).c_str());
   }
   std::cout << "stored tcp_mm (flange):  " << Vec(d.reference_tcp_mm, 4) << "\n"
             << "current tcp_mm (flange): " << Vec(d.current_tcp_mm, 4) << "\n"
             << "deviation_mm:            " << Vec(d.deviation_mm, 4) << " +- " << Vec(d.sigma_mm, 4)
             << "\n"
-            << "|deviation|:             " << Fixed(d.deviation_norm_mm, 4) << " mm, sigma "
-            << Fixed(d.sigma_along_deviation_mm, 4) << " mm along it, p = " << Sci(d.p_value)
+            << "|deviation|:             " << FormatFixed(d.deviation_norm_mm, 4) << " mm, sigma "
+            << FormatFixed(d.sigma_along_deviation_mm, 4) << " mm along it, p = " << Sci(d.p_value)
             << " (chi-square, 3 dof)\n"
-            << "tolerance:               " << Fixed(cli.tolerance_mm, 4)
+            << "tolerance:               " << FormatFixed(cli.tolerance_mm, 4)
             << " mm; FAIL needs |deviation| > tolerance and p < " << Sci(c.significance_per_test)
             << "\n";
   if (c.axis) {
     const ToolAxisDeviation& a = c.axis->deviation;
     std::cout << "stored tool axis (flange): " << Vec(a.reference_axis_in_flange, 6) << "\n"
               << "current tool axis:         " << Vec(a.current_axis_in_flange, 6) << "\n"
-              << "axis turn:                 " << Fixed(a.angle_deg, 4) << " deg, sigma "
-              << Fixed(a.sigma_along_deviation_deg, 4) << " deg along it, p = " << Sci(a.p_value)
-              << " (chi-square, 2 dof)\n"
-              << "angle tolerance:           " << Fixed(cli.tolerance_deg, 4)
+              << "axis turn:                 " << FormatFixed(a.angle_deg, 4) << " deg, sigma "
+              << FormatFixed(a.sigma_along_deviation_deg, 4)
+              << " deg along it, p = " << Sci(a.p_value) << " (chi-square, 2 dof)\n"
+              << "angle tolerance:           " << FormatFixed(cli.tolerance_deg, 4)
               << " deg; FAIL needs turn > tolerance and p < " << Sci(c.significance_per_test)
               << "\n";
   }

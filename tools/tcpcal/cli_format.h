@@ -8,19 +8,14 @@
 #include <string>
 
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/number_format.h"
 
 namespace tcpcal::cli {
 
-inline std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
-  return buf;
-}
-
 // "[x, y, z]" with `decimals` each.
 inline std::string Vec(const Eigen::Vector3d& v, int decimals) {
-  return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
-         Fixed(v.z(), decimals) + "]";
+  return "[" + FormatFixed(v.x(), decimals) + ", " + FormatFixed(v.y(), decimals) + ", " +
+         FormatFixed(v.z(), decimals) + "]";
 }
 
 // Throws InputError "FLAG: must be a positive (non-negative) number, got X".

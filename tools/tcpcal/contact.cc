@@ -66,16 +66,18 @@ int RunContact(const ContactOptionsCli& cli) {
   }
   std::cout << "tcp_mm (flange frame):   " << Vec(c.tcp_in_flange, 4) << "\n"
             << "tcp_sigma_mm:            " << Vec(c.tcp_sigma_mm, 4) << "  (from the residuals)\n"
-            << "tcp_95_radius_mm:        " << Fixed(c.tcp_95_radius_mm, 4) << "\n"
+            << "tcp_95_radius_mm:        " << FormatFixed(c.tcp_95_radius_mm, 4) << "\n"
             << "fixed_point_mm (base):   " << Vec(c.fixed_point_in_base, 4) << "\n"
-            << "residual rms / max:      " << Fixed(c.rms_mm, 4) << " / " << Fixed(c.max_mm, 4)
-            << " mm over " << c.poses_used.size() << " touch-ups, orientation spread "
-            << Fixed(c.orientation_spread_deg, 1) << " deg\n";
+            << "residual rms / max:      " << FormatFixed(c.rms_mm, 4) << " / "
+            << FormatFixed(c.max_mm, 4) << " mm over " << c.poses_used.size()
+            << " touch-ups, orientation spread " << FormatFixed(c.orientation_spread_deg, 1)
+            << " deg\n";
   if (c.inlier_threshold_mm > 0.0) {
-    std::cout << "inlier threshold:        " << Fixed(c.inlier_threshold_mm, 3) << " mm"
+    std::cout << "inlier threshold:        " << FormatFixed(c.inlier_threshold_mm, 3) << " mm"
               << (c.inlier_threshold_automatic
-                      ? " (from the data: " + Fixed(kPivotAutoThresholdFactor, 1) +
-                            " x the residuals' robust sigma " + Fixed(c.robust_sigma_mm, 3) + " mm)"
+                      ? " (from the data: " + FormatFixed(kPivotAutoThresholdFactor, 1) +
+                            " x the residuals' robust sigma " + FormatFixed(c.robust_sigma_mm, 3) +
+                            " mm)"
                       : std::string(" (--inlier-threshold-mm)"))
               << ", " << c.rejected_poses.size() << " rejected\n";
   }

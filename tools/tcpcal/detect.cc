@@ -44,7 +44,7 @@ struct DetectOptionsCli {
 };
 
 std::string Px(const Eigen::Vector2d& p, int decimals = 3) {
-  return "(" + Fixed(p.x(), decimals) + ", " + Fixed(p.y(), decimals) + ")";
+  return "(" + FormatFixed(p.x(), decimals) + ", " + FormatFixed(p.y(), decimals) + ")";
 }
 
 nlohmann::json Json2(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
@@ -72,7 +72,7 @@ Setup Prepare(const DetectOptionsCli& cli) {
   if (cli.tilt_deg) {
     if (!(std::abs(*cli.tilt_deg) < 90.0)) {
       throw InputError("--tilt-deg: must be within (-90, 90) degrees, got " +
-                       Fixed(*cli.tilt_deg, 3));
+                       FormatFixed(*cli.tilt_deg, 3));
     }
     if (!s.camera || cli.marker_diameter_mm <= 0.0 || cli.sphere) {
       throw InputError(
@@ -161,14 +161,14 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
                                         ? nlohmann::json(t.quality.edge_width_px)
                                         : nlohmann::json(nullptr)}};
   text << path << ": ellipse centre " << Px(t.center_px) << " px  (sigma " << Px(sigma, 4) << ")\n"
-       << "  semi-axes " << Fixed(t.ellipse.semi_major, 3) << " x "
-       << Fixed(t.ellipse.semi_minor, 3) << " px, angle "
-       << Fixed(t.ellipse.angle_rad * kRadToDeg, 2) << " deg"
+       << "  semi-axes " << FormatFixed(t.ellipse.semi_major, 3) << " x "
+       << FormatFixed(t.ellipse.semi_minor, 3) << " px, angle "
+       << FormatFixed(t.ellipse.angle_rad * kRadToDeg, 2) << " deg"
        << (t.undistorted ? " (fitted in undistorted pixels)" : "") << "\n"
-       << "  quality: edge RMS " << Fixed(t.quality.edge_rms_px, 4) << " px, contrast "
-       << Fixed(t.quality.contrast_dn, 1) << " DN, " << t.quality.num_edge_points
+       << "  quality: edge RMS " << FormatFixed(t.quality.edge_rms_px, 4) << " px, contrast "
+       << FormatFixed(t.quality.contrast_dn, 1) << " DN, " << t.quality.num_edge_points
        << " edge points, " << t.quality.num_outliers << " outliers, edge 10-90 % width "
-       << Fixed(t.quality.edge_width_px, 2) << " px\n"
+       << FormatFixed(t.quality.edge_width_px, 2) << " px\n"
        << "  " << search.candidates.size() << " candidates, " << search.targets.size()
        << " accepted by the detector\n";
   if (camera == nullptr) return true;
@@ -183,12 +183,12 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     j["bias_px"] = Json2(t.center_px - corrected);
     if (sc->center_in_cam) j["center_in_camera_mm"] = Json3(*sc->center_in_cam);
     text << "  sphere centre " << Px(corrected) << " px, bias removed "
-         << Px(t.center_px - corrected) << " px (|" << Fixed((t.center_px - corrected).norm(), 3)
-         << "| px)\n";
+         << Px(t.center_px - corrected) << " px (|"
+         << FormatFixed((t.center_px - corrected).norm(), 3) << "| px)\n";
     if (sc->center_in_cam) {
-      text << "  sphere centre in the camera frame [" << Fixed(sc->center_in_cam->x(), 2) << ", "
-           << Fixed(sc->center_in_cam->y(), 2) << ", " << Fixed(sc->center_in_cam->z(), 2)
-           << "] mm\n";
+      text << "  sphere centre in the camera frame [" << FormatFixed(sc->center_in_cam->x(), 2)
+           << ", " << FormatFixed(sc->center_in_cam->y(), 2) << ", "
+           << FormatFixed(sc->center_in_cam->z(), 2) << "] mm\n";
     }
     return true;
   }
@@ -206,9 +206,9 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     candidates.push_back(c);
     const double tilt_deg =
         std::acos(std::min(1.0, -p.normal_in_cam.dot(p.center_dir_in_cam))) * kRadToDeg;
-    text << "  pose " << k + 1 << ": tilt " << Fixed(tilt_deg, 1) << " deg, true centre "
+    text << "  pose " << k + 1 << ": tilt " << FormatFixed(tilt_deg, 1) << " deg, true centre "
          << Px(corrected) << " px, bias removed " << Px(t.center_px - corrected) << " px (|"
-         << Fixed((t.center_px - corrected).norm(), 3) << "| px)\n";
+         << FormatFixed((t.center_px - corrected).norm(), 3) << "| px)\n";
   }
   j["candidates"] = candidates;
   if (s.normal_in_cam) {
@@ -227,9 +227,10 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     if (!predicted.ok()) return fail("predicted bias: " + predicted.status().message());
     j["predicted_bias_px"] = Json2(*predicted);
     j["predicted_tilt_deg"] = *cli.tilt_deg;
-    text << "  predicted bias of a " << Fixed(cli.marker_diameter_mm, 2) << " mm disk here ("
-         << Fixed(c.z(), 1) << " mm deep) tilted " << Fixed(*cli.tilt_deg, 1)
-         << " deg: " << Px(*predicted) << " px (|" << Fixed(predicted->norm(), 3) << "| px)\n";
+    text << "  predicted bias of a " << FormatFixed(cli.marker_diameter_mm, 2) << " mm disk here ("
+         << FormatFixed(c.z(), 1) << " mm deep) tilted " << FormatFixed(*cli.tilt_deg, 1)
+         << " deg: " << Px(*predicted) << " px (|" << FormatFixed(predicted->norm(), 3)
+         << "| px)\n";
   }
   return true;
 }

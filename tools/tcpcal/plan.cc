@@ -173,11 +173,11 @@ int RunPlan(const PlanCliOptions& o) {
   if (!program.ok()) throw InputError("plan: " + program.status().message());
   const CalibrationPlan* plan = &program->plan;
   const DesignSigma* sigma = &program->sigma;
-  const std::string header = std::to_string(o.translations) + " translations of " +
-                             Fixed(o.step_mm, 3) + " mm, " + std::to_string(o.orientations) +
-                             " tilts of " + Fixed(o.tilt_deg, 3) + " deg about the nominal TCP [" +
-                             Fixed(o.tcp_mm[0], 3) + "," + Fixed(o.tcp_mm[1], 3) + "," +
-                             Fixed(o.tcp_mm[2], 3) + "] mm; rig " + rig.name;
+  const std::string header =
+      std::to_string(o.translations) + " translations of " + FormatFixed(o.step_mm, 3) + " mm, " +
+      std::to_string(o.orientations) + " tilts of " + FormatFixed(o.tilt_deg, 3) +
+      " deg about the nominal TCP [" + FormatFixed(o.tcp_mm[0], 3) + "," +
+      FormatFixed(o.tcp_mm[1], 3) + "," + FormatFixed(o.tcp_mm[2], 3) + "] mm; rig " + rig.name;
   const RobotProgramOptions program_options = ToProgramOptions(o, header);
 
   std::vector<std::pair<std::string, std::string>> files;
@@ -212,11 +212,13 @@ int RunPlan(const PlanCliOptions& o) {
             << (robot ? ", reachable by the " + robot->name() : ", reachability not checked")
             << "\n";
   PrintPlanPoses(*plan);
-  std::cout << "predicted TCP sigma (Cramer-Rao bound, " << Fixed(o.sigma_px, 3) << " px, robot "
-            << Fixed(o.robot_sigma_mm, 3) << " mm / " << Fixed(o.robot_sigma_deg, 4) << " deg): x "
-            << Fixed(sigma->tcp_sigma_mm.x(), 4) << "  y " << Fixed(sigma->tcp_sigma_mm.y(), 4)
-            << "  z " << Fixed(sigma->tcp_sigma_mm.z(), 4) << " mm, 95 % radius "
-            << Fixed(sigma->tcp_95_radius_mm, 4) << " mm\n";
+  std::cout << "predicted TCP sigma (Cramer-Rao bound, " << FormatFixed(o.sigma_px, 3)
+            << " px, robot " << FormatFixed(o.robot_sigma_mm, 3) << " mm / "
+            << FormatFixed(o.robot_sigma_deg, 4) << " deg): x "
+            << FormatFixed(sigma->tcp_sigma_mm.x(), 4) << "  y "
+            << FormatFixed(sigma->tcp_sigma_mm.y(), 4) << "  z "
+            << FormatFixed(sigma->tcp_sigma_mm.z(), 4) << " mm, 95 % radius "
+            << FormatFixed(sigma->tcp_95_radius_mm, 4) << " mm\n";
   for (const auto& f : files)
     std::cout << "wrote " << (std::filesystem::path(o.out_dir) / f.first).string() << "\n";
   return 0;

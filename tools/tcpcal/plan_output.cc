@@ -1,6 +1,7 @@
 #include "plan_output.h"
 
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_format.h"
@@ -30,8 +31,9 @@ void PrintPlanPoses(const CalibrationPlan& plan) {
     kind.resize(12, ' ');
     std::cout << "  " << pose.id << "  " << kind << " "
               << FormatVendorPose(pose.base_from_flange, PoseConvention::kAbb) << "  ("
-              << Fixed(plan.uv_left[k].x(), 0) << "," << Fixed(plan.uv_left[k].y(), 0) << ")  ("
-              << Fixed(plan.uv_right[k].x(), 0) << "," << Fixed(plan.uv_right[k].y(), 0) << ")\n";
+              << FormatFixed(plan.uv_left[k].x(), 0) << "," << FormatFixed(plan.uv_left[k].y(), 0)
+              << ")  (" << FormatFixed(plan.uv_right[k].x(), 0) << ","
+              << FormatFixed(plan.uv_right[k].y(), 0) << ")\n";
   }
 }
 

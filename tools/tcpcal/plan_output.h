@@ -2,7 +2,7 @@
 // predicted pixels, as text and as the "poses" array of --json (docs/cli.md).
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "tcpcal/plan/calibration_plan.h"
 

@@ -50,8 +50,8 @@ StereoRig Select(const RigSelection& s) {
 double Degrees(double rad) { return rad * kRadToDeg; }
 
 std::string Vector(const Eigen::Vector3d& v, int decimals) {
-  return "[" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
-         Fixed(v.z(), decimals) + "]";
+  return "[" + FormatFixed(v.x(), decimals) + ", " + FormatFixed(v.y(), decimals) + ", " +
+         FormatFixed(v.z(), decimals) + "]";
 }
 
 nlohmann::json CameraJson(const Camera& c) {
@@ -73,11 +73,11 @@ void PrintCamera(const char* label, const Camera& c) {
                     ? std::to_string(c.width) + " x " + std::to_string(c.height) + " px"
                     : std::string("image size unknown"))
             << "\n"
-            << "    fx " << Fixed(c.fx, 6) << "  fy " << Fixed(c.fy, 6) << "  cx " << Fixed(c.cx, 6)
-            << "  cy " << Fixed(c.cy, 6) << "  (px)\n"
-            << "    k1 " << Fixed(c.dist[0], 6) << "  k2 " << Fixed(c.dist[1], 6) << "  p1 "
-            << Fixed(c.dist[2], 6) << "  p2 " << Fixed(c.dist[3], 6) << "  k3 "
-            << Fixed(c.dist[4], 6) << "\n";
+            << "    fx " << FormatFixed(c.fx, 6) << "  fy " << FormatFixed(c.fy, 6) << "  cx "
+            << FormatFixed(c.cx, 6) << "  cy " << FormatFixed(c.cy, 6) << "  (px)\n"
+            << "    k1 " << FormatFixed(c.dist[0], 6) << "  k2 " << FormatFixed(c.dist[1], 6)
+            << "  p1 " << FormatFixed(c.dist[2], 6) << "  p2 " << FormatFixed(c.dist[3], 6)
+            << "  k3 " << FormatFixed(c.dist[4], 6) << "\n";
 }
 
 int RunRigShow(const RigShowOptions& options) {
@@ -119,14 +119,14 @@ int RunRigShow(const RigShowOptions& options) {
               << (i == 0 ? "   T " + Vector(rig.right_from_left.translation, 6) + " mm" : "")
               << "\n";
   }
-  std::cout << "baseline:                    " << Fixed(g.baseline_mm, 3) << " mm\n"
-            << "angle between optical axes:  " << Fixed(Degrees(g.optical_axes_angle_rad), 3)
+  std::cout << "baseline:                    " << FormatFixed(g.baseline_mm, 3) << " mm\n"
+            << "angle between optical axes:  " << FormatFixed(Degrees(g.optical_axes_angle_rad), 3)
             << " deg\n";
   if (g.closest_approach.has_value()) {
     const OpticalAxesClosestApproach& a = *g.closest_approach;
-    std::cout << "optical axes pass closest:   " << Fixed(a.distance_along_left_mm, 1)
-              << " mm in front of the left camera (" << Fixed(a.distance_along_right_mm, 1)
-              << " mm along the right axis), gap " << Fixed(a.gap_mm, 2) << " mm, midpoint "
+    std::cout << "optical axes pass closest:   " << FormatFixed(a.distance_along_left_mm, 1)
+              << " mm in front of the left camera (" << FormatFixed(a.distance_along_right_mm, 1)
+              << " mm along the right axis), gap " << FormatFixed(a.gap_mm, 2) << " mm, midpoint "
               << Vector(a.midpoint_in_sensor, 1) << " mm in the sensor frame\n";
   } else {
     std::cout << "optical axes pass closest:   nowhere in front (parallel or diverging axes)\n";
@@ -134,8 +134,8 @@ int RunRigShow(const RigShowOptions& options) {
   auto print_fov = [](const char* label, const std::optional<FieldOfView>& fov) {
     std::cout << label;
     if (fov.has_value()) {
-      std::cout << Fixed(fov->width_mm, 1) << " x " << Fixed(fov->height_mm, 1) << " mm at "
-                << Fixed(fov->depth_mm, 1) << " mm depth\n";
+      std::cout << FormatFixed(fov->width_mm, 1) << " x " << FormatFixed(fov->height_mm, 1)
+                << " mm at " << FormatFixed(fov->depth_mm, 1) << " mm depth\n";
     } else {
       std::cout << "unknown (no closest approach or no image size)\n";
     }

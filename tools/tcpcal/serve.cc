@@ -106,7 +106,7 @@ int RunServe(const ServeOptionsCli& o) {
   PromptStop::SetExit(0);
   const TcpEstimate& e = server.calibration()->Result();
   std::cout << "\nTCP " << Vec(e.tcp_in_flange, 4) << " ± " << Vec(e.tcp_sigma_mm, 4)
-            << " mm, 95%: " << Fixed(e.tcp_95_radius_mm, 4) << " mm\n\nTool data:\n"
+            << " mm, 95%: " << FormatFixed(e.tcp_95_radius_mm, 4) << " mm\n\nTool data:\n"
             << ToolDataText(FormatToolData(Rigid3::Translation(e.tcp_in_flange))) << "\n"
             << "Report and tool.json: tcpcal calibrate " << o.out_dir
             << " --report report.html --out tool.json\n";

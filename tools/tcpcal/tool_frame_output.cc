@@ -1,6 +1,7 @@
 #include "tool_frame_output.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "cli_format.h"
 #include "tcpcal/geometry/euler.h"
@@ -19,9 +20,21 @@ nlohmann::ordered_json Transform(const Rigid3& t) {
           {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
-std::string Deg(double x) { return std::isfinite(x) ? Fixed(x, 4) + " deg" : "not determined"; }
+std::string Deg(double x) {
+  return std::isfinite(x) ? FormatFixed(x, 4) + " deg" : "not determined";
+}
 
 }  // namespace
+
+std::string ToolFrameFlagMessage(const Status& status) {
+  std::string message = status.message();
+  for (const auto& [field, flag] :
+       {std::pair<std::string, std::string>{"z_from: ", "--tool-z-from: "},
+        {"x_toward: ", "--tool-x-toward: "}}) {
+    if (message.rfind(field, 0) == 0) return flag + message.substr(field.size());
+  }
+  return message;
+}
 
 ToolFrameView MakeToolFrameView(const ToolFrameEstimate& frame,
                                 const std::vector<ToolTarget>& targets, const std::string& z_from,
@@ -31,7 +44,7 @@ ToolFrameView MakeToolFrameView(const ToolFrameEstimate& frame,
         "--tool-x-toward: the targets lie on one line, so the turn about the tool "
         "axis is not calibrated and no x direction can be set from them");
   const StatusOr<Eigen::Matrix3d> tool_from_user = ToolFromUserFrame(targets, z_from, x_toward);
-  if (!tool_from_user.ok()) throw InputError(tool_from_user.status().message());
+  if (!tool_from_user.ok()) throw InputError(ToolFrameFlagMessage(tool_from_user.status()));
   ToolFrameView view;
   view.observability = frame.observability;
   view.targets = targets;
@@ -56,8 +69,9 @@ std::vector<ReportKeyValue> ToolFrameRows(const ToolFrameView& view) {
                                            ? "full"
                                            : "axis only (collinear targets)") +
                                ", " + std::to_string(view.targets.size()) + " targets"});
-  rows.push_back({"rotation q_wxyz", "[" + Fixed(q.w(), 6) + ", " + Fixed(q.x(), 6) + ", " +
-                                         Fixed(q.y(), 6) + ", " + Fixed(q.z(), 6) + "]"});
+  rows.push_back({"rotation q_wxyz", "[" + FormatFixed(q.w(), 6) + ", " + FormatFixed(q.x(), 6) +
+                                         ", " + FormatFixed(q.y(), 6) + ", " +
+                                         FormatFixed(q.z(), 6) + "]"});
   rows.push_back({"rotation abc_deg (Z-Y-X)", Vec(abc, 4)});
   const Eigen::Vector3d z_in_flange = f.rotation * Eigen::Vector3d::UnitZ();
   rows.push_back({"tool z in the flange", Vec(z_in_flange, 6)});

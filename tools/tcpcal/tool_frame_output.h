@@ -3,7 +3,7 @@
 // and the report, and the `tool_frame` object of tool.json (docs/cli.md).
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -24,6 +24,10 @@ struct ToolFrameView {
 };
 
 // Throws InputError (exit 2) for a convention that names an unknown target etc.
+// ToolFromUserFrame's message with the field at fault named as its flag (z_from: ->
+// --tool-z-from: , x_toward: -> --tool-x-toward: ).
+std::string ToolFrameFlagMessage(const Status& status);
+
 ToolFrameView MakeToolFrameView(const ToolFrameEstimate& frame,
                                 const std::vector<ToolTarget>& targets, const std::string& z_from,
                                 const std::string& x_toward);

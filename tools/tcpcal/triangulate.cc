@@ -79,14 +79,14 @@ int RunTriangulate(const TriangulateOptionsCli& cli) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << "point_mm (sensor frame):  [" << Fixed(p.x(), 6) << ", " << Fixed(p.y(), 6) << ", "
-            << Fixed(p.z(), 6) << "]\n"
-            << "sigma_mm (1 sigma at " << cli.sigma_px << " px):  [" << Fixed(sigma.x(), 4) << ", "
-            << Fixed(sigma.y(), 4) << ", " << Fixed(sigma.z(), 4) << "]\n"
-            << "residual_px:              left " << Fixed(t->residual_px[0], 6) << ", right "
-            << Fixed(t->residual_px[1], 6) << "\n"
+  std::cout << "point_mm (sensor frame):  [" << FormatFixed(p.x(), 6) << ", "
+            << FormatFixed(p.y(), 6) << ", " << FormatFixed(p.z(), 6) << "]\n"
+            << "sigma_mm (1 sigma at " << cli.sigma_px << " px):  [" << FormatFixed(sigma.x(), 4)
+            << ", " << FormatFixed(sigma.y(), 4) << ", " << FormatFixed(sigma.z(), 4) << "]\n"
+            << "residual_px:              left " << FormatFixed(t->residual_px[0], 6) << ", right "
+            << FormatFixed(t->residual_px[1], 6) << "\n"
             << "method " << cli.method << ", " << t->iterations << " iterations, ray angle "
-            << Fixed(t->ray_angle_rad * kRadToDeg, 2) << " deg, rig " << rig.name << "\n";
+            << FormatFixed(t->ray_angle_rad * kRadToDeg, 2) << " deg, rig " << rig.name << "\n";
   return 0;
 }
 

@@ -1,10 +1,10 @@
 #include "tcpcal/calib/cramer_rao_bound.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -21,7 +21,7 @@ Eigen::Matrix<double, 9, 9> Information(const MeasurementJacobians<N>& j,
 // Inverse of a symmetric positive-definite matrix, or nullopt when it is (numerically) not.
 template <int N>
 std::optional<Eigen::Matrix<double, N, N>> InverseSpd(const Eigen::Matrix<double, N, N>& m) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(0.5 * (m + m.transpose()));
+  const SymmetricEigen<N> eig(0.5 * (m + m.transpose()));
   const auto& l = eig.eigenvalues();
   if (!(l(0) > 1e-14 * l(N - 1)) || !(l(N - 1) > 0.0)) return std::nullopt;
   return Eigen::Matrix<double, N, N>(eig.eigenvectors() * l.cwiseInverse().asDiagonal() *

@@ -1,7 +1,5 @@
 #include "tcpcal/calib/linear_method.h"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -10,6 +8,7 @@
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/paper_method.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -27,7 +26,7 @@ ScaledSolve SolveScaled(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, doub
   for (int k = 0; k < scale.size(); ++k)
     if (!(scale(k) > 0.0)) scale(k) = 1.0;
   const Eigen::MatrixXd as = a * scale.cwiseInverse().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(as, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const SingularValues<Eigen::Dynamic, Eigen::Dynamic> svd(as);
   const Eigen::VectorXd& sv = svd.singularValues();
   ScaledSolve out;
   const int last = static_cast<int>(sv.size()) - 1;
@@ -56,7 +55,7 @@ std::string SpanMessage(const std::vector<PointSample>& samples) {
   if (!moves.empty()) mean /= static_cast<double>(moves.size());
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& m : moves) scatter += (m - mean) * (m - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const SymmetricEigen<3> eig(scatter);
   const bool have_moves = moves.size() >= 2 && eig.eigenvalues()(2) > 1e-12;
 
   Eigen::Vector3d p_mean = Eigen::Vector3d::Zero();
@@ -65,7 +64,7 @@ std::string SpanMessage(const std::vector<PointSample>& samples) {
   Eigen::Matrix3d p_scatter = Eigen::Matrix3d::Zero();
   for (const PointSample& s : samples)
     p_scatter += (s.p_in_sensor - p_mean) * (s.p_in_sensor - p_mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> p_eig(p_scatter);
+  const SymmetricEigen<3> p_eig(p_scatter);
   const bool collinear = p_eig.eigenvalues()(1) < 1e-12 * std::max(p_eig.eigenvalues()(2), 1e-300);
   if (collinear) return DescribeCollinearMotion(samples);
   std::string axis = "X, Y or Z";
@@ -96,7 +95,7 @@ std::string DescribeCollinearMotion(const std::vector<PointSample>& samples) {
   if (!moves.empty()) mean /= static_cast<double>(moves.size());
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& m : moves) scatter += (m - mean) * (m - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const SymmetricEigen<3> eig(scatter);
   if (moves.size() < 2 || !(eig.eigenvalues()(2) > 1e-12))
     return "the measured TCP positions are collinear, so sensor_from_base is not determined: "
            "add moves along base X, Y and Z";

@@ -5,7 +5,6 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -17,6 +16,7 @@
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -121,7 +121,7 @@ class MlSolver {
 
   // Pose i's whitened squared residual and RMS residual at `at` (infinity and NaN behind a
   // camera).
-  PoseFit Fit(int i, const CellAndTcp& at) const {
+  PoseChiSquare Fit(int i, const CellAndTcp& at) const {
     MatrixK sigma;
     MeasurementJacobians<K> j;
     if (!Covariance(i, at, &sigma, &j))
@@ -277,7 +277,7 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
     for (const PointSample& p : init_points)
       scatter += (p.p_in_sensor - mean) * (p.p_in_sensor - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter / n);
+    const SymmetricEigen<3> eig(scatter / n);
     const double across = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
     if (across < 5.0 * std::sqrt(noise_var / n) + 1e-9)
       return Degenerate(DescribeCollinearMotion(init_points));

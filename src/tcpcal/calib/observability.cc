@@ -1,6 +1,5 @@
 #include "tcpcal/calib/observability.h"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -8,6 +7,7 @@
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -37,9 +37,10 @@ std::vector<Eigen::Vector3d> RelativeRotationAxes(const std::vector<Rigid3>& bas
 }
 
 // Eigen-decomposition of the Pe marginal information: ascending eigenvalues.
-Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> TcpMarginalInformation(
-    const std::vector<Rigid3>& base_from_flange, const Rigid3& sensor_from_base,
-    const Eigen::Vector3d& tcp_in_flange, bool sensor_from_base_known) {
+SymmetricEigen<3> TcpMarginalInformation(const std::vector<Rigid3>& base_from_flange,
+                                         const Rigid3& sensor_from_base,
+                                         const Eigen::Vector3d& tcp_in_flange,
+                                         bool sensor_from_base_known) {
   // Unit isotropic noise: J_i = [-R0 [q_i]x, I, R0 R_i] with q_i the TCP in the base frame.
   const Eigen::Matrix3d r0 = sensor_from_base.RotationMatrix();
   Eigen::Matrix<double, 9, 9> info = Eigen::Matrix<double, 9, 9>::Zero();
@@ -56,7 +57,7 @@ Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> TcpMarginalInformation(
     // Schur complement with a pseudo-inverse: an unobservable nuisance direction carries no
     // information about Pe (PSD information has I_xP v = 0 where I_xx v = 0).
     const Eigen::Matrix<double, 6, 6> ixx = info.block<6, 6>(0, 0);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(ixx);
+    const SymmetricEigen<6> eig(ixx);
     const double cutoff = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
     Eigen::Matrix<double, 6, 6> pinv = Eigen::Matrix<double, 6, 6>::Zero();
     for (int k = 0; k < 6; ++k)
@@ -66,7 +67,7 @@ Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> TcpMarginalInformation(
     const Eigen::Matrix<double, 6, 3> ixp = info.block<6, 3>(0, 6);
     marginal -= ixp.transpose() * pinv * ixp;
   }
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (marginal + marginal.transpose()));
+  return SymmetricEigen<3>(0.5 * (marginal + marginal.transpose()));
 }
 
 }  // namespace
@@ -152,7 +153,7 @@ Status CheckTcpDesign(const std::vector<Rigid3>& base_from_flange, int min_poses
     const Eigen::Matrix3d d = pose.RotationMatrix() - mean;
     info += d.transpose() * d;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(info);
+  const SymmetricEigen<3> eig(info);
   const double tilt_rms = std::sqrt(std::max(eig.eigenvalues()(0), 0.0) / n);
   if (tilt_rms < options.same_rotation_tolerance_rad)
     return Degenerate("the TCP is unobservable: " +
@@ -181,7 +182,7 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const std::vector<Rigid3>& ba
       const Eigen::Vector3d d = pose * tcp_in_flange - mean;
       scatter += d * d.transpose();
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter / n);
+    const SymmetricEigen<3> eig(scatter / n);
     const double spread1 = std::sqrt(std::max(eig.eigenvalues()(2), 0.0));
     const double spread2 = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
     const Eigen::Vector3d line = eig.eigenvectors().col(2);

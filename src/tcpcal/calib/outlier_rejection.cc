@@ -21,7 +21,7 @@ std::string FormatG(double v, int precision = 3) {
 // A pose's test: its fit and its upper-tail probability (0 when its chi2 is not finite).
 struct Tested {
   int index = -1;
-  PoseFit fit;
+  PoseChiSquare fit;
   double tail = 1.0;
 };
 
@@ -43,11 +43,11 @@ double Median(std::vector<double> v) {
 }
 
 // The data's chi-square scale over the used poses (see the header), >= 1.
-double DataScale2(const std::vector<PoseFit>& fits, int num_parameters) {
+double DataScale2(const std::vector<PoseChiSquare>& fits, int num_parameters) {
   if (fits.empty()) return 1.0;
   std::vector<double> ratios;
   int components = 0;
-  for (const PoseFit& f : fits) {
+  for (const PoseChiSquare& f : fits) {
     components += f.dof;
     ratios.push_back(std::isfinite(f.chi2) ? f.chi2 / ChiSquareMedian(f.dof)
                                            : std::numeric_limits<double>::infinity());
@@ -93,7 +93,7 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
   while (options.reject_outliers) {
     Tested worst;
     int n_used = 0;
-    std::vector<PoseFit> fits;
+    std::vector<PoseChiSquare> fits;
     for (size_t i = 0; i < pose_ids.size(); ++i) {
       if (!out.used[i]) continue;
       ++n_used;

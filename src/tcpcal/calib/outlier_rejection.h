@@ -44,7 +44,7 @@ struct OutlierRejectionOptions {
   double outlier_probability = 1e-3;
   // Never reject below this many used poses (>= 1).
   int min_poses = 5;
-  // The unit of PoseFit::rms in the messages: "px" or "mm".
+  // The unit of PoseChiSquare::rms in the messages: "px" or "mm".
   std::string residual_unit = "px";
   // Scale the test by the data's own chi-square scale (above); false: the noise model's.
   bool scale_from_data = true;
@@ -56,8 +56,8 @@ struct OutlierRejectionOptions {
   void Check() const;
 };
 
-// One pose's fit at the current estimate.
-struct PoseFit {
+// One pose's chi-square at the current estimate (report/ has the full per-pose PoseFit).
+struct PoseChiSquare {
   double chi2 = 0.0;  // whitened squared residual; infinity when the pose cannot be predicted
   int dof = 0;        // its number of residual components (>= 1)
   double rms = 0.0;   // RMS of its raw residual components (residual_unit)
@@ -67,7 +67,7 @@ struct OutlierRejectionCallbacks {
   // Solves on the poses marked used, under a robust loss when `robust`.
   std::function<Status(const std::vector<bool>& used, bool robust)> solve;
   // Pose i's fit at the current estimate.
-  std::function<PoseFit(int i)> fit;
+  std::function<PoseChiSquare(int i)> fit;
   // Whether the poses marked used still determine the estimate, judged at the current one: ok,
   // or why not with the fix (kDegenerate).
   std::function<Status(const std::vector<bool>& used)> observable;
@@ -77,7 +77,7 @@ struct OutlierRejectionCallbacks {
 struct OutlierVerdict {
   int index = 0;
   std::string id;
-  PoseFit fit;
+  PoseChiSquare fit;
   double threshold = 0.0;  // the chi-square quantile it exceeded
   bool rejected = false;   // false: kept, for `reason`
   // The warning the solvers pass on: "rejected pose 3 as an outlier: chi2 ... > ..., RMS

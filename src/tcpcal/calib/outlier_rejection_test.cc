@@ -19,7 +19,7 @@ using ::testing::HasSubstr;
 // Poses with set fits; every solve is recorded, and `refit` (if set) may change the fits after
 // a solve, as a real re-solve would.
 struct FakeSolver {
-  std::vector<PoseFit> fits;
+  std::vector<PoseChiSquare> fits;
   struct Call {
     std::vector<bool> used;
     bool robust = false;
@@ -58,7 +58,7 @@ std::vector<std::string> Ids(int n) {
 
 // A pose that fits as a typical good pose does: chi2 at the median of chi-square(dof), well
 // inside the test (the 99.9 % quantile is 18.47 for dof 4), and a data scale of 1.
-PoseFit Good(int dof = 4) { return {ChiSquareMedian(dof), dof, 0.1}; }
+PoseChiSquare Good(int dof = 4) { return {ChiSquareMedian(dof), dof, 0.1}; }
 
 TEST(OutlierRejection, RejectsTheWorstOneAtATimeThenSolvesPlainly) {
   FakeSolver fake;

@@ -1,7 +1,5 @@
 #include "tcpcal/calib/paper_method.h"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -12,6 +10,7 @@
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -106,7 +105,7 @@ StatusOr<CellAndTcp> SolvePaperMethod(const std::vector<PointSample>& samples,
       scatter += dt * dt.transpose();
     }
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(scatter);
+  const SymmetricEigen<3> spread(scatter);
   const double s1 = std::sqrt(std::max(spread.eigenvalues()(2), 0.0));
   const double s2 = std::sqrt(std::max(spread.eigenvalues()(1), 0.0));
   if (s1 <= options.observability.same_pose_tolerance_mm)
@@ -116,7 +115,7 @@ StatusOr<CellAndTcp> SolvePaperMethod(const std::vector<PointSample>& samples,
     return Degenerate("translations are collinear (along base " + FormatVector(line) +
                       "), so R0 is not determined: " + FixForCollinearMotion(line));
   }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(a_bt, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const SingularValues<3, 3> svd(a_bt);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
   const Eigen::Matrix3d r0 = svd.matrixV() * d * svd.matrixU().transpose();
@@ -136,7 +135,7 @@ StatusOr<CellAndTcp> SolvePaperMethod(const std::vector<PointSample>& samples,
       atb += a.transpose() * b;
     }
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(ata);
+  const SymmetricEigen<3> eig(ata);
   // ata ~ (number of pairs) * angle^2: a near-zero eigenvalue is a common rotation axis.
   if (!(eig.eigenvalues()(0) > 1e-12 * std::max(eig.eigenvalues()(2), 1e-300))) {
     std::vector<Rigid3> ori_poses;

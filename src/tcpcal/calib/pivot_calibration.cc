@@ -1,7 +1,6 @@
 #include "tcpcal/calib/pivot_calibration.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -15,6 +14,7 @@
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/linear_algebra.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -36,7 +36,7 @@ std::optional<PivotSolution> SolveAlgebraic(const std::vector<TouchUpPose>& pose
     ata += a.transpose() * a;
     atb += a.transpose() * (-poses[i].base_from_flange.translation);
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(ata);
+  const SymmetricEigen<6> eig(ata);
   if (!(eig.eigenvalues()(0) > 1e-10 * eig.eigenvalues()(5))) return std::nullopt;
   PivotSolution s;
   s.ata_inverse = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *

@@ -1,13 +1,13 @@
 #include "tcpcal/calib/tool_axis_deviation.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/linear_algebra.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -62,7 +62,7 @@ ToolAxisDeviation CompareToolAxis(const Rigid3& current, const Matrix6d& current
   r.p_value = 1.0 - ChiSquareCdf(m2, 2);
   // The 95 % radius of a 2-D Gaussian: sqrt(chi2_2(0.95)) along the larger axis is an upper
   // bound; use the exact quantile for the isotropic case scaled by the largest sigma.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const SymmetricEigen<2> eig(cov);
   r.detectable_deg =
       std::sqrt(ChiSquareQuantile(0.95, 2) * eig.eigenvalues().maxCoeff()) * kRadToDeg;
   const bool beyond = r.angle_deg > options.tolerance_deg;

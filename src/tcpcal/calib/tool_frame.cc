@@ -5,9 +5,7 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -25,6 +23,7 @@
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/linear_algebra.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -34,12 +33,6 @@ std::string FormatG(double v, int precision = 3) {
   std::ostringstream os;
   os << std::setprecision(precision) << v;
   return os.str();
-}
-
-Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
 }
 
 // The targets' best-fit line: centroid, direction (unit) and RMS distance from it.
@@ -59,7 +52,7 @@ TargetLine FitLine(const std::vector<ToolTarget>& targets) {
     scatter += d * d.transpose();
   }
   scatter /= static_cast<double>(targets.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const SymmetricEigen<3> eig(scatter);
   line.direction = eig.eigenvectors().col(2).normalized();
   // Point the axis from the centroid toward the tool origin's side... by convention toward
   // +z of the tool when it is not perpendicular to it, so a sleeve along z reads as +z.
@@ -372,8 +365,7 @@ class ToolFrameSolver {
   void FixTurnAboutAxis(Params* p) const {
     if (observability_ != ToolFrameObservability::kAxis) return;
     const Eigen::Vector3d axis_in_flange = p->flange_from_tool.rotation * axis_in_tool_;
-    p->flange_from_tool.rotation =
-        Eigen::Quaterniond::FromTwoVectors(axis_in_tool_, axis_in_flange).normalized();
+    p->flange_from_tool.rotation = RotationBetween(axis_in_tool_, axis_in_flange).normalized();
   }
 
   StatusOr<Matrix12d> CovarianceAt(const std::vector<bool>& used, const Params& at) const {
@@ -391,7 +383,7 @@ class ToolFrameSolver {
   StatusOr<Matrix12d> CovarianceFromToolInformation(const Matrix12d& info) const {
     const Eigen::MatrixXd s = FreeBasis();
     const Eigen::MatrixXd info_free = s.transpose() * info * s;
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info_free);
+    const SymmetricEigen<Eigen::Dynamic> eig(info_free);
     const double largest = eig.eigenvalues().maxCoeff();
     if (!(eig.eigenvalues().minCoeff() > 1e-12 * largest))
       return Degenerate(
@@ -507,14 +499,18 @@ StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>&
   if (in_tool.size() < 2)
     return Degenerate("only one of the targets was seen: the tool frame needs at least two");
   if (observability == ToolFrameObservability::kFull && in_tool.size() >= 3) {
-    Eigen::Matrix3Xd src(3, in_tool.size()), dst(3, in_tool.size());
-    for (size_t k = 0; k < in_tool.size(); ++k) {
-      src.col(static_cast<int>(k)) = in_tool[k];
-      dst.col(static_cast<int>(k)) = in_flange[k];
-    }
-    const Eigen::Matrix4d t = Eigen::umeyama(src, dst, false);
-    init.flange_from_tool = Rigid3(Eigen::Quaterniond(Eigen::Matrix3d(t.topLeftCorner<3, 3>())),
-                                   t.topRightCorner<3, 1>());
+    // The rigid fit (Kabsch; Umeyama without scale): the rotation nearest the cross-covariance
+    // of the centred point sets, then the translation that matches the centroids.
+    Eigen::Vector3d mean_tool = Eigen::Vector3d::Zero(), mean_flange = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < in_tool.size(); ++k)
+      mean_tool += in_tool[k], mean_flange += in_flange[k];
+    mean_tool /= static_cast<double>(in_tool.size());
+    mean_flange /= static_cast<double>(in_tool.size());
+    Eigen::Matrix3d cross = Eigen::Matrix3d::Zero();
+    for (size_t k = 0; k < in_tool.size(); ++k)
+      cross += (in_flange[k] - mean_flange) * (in_tool[k] - mean_tool).transpose();
+    const Eigen::Matrix3d r = FitToRotation(cross);
+    init.flange_from_tool = Rigid3(Eigen::Quaterniond(r), mean_flange - r * mean_tool);
     return init;
   }
   // On a line (or a full tool with only collinear targets seen): direction from the two most
@@ -527,10 +523,10 @@ StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>&
         widest = (in_tool[i] - in_tool[j]).norm(), a = i, b = j;
   const Eigen::Vector3d u_tool = (in_tool[b] - in_tool[a]).normalized();
   const Eigen::Vector3d u_flange = (in_flange[b] - in_flange[a]).normalized();
-  Eigen::Quaterniond r = Eigen::Quaterniond::FromTwoVectors(u_tool, u_flange);
+  Eigen::Quaterniond r = RotationBetween(u_tool, u_flange);
   if (observability == ToolFrameObservability::kAxis) {
     const Eigen::Vector3d axis_in_flange = r * line.direction;
-    r = Eigen::Quaterniond::FromTwoVectors(line.direction, axis_in_flange);
+    r = RotationBetween(line.direction, axis_in_flange);
   }
   Eigen::Vector3d centroid_tool = Eigen::Vector3d::Zero(),
                   centroid_flange = Eigen::Vector3d::Zero();
@@ -645,7 +641,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
                     bool robust) { return solver.Solve(used, robust, &current); },
        .fit =
            [&](int i) {
-             PoseFit fit;
+             PoseChiSquare fit;
              fit.rms = std::numeric_limits<double>::quiet_NaN();
              fit.chi2 = solver.Chi2(i, current, &fit.rms);
              fit.dof = 4 * static_cast<int>(data[i].sightings.size());
@@ -777,13 +773,13 @@ StatusOr<Eigen::Matrix3d> ToolFromUserFrame(const std::vector<ToolTarget>& targe
   };
   Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   if (!z_from.empty()) {
-    const StatusOr<Eigen::Vector3d> p = find("--tool-z-from", z_from);
+    const StatusOr<Eigen::Vector3d> p = find("z_from", z_from);
     if (!p.ok()) return p.status();
     z = (-*p).normalized();
   }
   Eigen::Vector3d x = Eigen::Vector3d::UnitX();
   if (!x_toward.empty()) {
-    const StatusOr<Eigen::Vector3d> p = find("--tool-x-toward", x_toward);
+    const StatusOr<Eigen::Vector3d> p = find("x_toward", x_toward);
     if (!p.ok()) return p.status();
     x = *p;
   }
@@ -791,7 +787,7 @@ StatusOr<Eigen::Matrix3d> ToolFromUserFrame(const std::vector<ToolTarget>& targe
   x -= z * z.dot(x);
   if (x.norm() < 1e-6 * length) {
     if (!x_toward.empty())
-      return InvalidArgument("--tool-x-toward: target '" + x_toward +
+      return InvalidArgument("x_toward: target '" + x_toward +
                              "' lies on the tool z axis and gives no x direction");
     // The declared x is along the new z: take the declared y instead.
     x = Eigen::Vector3d::UnitY() - z * z.y();

@@ -159,13 +159,14 @@ std::unique_ptr<ceres::CostFunction> MakeToolPoseCost(const StereoRig& rig,
 // TCP) taken from the 12x12 one, the residuals in px.
 TcpEstimate AsTcpEstimate(const ToolFrameEstimate& estimate);
 
-// The user's tool-frame convention (`--tool-z-from`/`--tool-x-toward`): the rotation
-// tool_from_user whose columns are the user's axes in the declared tool frame, with
+// The user's tool-frame convention (tool.json's and cell.json's tool_frame z_from/x_toward): the
+// rotation tool_from_user whose columns are the user's axes in the declared tool frame, with
 //   z = the direction from target z_from to the tool origin (the TCP), or the declared z;
 //   x = the direction from the TCP toward target x_toward, made perpendicular to z, or the
 //       declared x made perpendicular to z.
 // InvalidArgument naming the target for an unknown id, a target at the TCP, or an x target on
-// the z axis. Empty ids: identity.
+// the z axis, its message starting with the field at fault ("z_from: " or "x_toward: "). Empty
+// ids: identity.
 StatusOr<Eigen::Matrix3d> ToolFromUserFrame(const std::vector<ToolTarget>& targets,
                                             const std::string& z_from, const std::string& x_toward);
 

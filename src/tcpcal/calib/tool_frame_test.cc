@@ -370,7 +370,7 @@ TEST(ToolFrame, UserConventionTurnsTheOutputFrame) {
   EXPECT_TRUE(z_from_x.col(2).isApprox(-Eigen::Vector3d::UnitX()));
   EXPECT_NEAR(z_from_x.determinant(), 1.0, 1e-12);
   EXPECT_THAT(ToolFromUserFrame(ThreeTargets(), "nose", "").status().message(),
-              HasSubstr("--tool-z-from: no target 'nose' (the tool has: tip, x, y)"));
+              HasSubstr("z_from: no target 'nose' (the tool has: tip, x, y)"));
   EXPECT_THAT(ToolFromUserFrame(ThreeTargets(), "", "tip").status().message(),
               HasSubstr("is at the TCP"));
   EXPECT_THAT(ToolFromUserFrame(SleeveTargets(), "", "back").status().message(),

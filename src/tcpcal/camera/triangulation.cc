@@ -1,11 +1,11 @@
 #include "tcpcal/camera/triangulation.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -103,8 +103,7 @@ StatusOr<Eigen::Vector3d> LinearPoint(const StereoRig& rig, const UndistortedPai
   for (int i = 0; i < 4; ++i) a.row(i) /= a.row(i).head<3>().norm();
   // The inhomogeneous form (w = 1) of the DLT minimises the sum of squared distances exactly;
   // points at infinity, which would need the homogeneous form, were rejected as parallel rays.
-  const Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(
-      a.leftCols<3>(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const SingularValues<4, 3> svd(a.leftCols<3>());
   const Eigen::Vector3d sv = svd.singularValues();
   if (!(sv(2) > 1e-12 * sv(0))) return Degenerate("the rays do not determine a point");
   return Eigen::Vector3d(svd.solve(-a.col(3)));

@@ -16,19 +16,15 @@
 
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/number_format.h"
 
 namespace tcpcal {
 namespace {
 
-std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  return buffer;
-}
-
 std::string Vec(const Eigen::Vector3d& v) {
-  return "[" + Fixed(v.x(), kRobotLinkToolDecimals) + "," + Fixed(v.y(), kRobotLinkToolDecimals) +
-         "," + Fixed(v.z(), kRobotLinkToolDecimals) + "]";
+  return "[" + FormatFixedAsPrintf(v.x(), kRobotLinkToolDecimals) + "," +
+         FormatFixedAsPrintf(v.y(), kRobotLinkToolDecimals) + "," +
+         FormatFixedAsPrintf(v.z(), kRobotLinkToolDecimals) + "]";
 }
 
 bool SendAll(int fd, const std::string& data) {

@@ -9,15 +9,10 @@
 
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/number_format.h"
 
 namespace tcpcal {
 namespace {
-
-std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  return buffer;
-}
 
 std::vector<std::string_view> Split(std::string_view line, bool commas) {
   std::vector<std::string_view> out;
@@ -60,13 +55,13 @@ std::string FormatRobotLinkPose(int index, const std::string& id, const Rigid3& 
   const std::vector<double> n = ToVendorPoseNumbers(base_from_flange, convention);
   std::string line = "POSE " + std::to_string(index) + " " + id + " ";
   if (convention == PoseConvention::kAbb) {
-    for (int i = 0; i < 3; ++i) line += Fixed(n[i], kRobotLinkPositionDecimals) + " ";
+    for (int i = 0; i < 3; ++i) line += FormatFixedAsPrintf(n[i], kRobotLinkPositionDecimals) + " ";
     for (int i = 3; i < 7; ++i) {
-      line += Fixed(n[i], kRobotLinkQuaternionDecimals) + (i < 6 ? " " : "");
+      line += FormatFixedAsPrintf(n[i], kRobotLinkQuaternionDecimals) + (i < 6 ? " " : "");
     }
   } else {
     line += "p[";
-    for (int i = 0; i < 6; ++i) line += Fixed(n[i], 6) + (i < 5 ? ", " : "]");
+    for (int i = 0; i < 6; ++i) line += FormatFixedAsPrintf(n[i], 6) + (i < 5 ? ", " : "]");
   }
   return line + "\n";
 }

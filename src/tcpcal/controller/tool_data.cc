@@ -4,25 +4,19 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/number_format.h"
 
 namespace tcpcal {
 namespace {
 
 // RAPID identifiers are at most 32 characters (RAPID reference, "Identifiers").
 constexpr size_t kMaxRapidIdentifier = 32;
-
-std::string Fixed6(double value) {
-  char buffer[400];
-  std::snprintf(buffer, sizeof(buffer), "%.6f", value);
-  std::string out(buffer);
-  if (out.front() == '-' && out.find_first_not_of("-0.") == std::string::npos) out.erase(0, 1);
-  return out;
-}
 
 [[noreturn]] void Fail(const std::string& what) { throw InputError("ABB tooldata: " + what); }
 
@@ -138,7 +132,7 @@ std::string ReplaceTframe(const std::string& existing, const std::string& tframe
   }
   const double mass_kg = AtomNumber(tload.children[0], "tload.mass");
   if (!(mass_kg > 0.0)) {
-    Fail("field tload.mass: " + Fixed6(mass_kg) +
+    Fail("field tload.mass: " + FormatFixed(mass_kg, 6) +
          " kg; the controller refuses a tool whose load mass is <= 0 (enter the tool's mass)");
   }
   std::string out =
@@ -183,13 +177,13 @@ ToolData FormatToolData(const Rigid3& flange_from_tool, const ToolDataOptions& o
     out.abb = ReplaceTframe(options.abb_existing_tooldata, tframe, options.abb_name);
   } else {
     if (!(options.abb_mass_kg > 0.0)) {
-      Fail("mass " + Fixed6(options.abb_mass_kg) +
+      Fail("mass " + FormatFixed(options.abb_mass_kg, 6) +
            " kg; the controller refuses a tool whose load mass is <= 0 (enter the tool's mass)");
     }
     const Eigen::Vector3d& c = options.abb_cog_mm;
     out.abb = "PERS tooldata " + options.abb_name + " := [TRUE," + tframe + ",[" +
-              Fixed6(options.abb_mass_kg) + ",[" + Fixed6(c.x()) + "," + Fixed6(c.y()) + "," +
-              Fixed6(c.z()) + "],[1,0,0,0],0,0,0]];";
+              FormatFixed(options.abb_mass_kg, 6) + ",[" + FormatFixed(c.x(), 6) + "," +
+              FormatFixed(c.y(), 6) + "," + FormatFixed(c.z(), 6) + "],[1,0,0,0],0,0,0]];";
   }
 
   Rigid3 kuka_frame = flange_from_tool;

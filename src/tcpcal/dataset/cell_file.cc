@@ -1,6 +1,5 @@
 #include "tcpcal/dataset/cell_file.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/input_limits.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -121,7 +121,7 @@ class Reader {
     }
     const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
     if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) Fail(key, "not symmetric");
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
+    const SymmetricEigen<Eigen::Dynamic> eig(m);
     if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
       Fail(key, "not positive semi-definite (an eigenvalue is " +
                     std::to_string(eig.eigenvalues().minCoeff()) + ")");

@@ -1,6 +1,7 @@
 #include "tcpcal/dataset/dataset_manifest.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "tcpcal/util/atomic_file.h"

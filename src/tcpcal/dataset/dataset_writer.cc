@@ -10,6 +10,7 @@
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/number_format.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/image_file.h"
 
@@ -21,15 +22,6 @@ using nlohmann::ordered_json;
 
 constexpr const char* kTopLevelFiles[] = {"dataset.json", "rig.yaml", "poses.csv",
                                           "observations.csv", "truth.json"};
-
-// Fixed 12 decimals: exact to 5e-13 on re-reading, and the same text on every machine.
-std::string Fixed(double value) {
-  // A value that rounds to zero prints as "0.000000000000", never "-0.000000000000".
-  if (std::abs(value) < 5e-13) value = 0.0;
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.12f", value);
-  return buffer;
-}
 
 ordered_json Vector(const Eigen::VectorXd& v) {
   ordered_json array = ordered_json::array();
@@ -169,8 +161,9 @@ std::string FormatPosesCsv(const SimulatedDataset& dataset) {
   for (const SimulatedPose& pose : dataset.poses) {
     const Eigen::Vector3d& t = pose.base_from_flange.translation;
     const Eigen::Quaterniond q = CanonicalQuaternion(pose.base_from_flange.rotation.normalized());
-    out += pose.id + "," + Fixed(t.x()) + "," + Fixed(t.y()) + "," + Fixed(t.z()) + "," +
-           Fixed(q.w()) + "," + Fixed(q.x()) + "," + Fixed(q.y()) + "," + Fixed(q.z()) + "," +
+    out += pose.id + "," + FormatFixed(t.x(), 12) + "," + FormatFixed(t.y(), 12) + "," +
+           FormatFixed(t.z(), 12) + "," + FormatFixed(q.w(), 12) + "," + FormatFixed(q.x(), 12) +
+           "," + FormatFixed(q.y(), 12) + "," + FormatFixed(q.z(), 12) + "," +
            PoseKindName(pose.kind) + "\n";
   }
   return out;
@@ -179,8 +172,9 @@ std::string FormatPosesCsv(const SimulatedDataset& dataset) {
 std::string FormatObservationsCsv(const SimulatedDataset& dataset) {
   std::string out = "id,u_left,v_left,u_right,v_right\n";
   for (const SimulatedPose& pose : dataset.poses) {
-    out += pose.id + "," + Fixed(pose.gt_uv_left.x()) + "," + Fixed(pose.gt_uv_left.y()) + "," +
-           Fixed(pose.gt_uv_right.x()) + "," + Fixed(pose.gt_uv_right.y()) + "\n";
+    out += pose.id + "," + FormatFixed(pose.gt_uv_left.x(), 12) + "," +
+           FormatFixed(pose.gt_uv_left.y(), 12) + "," + FormatFixed(pose.gt_uv_right.x(), 12) +
+           "," + FormatFixed(pose.gt_uv_right.y(), 12) + "\n";
   }
   return out;
 }

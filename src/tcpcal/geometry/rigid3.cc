@@ -1,11 +1,11 @@
 #include "tcpcal/geometry/rigid3.h"
 
-#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 
@@ -57,7 +57,7 @@ Rigid3 Rigid3::operator*(const Rigid3& b_from_a) const {
 
 Eigen::Matrix3d FitToRotation(const Eigen::Matrix3d& m) {
   TCPCAL_CHECK_MSG(m.allFinite(), "FitToRotation of a non-finite matrix");
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const SingularValues<3, 3> svd(m);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   // Without this the "nearest orthogonal matrix" of a noisy reflection-like input is a
   // reflection, which is no rotation at all.

@@ -104,4 +104,22 @@ Eigen::Quaterniond CanonicalQuaternion(const Eigen::Quaterniond& q_in) {
   return q;
 }
 
+Eigen::Quaterniond RotationBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  TCPCAL_CHECK_MSG(from.norm() > 0.0 && to.norm() > 0.0, "RotationBetween of a zero vector");
+  const Eigen::Vector3d a = from.normalized(), b = to.normalized();
+  const Eigen::Vector3d axis = a.cross(b);
+  const double sin_angle = axis.norm(), cos_angle = a.dot(b);
+  if (sin_angle > 1e-12) {
+    return Eigen::Quaterniond(
+        Eigen::AngleAxisd(std::atan2(sin_angle, cos_angle), axis / sin_angle));
+  }
+  if (cos_angle > 0.0) return Eigen::Quaterniond::Identity();
+  // Opposite: about the unit axis most perpendicular to a.
+  Eigen::Vector3d other = Eigen::Vector3d::Zero();
+  Eigen::Index smallest = 0;
+  a.cwiseAbs().minCoeff(&smallest);
+  other[smallest] = 1.0;
+  return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, a.cross(other).normalized()));
+}
+
 }  // namespace tcpcal

@@ -39,4 +39,9 @@ double AngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 // x, y, z positive), so that equal rotations print equally.
 Eigen::Quaterniond CanonicalQuaternion(const Eigen::Quaterniond& q);
 
+// The smallest rotation taking the direction of `from` onto the direction of `to` (both
+// non-zero, CHECKed): angle atan2(|a x b|, a.b) about a x b for the unit a, b; for opposite
+// directions a half turn about an axis perpendicular to `from`.
+Eigen::Quaterniond RotationBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
+
 }  // namespace tcpcal

@@ -112,5 +112,28 @@ TEST(So3Test, CanonicalQuaternionAndAngle) {
               0.3, 1e-14);
 }
 
+TEST(So3Test, RotationBetweenTakesOneDirectionOntoTheOther) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d a(n(rng), n(rng), n(rng)), b(n(rng), n(rng), n(rng));
+    const Eigen::Quaterniond q = RotationBetween(a, 3.0 * b);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+    EXPECT_LT((q * a.normalized() - b.normalized()).norm(), 1e-12);
+    // The smallest such rotation: its angle is the angle between the directions, its axis
+    // perpendicular to both.
+    const Eigen::AngleAxisd aa(q);
+    EXPECT_NEAR(aa.angle(), std::acos(a.normalized().dot(b.normalized())), 1e-9);
+    EXPECT_NEAR(aa.axis().dot(a), 0.0, 1e-9);
+  }
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  EXPECT_TRUE(RotationBetween(z, 2.0 * z).isApprox(Eigen::Quaterniond::Identity()));
+  for (const Eigen::Vector3d& a : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 2, -3)}) {
+    const Eigen::Quaterniond flip = RotationBetween(a, -a);
+    EXPECT_LT((flip * a + a).norm(), 1e-12);
+    EXPECT_NEAR(Eigen::AngleAxisd(flip).angle(), M_PI, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace tcpcal

@@ -116,7 +116,8 @@ StatusOr<ToolCheck> CheckTool(const CheckMeasurements& m, const CellFile& cell,
           "axis is not calibrated and no x direction can be set from them");
     const StatusOr<Eigen::Matrix3d> tool_from_user =
         ToolFromUserFrame(out.axis->targets, cell.tool.z_from, cell.tool.x_toward);
-    if (!tool_from_user.ok()) return tool_from_user.status();
+    if (!tool_from_user.ok())
+      return InvalidArgument("the cell file's " + tool_from_user.status().message());
     out.corrected_flange_from_tool =
         InUserAxes(now.flange_from_tool, now.flange_from_tool_covariance, *tool_from_user)
             .flange_from_tool;

@@ -76,14 +76,4 @@ std::string PngDataUri(const cv::Mat& image) {
          Base64Encode(std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
-std::string FormatFixed(double value, int decimals) {
-  if (!std::isfinite(value)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, value);
-  std::string s = buf;
-  // A tiny negative number rounds to "-0.000": print it without the sign.
-  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  return s;
-}
-
 }  // namespace tcpcal

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "tcpcal/util/number_format.h"  // FormatFixed, used with every builder here
+
 namespace tcpcal {
 
 // Text for an HTML/XML text node or a quoted attribute value: & < > " ' become entities, and
@@ -21,8 +23,5 @@ std::string Base64Encode(std::string_view bytes);
 // An 8-bit image (CV_8UC1, CV_8UC3 BGR or CV_8UC4 BGRA; CHECKed, non-empty) as
 // "data:image/png;base64,...".
 std::string PngDataUri(const cv::Mat& image);
-
-// printf("%.*f"): fixed decimals, "-0.000" printed as "0.000"; non-finite values as "n/a".
-std::string FormatFixed(double value, int decimals);
 
 }  // namespace tcpcal

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/geometry/so3.h"
 #include "tcpcal/rig/board_detection.h"
 #include "tcpcal/rig/board_spec.h"
 #include "tcpcal/rig/stereo_board_views.h"
@@ -74,8 +75,7 @@ std::vector<Rigid3> BoardPoses(const StereoRig& rig, const BoardSpec& board, int
   const Eigen::Vector3d bisector = (Eigen::Vector3d::UnitZ() + right_axis_in_left).normalized();
   // OpenCV's board frame: seen face-on, x runs right and y down the image, so z points away
   // from the camera (the detectors order points that way; the opposite face is their mirror).
-  const Eigen::Quaterniond facing =
-      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), bisector);
+  const Eigen::Quaterniond facing = RotationBetween(Eigen::Vector3d::UnitZ(), bisector);
   const Eigen::Vector3d centre_in_board(0.5 * (board.cols - 1) * board.pitch_mm,
                                         0.5 * (board.rows - 1) * board.pitch_mm, 0.0);
   std::vector<Rigid3> poses;

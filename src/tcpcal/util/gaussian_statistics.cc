@@ -1,6 +1,5 @@
 #include "tcpcal/util/gaussian_statistics.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,6 +7,7 @@
 #include <numbers>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -125,8 +125,7 @@ double ChiSquareQuantile(double probability, int dof) {
 double GaussianBallProbability(const Eigen::Matrix3d& covariance, double radius) {
   TCPCAL_CHECK(covariance.allFinite());
   TCPCAL_CHECK(radius >= 0.0);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 *
-                                                           (covariance + covariance.transpose()));
+  const SymmetricEigen<3> eig(0.5 * (covariance + covariance.transpose()));
   // Ascending; clamp round-off negatives of a semi-definite matrix.
   const double l1 = std::max(eig.eigenvalues()(2), 0.0);
   const double l2 = std::max(eig.eigenvalues()(1), 0.0);

@@ -1,11 +1,11 @@
 #include "tcpcal/vision/circle_pose.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 #include "tcpcal/vision/ellipse.h"
 
 namespace tcpcal {
@@ -24,7 +24,7 @@ bool DecomposeCone(const Eigen::Matrix3d& conic, ConeEigen* out) {
   const double scale = q.norm();
   if (!(scale > 0.0)) return false;
   q /= scale;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(q);
+  SymmetricEigen<3> eig(q);
   Eigen::Vector3d l = eig.eigenvalues();
   Eigen::Matrix3d v = eig.eigenvectors();
   const int num_positive = (l.array() > 0.0).count();

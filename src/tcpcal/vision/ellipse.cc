@@ -1,13 +1,14 @@
 #include "tcpcal/vision/ellipse.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/linear_algebra.h"
 
 namespace tcpcal {
 namespace {
@@ -24,6 +25,54 @@ double WrapAxisAngle(double angle_rad) {
   double a = std::remainder(angle_rad, M_PI);
   if (a <= -M_PI / 2) a += M_PI;
   return a;
+}
+
+// The real eigenvalues of a 3x3 matrix, from its characteristic cubic (trigonometric form for
+// three real roots, Cardano's for one), each polished by two Newton steps. Eigen's general
+// EigenSolver would do, but the direct fit is its only use, and its Schur and Hessenberg
+// templates cost seconds of compile time wherever it is instantiated.
+std::vector<double> RealEigenvalues3(const Eigen::Matrix3d& a) {
+  // det(lambda I - A) = lambda^3 + c2 lambda^2 + c1 lambda + c0.
+  const double c2 = -a.trace();
+  const double c1 = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0) + a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0) +
+                    a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+  const double c0 = -a.determinant();
+  // lambda = t - c2 / 3: t^3 + p t + q = 0.
+  const double p = c1 - c2 * c2 / 3.0;
+  const double q = 2.0 * c2 * c2 * c2 / 27.0 - c2 * c1 / 3.0 + c0;
+  std::vector<double> t;
+  const double disc = q * q / 4.0 + p * p * p / 27.0;
+  if (p < 0.0 && disc <= 0.0) {
+    const double r = 2.0 * std::sqrt(-p / 3.0);
+    const double cos_arg = std::clamp(3.0 * q / (p * r), -1.0, 1.0);
+    const double phi = std::acos(cos_arg) / 3.0;
+    for (int k = 0; k < 3; ++k) t.push_back(r * std::cos(phi - 2.0 * M_PI * k / 3.0));
+  } else {
+    const double sq = std::sqrt(std::max(disc, 0.0));
+    t.push_back(std::cbrt(-q / 2.0 + sq) + std::cbrt(-q / 2.0 - sq));
+  }
+  std::vector<double> lambdas;
+  for (double ti : t) {
+    double x = ti - c2 / 3.0;
+    for (int it = 0; it < 2; ++it) {
+      const double f = ((x + c2) * x + c1) * x + c0;
+      const double df = (3.0 * x + 2.0 * c2) * x + c1;
+      if (df != 0.0) x -= f / df;
+    }
+    lambdas.push_back(x);
+  }
+  return lambdas;
+}
+
+// A unit null vector of the 3x3 matrix b of rank 2: orthogonal to every row, so the largest
+// cross product of two rows. Zero when b has rank < 2.
+Eigen::Vector3d NullVector3(const Eigen::Matrix3d& b) {
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  for (const auto& [i, j] : {std::pair{0, 1}, std::pair{0, 2}, std::pair{1, 2}}) {
+    const Eigen::Vector3d v = b.row(i).transpose().cross(b.row(j).transpose());
+    if (v.squaredNorm() > best.squaredNorm()) best = v;
+  }
+  return best.squaredNorm() > 0.0 ? Eigen::Vector3d(best.normalized()) : best;
 }
 
 double Median(std::vector<double> values) {
@@ -135,7 +184,7 @@ StatusOr<Ellipse> EllipseFromConic(const Eigen::Matrix3d& conic) {
   const double trace = m.trace();
   if (!(f0 * trace < 0.0)) return Degenerate("conic has no real points (an imaginary ellipse)");
   const Eigen::Matrix2d mn = m / (-f0);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(mn);
+  SymmetricEigen<2> eig(mn);
   const Eigen::Vector2d lambda = eig.eigenvalues();  // ascending: 1/a^2 <= 1/b^2
   if (!(lambda[0] > 0.0)) return Degenerate("conic is not an ellipse");
   Ellipse e;
@@ -248,20 +297,24 @@ StatusOr<Ellipse> FitEllipseDirect(const std::vector<Eigen::Vector2d>& points) {
   mc.row(0) = m.row(2) / 2.0;
   mc.row(1) = -m.row(1);
   mc.row(2) = m.row(0) / 2.0;
-  Eigen::EigenSolver<Eigen::Matrix3d> eig(mc);
-  if (eig.info() != Eigen::Success) return Degenerate("direct ellipse fit: eigensolver failed");
-  int best = -1;
+  // Scaled to unit size, so the cubic's coefficients neither overflow nor underflow; the
+  // eigenvectors do not change.
+  const double mc_scale = mc.cwiseAbs().maxCoeff();
+  if (!(mc_scale > 0.0) || !std::isfinite(mc_scale))
+    return Degenerate("direct ellipse fit: degenerate scatter matrix");
+  const Eigen::Matrix3d mc_unit = mc / mc_scale;
+  // The elliptic solution is the eigenvector with 4ac - b^2 > 0 (Fitzgibbon et al. 1999).
+  Eigen::Vector3d a1 = Eigen::Vector3d::Zero();
   double best_cond = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d v = eig.eigenvectors().col(k).real();
+  for (double lambda : RealEigenvalues3(mc_unit)) {
+    const Eigen::Vector3d v = NullVector3(mc_unit - lambda * Eigen::Matrix3d::Identity());
     const double cond = 4.0 * v[0] * v[2] - v[1] * v[1];
     if (cond > best_cond) {
       best_cond = cond;
-      best = k;
+      a1 = v;
     }
   }
-  if (best < 0) return Degenerate("direct ellipse fit: no elliptic solution");
-  const Eigen::Vector3d a1 = eig.eigenvectors().col(best).real();
+  if (!(best_cond > 0.0)) return Degenerate("direct ellipse fit: no elliptic solution");
   const Eigen::Vector3d a2 = t * a1;
   Eigen::Matrix3d cn;
   cn << a1[0], a1[1] / 2, a2[0] / 2, a1[1] / 2, a1[2], a2[1] / 2, a2[0] / 2, a2[1] / 2, a2[2];

@@ -1,4 +1,5 @@
 #include "tcpcal/vision/stereo_target_measurement.h"
+#include "tcpcal/util/number_format.h"
 
 #include <algorithm>
 #include <array>
@@ -162,17 +163,9 @@ std::vector<int> NameBySize(const std::vector<CircularTarget>& found,
   return named;
 }
 
-std::string Fixed(double x, int decimals) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << x;
-  return os.str();
-}
-
 // "2.4-2.6" or "2.5" when the range is one value at this precision.
 std::string Range(double lo, double hi, int decimals) {
-  const std::string a = Fixed(lo, decimals), b = Fixed(hi, decimals);
+  const std::string a = FormatFixed(lo, decimals), b = FormatFixed(hi, decimals);
   return a == b ? a : a + "-" + b;
 }
 
@@ -441,7 +434,7 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
     const std::array<int, 5>& c = counts[k];
     std::ostringstream text;
     text << nl << " x " << nr << " pairs: " << c[0] << " on epipolar lines in the working volume, "
-         << c[1] << " of " << Fixed(marker.diameter_mm, 1) << " mm across";
+         << c[1] << " of " << FormatFixed(marker.diameter_mm, 1) << " mm across";
     if (marker.type == TargetType::kDisk) text << ", " << c[2] << " with agreeing normals";
     if (FindPrediction(options, marker.id)) text << ", " << c[3] << " inside the prediction";
     t.evidence_text = text.str();
@@ -555,7 +548,8 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
       m << "; " << by_stage[kFailsSize] << " rejected as ";
       if (lo <= hi) m << Range(lo, hi, 1) << " mm across";
       m << " (declared "
-        << (n == 1 ? Fixed(targets[0].diameter_mm, 1) + " mm" : DescribeTargets(targets)) << ")";
+        << (n == 1 ? FormatFixed(targets[0].diameter_mm, 1) + " mm" : DescribeTargets(targets))
+        << ")";
     }
     if (by_stage[kFailsNormals] > 0) {
       m << "; " << by_stage[kFailsNormals] << " rejected as the two cameras' normals disagree";

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/testing/cluttered_view.h"
 #include "tcpcal/util/units.h"
 
@@ -42,7 +43,7 @@ Rigid3 SensorFromTool(const StereoRig& rig, double tilt_deg, const Eigen::Vector
   const Eigen::Vector3d to_cameras =
       ((-p).normalized() + (right_centre - p).normalized()).normalized();
   const Eigen::Quaterniond q =
-      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), to_cameras) *
+      RotationBetween(Eigen::Vector3d::UnitZ(), to_cameras) *
       Eigen::Quaterniond(Eigen::AngleAxisd(tilt_deg * kDegToRad, Eigen::Vector3d::UnitX()));
   return Rigid3(q, p + shift_mm);
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/renderer.h"
 #include "tcpcal/sim/testing/cluttered_view.h"
 #include "tcpcal/util/units.h"
@@ -40,8 +41,8 @@ TargetInCamera DiskView(const Eigen::Vector3d& center_in_cam, const Eigen::Vecto
   TargetInCamera view;
   view.target.type = type;
   view.target.diameter_mm = diameter_mm;
-  view.camera_from_tool = Rigid3(
-      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), normal_in_cam), center_in_cam);
+  view.camera_from_tool =
+      Rigid3(RotationBetween(Eigen::Vector3d::UnitZ(), normal_in_cam), center_in_cam);
   return view;
 }
 
