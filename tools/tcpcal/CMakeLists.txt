@@ -7,6 +7,11 @@ add_executable(tcpcal_cli ${cli_sources})
 set_target_properties(tcpcal_cli PROPERTIES OUTPUT_NAME tcpcal
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_options(tcpcal_cli PRIVATE ${TCPCAL_WARNINGS})
+# The CLI is glue (flags, one library call, printing): nothing in it is worth -O3. Its files are
+# a third of `make demo`'s compile time, half of it code generation for the header-only CLI11
+# each includes; -O1 takes a third off each (docs/architecture.md, "Build time"). It comes after
+# the build type's -O3 on the command line, so it wins.
+target_compile_options(tcpcal_cli PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(tcpcal_cli PRIVATE TCPCAL_VERSION="${PROJECT_VERSION}")
 target_include_directories(tcpcal_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 get_property(layer_targets GLOBAL PROPERTY TCPCAL_LAYER_TARGETS)
