@@ -34,8 +34,9 @@ TEST(CliDetectionJson, CalibrateAccountsForEveryPoseTargetAndCamera) {
   const json& detection = out.at("detection");
   ASSERT_TRUE(detection.is_array());
   ASSERT_FALSE(detection.empty());
-  const std::set<std::string> evidence = {"only_candidate", "image_size", "stereo", "metric_size",
-                                          "normals", "prediction", "tool_geometry", "none"};
+  const std::set<std::string> evidence = {"only_candidate", "image_size", "stereo",
+                                          "metric_size",    "normals",    "prediction",
+                                          "tool_geometry",  "none"};
   int used = 0;
   std::set<std::string> ids;
   for (const json& pose : detection) {
@@ -70,9 +71,9 @@ TEST(CliDetectionJson, DetectListsEveryCandidateWithItsVerdict) {
   const json& result = out.at("images").at(0);
   const json& candidates = result.at("detector_candidates");
   ASSERT_TRUE(candidates.is_array());
-  const std::set<std::string> verdicts = {
-      "accepted", "touches_border", "too_small", "too_large", "not_convex", "not_elliptical",
-      "low_contrast", "saturated", "no_edge"};
+  const std::set<std::string> verdicts = {"accepted",     "touches_border", "too_small",
+                                          "too_large",    "not_convex",     "not_elliptical",
+                                          "low_contrast", "saturated",      "no_edge"};
   int accepted = 0;
   for (const json& c : candidates) {
     const std::string verdict = c.at("verdict").get<std::string>();

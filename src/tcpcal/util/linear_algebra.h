@@ -52,8 +52,8 @@ template <int R, int C>
 class SingularValues {
  public:
   static constexpr int K = (R == Eigen::Dynamic || C == Eigen::Dynamic) ? Eigen::Dynamic
-                           : R < C                                     ? R
-                                                                       : C;
+                           : R < C                                      ? R
+                                                                        : C;
   using Input = Eigen::Matrix<double, R, C>;
 
   explicit SingularValues(const Input& m) {
@@ -71,9 +71,8 @@ class SingularValues {
   // The least-squares, minimum-norm solution of m x = b: V diag(1/s) U^T b, with the singular
   // values below k * machine epsilon * s_max taken as zero (Eigen's JacobiSVD::solve default).
   Eigen::Matrix<double, C, 1> solve(const Eigen::Matrix<double, R, 1>& b) const {
-    const double threshold =
-        static_cast<double>(s_.size()) * Eigen::NumTraits<double>::epsilon() *
-        (s_.size() > 0 ? s_[0] : 0.0);
+    const double threshold = static_cast<double>(s_.size()) * Eigen::NumTraits<double>::epsilon() *
+                             (s_.size() > 0 ? s_[0] : 0.0);
     Eigen::Matrix<double, K, 1> y = u_.transpose() * b;
     for (Eigen::Index i = 0; i < s_.size(); ++i) y[i] = s_[i] > threshold ? y[i] / s_[i] : 0.0;
     return v_ * y;

@@ -65,9 +65,9 @@ TEST(SingularValues, ThinDecompositionOfTallWideAndSquare) {
 
   const Eigen::Matrix3d square = RandomMatrix(3, 3, &rng);
   const SingularValues<3, 3> s(square);
-  EXPECT_LT((s.matrixU() * s.singularValues().asDiagonal() * s.matrixV().transpose() - square)
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (s.matrixU() * s.singularValues().asDiagonal() * s.matrixV().transpose() - square).norm(),
+      1e-12);
   EXPECT_NEAR(std::abs(s.matrixU().determinant()), 1.0, 1e-12);
 
   const Eigen::MatrixXd wide = RandomMatrix(5, 8, &rng);
