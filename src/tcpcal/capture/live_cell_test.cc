@@ -227,8 +227,9 @@ TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTr
   for (int k = 0; k < 3; ++k) {
     EXPECT_GT(sigma[k], 0.0);
     EXPECT_LT(std::abs(tcp[k] - truth[k]), 3.0 * sigma[k])
-        << "component " << k << ": " << tcp[k] << " vs truth " << truth[k] << ", sigma "
-        << sigma[k];
+        << "component " << k << ": " << tcp[k] << " vs truth " << truth[k] << ", sigma " << sigma[k]
+        << "\n"
+        << Log();
   }
   // The folder is a dataset `tcpcal calibrate DIR` reads: the same answer from it again.
   ASSERT_TRUE(server_->calibration().has_value());
