@@ -1,18 +1,11 @@
 #include "tcpcal/calib/normal_axis.h"
-#include "tcpcal/util/units.h"
 
 #include <cmath>
 
+#include "tcpcal/geometry/so3.h"
+#include "tcpcal/util/units.h"
+
 namespace tcpcal {
-namespace {
-
-Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
 
 StatusOr<NormalAxisEstimate> EstimateAxisFromNormals(const std::vector<NormalSample>& samples,
                                                      const Rigid3& sensor_from_base,

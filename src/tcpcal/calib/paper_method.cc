@@ -8,6 +8,7 @@
 
 #include "tcpcal/calib/closed_form_estimate.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/linear_algebra.h"
@@ -115,10 +116,9 @@ StatusOr<CellAndTcp> SolvePaperMethod(const std::vector<PointSample>& samples,
     return Degenerate("translations are collinear (along base " + FormatVector(line) +
                       "), so R0 is not determined: " + FixForCollinearMotion(line));
   }
-  const SingularValues<3, 3> svd(a_bt);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
-  const Eigen::Matrix3d r0 = svd.matrixV() * d * svd.matrixU().transpose();
+  // The paper's R0 = V U^T from the SVD U S V^T of A B^T (sign-corrected to a rotation) is the
+  // rotation nearest (A B^T)^T.
+  const Eigen::Matrix3d r0 = FitToRotation(a_bt.transpose());
 
   // Step 2 (eqs. 8-9): all pairwise differences of the orientation poses.
   Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
