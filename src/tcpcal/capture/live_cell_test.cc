@@ -23,6 +23,7 @@
 #include "tcpcal/capture/gige_camera.h"
 #include "tcpcal/capture/robot_link_server.h"
 #include "tcpcal/capture/testing/fake_gige_cell.h"
+#include "tcpcal/capture/testing/robot_link_client.h"
 #include "tcpcal/controller/robot_link.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/sim/simulation.h"
@@ -48,41 +49,7 @@ const SimulatedDataset& Cell() {
   return dataset;
 }
 
-// The robot controller's side of the link: a TCP client that sends lines and reads replies.
-class SimulatedController {
- public:
-  explicit SimulatedController(int port) {
-    fd_ = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<uint16_t>(port));
-    inet_pton(AF_INET, "127.0.0.1", &address.sin_addr);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
-  }
-  ~SimulatedController() { Close(); }
-  bool connected() const { return connected_; }
-  void SendRaw(const std::string& bytes) {
-    ASSERT_EQ(send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL),
-              static_cast<ssize_t>(bytes.size()));
-  }
-  // Sends `line` (which ends in "\n") and returns the reply without its "\n" ("" when the
-  // server closed the connection).
-  std::string Request(const std::string& line) {
-    SendRaw(line);
-    std::string reply;
-    char c = 0;
-    while (recv(fd_, &c, 1, 0) == 1 && c != '\n') reply += c;
-    return reply;
-  }
-  void Close() {
-    if (fd_ >= 0) close(fd_);
-    fd_ = -1;
-  }
-
- private:
-  int fd_ = -1;
-  bool connected_ = false;
-};
+using SimulatedController = testing::RobotLinkClient;
 
 class LiveCellTest : public ::testing::Test {
  protected:

@@ -29,6 +29,7 @@
 #include "tcpcal/capture/gige_camera.h"
 #include "tcpcal/capture/robot_link_server.h"
 #include "tcpcal/capture/testing/fake_gige_cell.h"
+#include "tcpcal/capture/testing/robot_link_client.h"
 #include "tcpcal/controller/robot_link.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/util/atomic_file.h"
@@ -97,33 +98,7 @@ int RunServer(const std::string& spec) {
 // ---------------------------------------------------------------------------------------------
 // The parent: fake cameras, the robot, the signal.
 
-class Robot {
- public:
-  explicit Robot(int port) {
-    fd_ = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<uint16_t>(port));
-    inet_pton(AF_INET, "127.0.0.1", &address.sin_addr);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
-  }
-  ~Robot() { close(fd_); }
-  bool connected() const { return connected_; }
-  void Send(const std::string& line) {
-    ASSERT_EQ(send(fd_, line.data(), line.size(), MSG_NOSIGNAL), static_cast<ssize_t>(line.size()));
-  }
-  std::string Request(const std::string& line) {
-    Send(line);
-    std::string reply;
-    char c = 0;
-    while (recv(fd_, &c, 1, 0) == 1 && c != '\n') reply += c;
-    return reply;
-  }
-
- private:
-  int fd_ = -1;
-  bool connected_ = false;
-};
+using Robot = testing::RobotLinkClient;
 
 std::string PoseLine(int index) {
   const Rigid3 base_from_flange(Eigen::Quaterniond::Identity(),
@@ -256,7 +231,7 @@ TEST_F(PromptStopTest, SigintDuringAGrabFromCamerasThatHaveGone) {
   ASSERT_NO_FATAL_FAILURE(TwoPoses(&robot));
   left_->Stop();
   right_->Stop();
-  robot.Send(PoseLine(3));  // the server is now waiting for the cameras' answer
+  robot.SendRaw(PoseLine(3));  // the server is now waiting for the cameras' answer
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   int status = 0;
   const double seconds = StopServerWith(SIGINT, &status);
