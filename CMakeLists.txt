@@ -13,10 +13,22 @@ option(TCPCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(TCPCAL_BUILD_TESTS "Build the unit tests" ON)
 option(TCPCAL_BUILD_BENCH "Build the benchmarks" ON)
 option(TCPCAL_REQUIRE_TESTS "Fail the configure when the test tools are missing" OFF)
+# Each layer's library and the CLI compile as a few "unity" translation units (CMake's
+# UNITY_BUILD: the folder's .cc files included into one file per batch), so Eigen, Ceres, OpenCV,
+# nlohmann-json and CLI11 are parsed and their shared templates instantiated once per batch instead
+# of once per file (docs/architecture.md, "Build time"). OFF compiles file by file, which is what
+# to use when editing one file again and again.
+option(TCPCAL_UNITY_BUILD "Compile the libraries and the CLI in unity batches" ON)
+set(TCPCAL_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit")
 
 # Warnings are errors for our own code only (third-party headers come in as SYSTEM).
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
 set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
+if(TCPCAL_UNITY_BUILD)
+  # In a unity file every source is an included file, so GCC takes a class defined in a .cc that
+  # holds a member of an anonymous-namespace type (a pimpl's Impl) for one defined in a header.
+  list(APPEND TCPCAL_WARNINGS -Wno-subobject-linkage)
+endif()
 if(TCPCAL_SANITIZE)
   # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++'s <regex> when the
   # sanitizers instrument it at -O1; the Release build keeps the warning as an error.

@@ -3,6 +3,16 @@
 #   every *.cc in the folder except *_test.cc, and (with tests on) one GoogleTest executable
 #   <NAME>_test from every *_test.cc, whose cases ctest discovers when it runs. Globbing means
 #   adding a file needs no CMake edit (CONFIGURE_DEPENDS re-globs at build time).
+# tcpcal_unity(TARGET): compile TARGET in unity batches when TCPCAL_UNITY_BUILD is on. Files of
+#   one target then share a translation unit: two of them may not define the same name in an
+#   anonymous namespace (the shared helper belongs in a header of the layer that owns it).
+function(tcpcal_unity target)
+  if(TCPCAL_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON
+      UNITY_BUILD_BATCH_SIZE ${TCPCAL_UNITY_BATCH_SIZE})
+  endif()
+endfunction()
+
 function(tcpcal_layer name)
   cmake_parse_arguments(ARG "" "" "DEPS;LIBS;TEST_DEPS" ${ARGN})
   file(GLOB all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
@@ -16,6 +26,7 @@ function(tcpcal_layer name)
     endif()
   endforeach()
   add_library(tcpcal_${name} STATIC ${lib_sources})
+  tcpcal_unity(tcpcal_${name})
   target_include_directories(tcpcal_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(tcpcal_${name} PRIVATE ${TCPCAL_WARNINGS})
   target_link_libraries(tcpcal_${name} PUBLIC ${ARG_DEPS} ${ARG_LIBS})

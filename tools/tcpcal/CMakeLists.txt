@@ -4,6 +4,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER cli_sources EXCLUDE REGEX "_test\\.cc$")
 add_executable(tcpcal_cli ${cli_sources})
+tcpcal_unity(tcpcal_cli)
 set_target_properties(tcpcal_cli PROPERTIES OUTPUT_NAME tcpcal
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_options(tcpcal_cli PRIVATE ${TCPCAL_WARNINGS})

@@ -13,6 +13,7 @@
 
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/rig/board_detection.h"
 #include "tcpcal/rig/board_spec.h"
@@ -69,8 +70,6 @@ nlohmann::json CameraJson(const Camera& camera, const Camera::Params& sigma) {
             {"dist", dist(sigma.tail<5>())}}}};
 }
 
-nlohmann::json Json3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 nlohmann::json SummaryJson(const RigCalibrationSummary& summary, const std::string& output,
                            const std::vector<std::string>& messages) {
   const Eigen::Quaterniond q = CanonicalQuaternion(summary.rig.right_from_left.rotation);
@@ -95,10 +94,10 @@ nlohmann::json SummaryJson(const RigCalibrationSummary& summary, const std::stri
           {"right", CameraJson(summary.rig.right, summary.right_sigma)},
           {"right_from_left",
            {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-            {"translation_mm", Json3(summary.rig.right_from_left.translation)},
-            {"rotation_vector_rad", Json3(summary.rotation_vector_rad)},
-            {"rotation_vector_sigma_rad", Json3(summary.rotation_vector_sigma_rad)},
-            {"translation_sigma_mm", Json3(summary.translation_sigma_mm)},
+            {"translation_mm", VectorJson(summary.rig.right_from_left.translation)},
+            {"rotation_vector_rad", VectorJson(summary.rotation_vector_rad)},
+            {"rotation_vector_sigma_rad", VectorJson(summary.rotation_vector_sigma_rad)},
+            {"translation_sigma_mm", VectorJson(summary.translation_sigma_mm)},
             {"baseline_mm", summary.baseline_mm},
             {"baseline_sigma_mm", summary.baseline_sigma_mm}}},
           {"messages", messages}};

@@ -19,6 +19,7 @@
 #include "tcpcal/controller/tool_data.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/dataset/measurement_file.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/pipeline/check.h"
@@ -51,8 +52,6 @@ std::string Sci(double x) {
   std::snprintf(buf, sizeof(buf), "%.2g", x);
   return buf;
 }
-
-nlohmann::ordered_json Json3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 // The check data, however they were given.
 CheckMeasurements LoadMeasurements(const CheckOptionsCli& cli, const CellFile& cell) {
@@ -99,10 +98,10 @@ nlohmann::ordered_json CheckJson(const ToolCheck& c, const CheckOptionsCli& cli,
   j["cell"] = cli.cell_path;
   j["tolerance_mm"] = cli.tolerance_mm;
   j["significance"] = cli.significance;
-  j["reference_tcp_mm"] = Json3(d.reference_tcp_mm);
-  j["current_tcp_mm"] = Json3(d.current_tcp_mm);
-  j["deviation_mm"] = Json3(d.deviation_mm);
-  j["deviation_sigma_mm"] = Json3(d.sigma_mm);
+  j["reference_tcp_mm"] = VectorJson(d.reference_tcp_mm);
+  j["current_tcp_mm"] = VectorJson(d.current_tcp_mm);
+  j["deviation_mm"] = VectorJson(d.deviation_mm);
+  j["deviation_sigma_mm"] = VectorJson(d.sigma_mm);
   j["deviation_norm_mm"] = d.deviation_norm_mm;
   j["sigma_along_deviation_mm"] = d.sigma_along_deviation_mm;
   j["mahalanobis"] = d.mahalanobis;
@@ -111,7 +110,7 @@ nlohmann::ordered_json CheckJson(const ToolCheck& c, const CheckOptionsCli& cli,
   nlohmann::ordered_json per_pose = nlohmann::ordered_json::array();
   for (const TcpCheck& p : c.poses) {
     per_pose.push_back({{"id", p.id},
-                        {"deviation_in_sensor_mm", Json3(p.deviation_in_sensor)},
+                        {"deviation_in_sensor_mm", VectorJson(p.deviation_in_sensor)},
                         {"deviation_mm", p.deviation_mm},
                         {"sigma_along_deviation_mm", p.sigma_along_deviation_mm},
                         {"p_value", p.p_value}});
@@ -127,9 +126,9 @@ nlohmann::ordered_json CheckJson(const ToolCheck& c, const CheckOptionsCli& cli,
                  {"mahalanobis", a.mahalanobis},
                  {"p_value", a.p_value},
                  {"detectable_deg", a.detectable_deg},
-                 {"axis_in_tool", Json3(a.axis_in_tool)},
-                 {"reference_axis_in_flange", Json3(a.reference_axis_in_flange)},
-                 {"current_axis_in_flange", Json3(a.current_axis_in_flange)}};
+                 {"axis_in_tool", VectorJson(a.axis_in_tool)},
+                 {"reference_axis_in_flange", VectorJson(a.reference_axis_in_flange)},
+                 {"current_axis_in_flange", VectorJson(a.current_axis_in_flange)}};
   } else {
     j["axis"] = nullptr;
   }

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli_format.h"
 #include "subcommand.h"
 #include "tcpcal/controller/tool_data.h"
 #include "tcpcal/dataset/dataset_writer.h"
@@ -34,13 +35,6 @@ fs::path DemoFolder(const DemoOptions& o) {
   std::string tmpl = (fs::temp_directory_path() / "tcpcal-demo-XXXXXX").string();
   if (::mkdtemp(tmpl.data()) == nullptr) throw InputError(tmpl + ": cannot create a folder");
   return tmpl;
-}
-
-std::string Vec(const Eigen::Vector3d& v, int decimals) {
-  char buffer[128];
-  std::snprintf(buffer, sizeof(buffer), "[%.*f, %.*f, %.*f]", decimals, v.x(), decimals, v.y(),
-                decimals, v.z());
-  return buffer;
 }
 
 void PrintResult(const MethodResult& r, const Eigen::Vector3d& gt_tcp) {

@@ -18,6 +18,7 @@
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
@@ -48,8 +49,6 @@ std::string Px(const Eigen::Vector2d& p, int decimals = 3) {
 }
 
 nlohmann::json Json2(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
-nlohmann::json Json3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 struct Setup {
   std::optional<Camera> camera;
   TargetDetectorOptions detector;
@@ -181,7 +180,7 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     const Eigen::Vector2d corrected = PixelFromNormalized(*camera, sc->center_xn);
     j["corrected_center_px"] = Json2(corrected);
     j["bias_px"] = Json2(t.center_px - corrected);
-    if (sc->center_in_cam) j["center_in_camera_mm"] = Json3(*sc->center_in_cam);
+    if (sc->center_in_cam) j["center_in_camera_mm"] = VectorJson(*sc->center_in_cam);
     text << "  sphere centre " << Px(corrected) << " px, bias removed "
          << Px(t.center_px - corrected) << " px (|"
          << FormatFixed((t.center_px - corrected).norm(), 3) << "| px)\n";
@@ -199,10 +198,10 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
   for (int k = 0; k < 2; ++k) {
     const DiskPoseCandidate& p = (*poses)[k];
     const Eigen::Vector2d corrected = PixelFromNormalized(*camera, p.center_xn);
-    nlohmann::json c = {{"normal_in_camera", Json3(p.normal_in_cam)},
+    nlohmann::json c = {{"normal_in_camera", VectorJson(p.normal_in_cam)},
                         {"corrected_center_px", Json2(corrected)},
                         {"bias_px", Json2(t.center_px - corrected)}};
-    if (p.center_in_cam) c["center_in_camera_mm"] = Json3(*p.center_in_cam);
+    if (p.center_in_cam) c["center_in_camera_mm"] = VectorJson(*p.center_in_cam);
     candidates.push_back(c);
     const double tilt_deg =
         std::acos(std::min(1.0, -p.normal_in_cam.dot(p.center_dir_in_cam))) * kRadToDeg;

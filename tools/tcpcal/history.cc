@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_format.h"
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/history.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/report/history_report.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
@@ -26,14 +28,6 @@ struct HistoryOptionsCli {
   double tolerance_mm = HistoryReportOptions{}.tolerance_mm;
   bool json = false;
 };
-
-nlohmann::ordered_json Json3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-std::string Vec(const Eigen::Vector3d& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "[%.4f, %.4f, %.4f]", v.x(), v.y(), v.z());
-  return buf;
-}
 
 int RunHistory(const HistoryOptionsCli& cli) {
   std::string path = HistoryPath(cli.history_path, cli.cell_path);
@@ -61,9 +55,9 @@ int RunHistory(const HistoryOptionsCli& cli) {
       o["command"] = r.command;
       o["tool"] = r.tool;
       o["method"] = r.method;
-      o["tcp_mm"] = Json3(r.tcp_mm);
-      o["tcp_sigma_mm"] = Json3(r.tcp_sigma_mm);
-      o["deviation_mm"] = r.deviation_mm ? Json3(*r.deviation_mm) : nlohmann::ordered_json();
+      o["tcp_mm"] = VectorJson(r.tcp_mm);
+      o["tcp_sigma_mm"] = VectorJson(r.tcp_sigma_mm);
+      o["deviation_mm"] = r.deviation_mm ? VectorJson(*r.deviation_mm) : nlohmann::ordered_json();
       o["tolerance_mm"] = r.tolerance_mm ? nlohmann::ordered_json(*r.tolerance_mm) : nullptr;
       o["status"] = r.status;
       o["input"] = r.input;
@@ -83,7 +77,8 @@ int RunHistory(const HistoryOptionsCli& cli) {
     if (r.deviation_mm) std::snprintf(dev, sizeof(dev), "%.4f", r.deviation_mm->norm());
     std::printf("%-4lld %-20s %-11s %-10s %-8s %-32s %-32s %-8s %s\n", static_cast<long long>(r.id),
                 r.time_utc.c_str(), r.command.c_str(), r.tool.c_str(), r.status.c_str(),
-                Vec(r.tcp_mm).c_str(), Vec(r.tcp_sigma_mm).c_str(), dev, r.input_digest.c_str());
+                Vec(r.tcp_mm, 4).c_str(), Vec(r.tcp_sigma_mm, 4).c_str(), dev,
+                r.input_digest.c_str());
   }
   return 0;
 }

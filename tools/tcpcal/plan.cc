@@ -56,10 +56,6 @@ struct PlanCliOptions {
   bool json = false;
 };
 
-void Require(bool ok, const std::string& flag, const std::string& what) {
-  if (!ok) throw InputError(flag + ": " + what);
-}
-
 // The start pose, in the vendor format of --pose-format (one pose of any layout's convention,
 // or six controller joint angles in degrees for `joints`).
 Rigid3 ParseStart(const PlanCliOptions& o, const SerialChain* robot) {

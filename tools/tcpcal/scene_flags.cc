@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "cli_format.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/vision/image_file.h"
 
@@ -13,10 +14,6 @@ namespace {
 constexpr const char* kClutteredOnlyFlags[] = {"--background", "--background-distance-mm",
                                                "--f-number", "--rim-glint-fraction",
                                                "--occlusion-fraction"};
-
-void Require(bool ok, const std::string& flag, const std::string& what, double value) {
-  if (!ok) throw InputError(flag + ": " + what + ", got " + std::to_string(value));
-}
 
 bool IsFraction(double x) { return std::isfinite(x) && x >= 0 && x <= 1; }
 

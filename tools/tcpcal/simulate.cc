@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_format.h"
 #include "scene_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/dataset_writer.h"
@@ -47,10 +48,6 @@ struct SimulateOptions {
   SceneFlags scene;
   bool json = false;
 };
-
-void Require(bool ok, const std::string& flag, const std::string& what, double value) {
-  if (!ok) throw InputError(flag + ": " + what + ", got " + std::to_string(value));
-}
 
 void RequireFinite3(const std::vector<double>& v, const std::string& flag) {
   for (double x : v) Require(std::isfinite(x), flag, "must be finite", x);

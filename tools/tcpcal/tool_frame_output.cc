@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_format.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/euler.h"
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/geometry/so3.h"
@@ -11,14 +12,6 @@
 
 namespace tcpcal::cli {
 namespace {
-
-nlohmann::ordered_json Json3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-nlohmann::ordered_json Transform(const Rigid3& t) {
-  const Eigen::Quaterniond q = CanonicalQuaternion(t.rotation);
-  return {{"translation_mm", Json3(t.translation)},
-          {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
 
 std::string Deg(double x) {
   return std::isfinite(x) ? FormatFixed(x, 4) + " deg" : "not determined";
@@ -98,14 +91,14 @@ std::vector<ReportKeyValue> ToolFrameRows(const ToolFrameView& view) {
 nlohmann::ordered_json ToolFrameJson(const ToolFrameView& view) {
   nlohmann::ordered_json j;
   j["frame"] = ToolFrameObservabilityName(view.observability);
-  j["flange_from_tool"] = Transform(view.user.flange_from_tool);
+  j["flange_from_tool"] = TransformJson(view.user.flange_from_tool);
   const Eigen::Vector3d& s = view.user.axes_sigma_deg;
   auto number_or_null = [](double x) -> nlohmann::ordered_json {
     return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
   };
   j["axes_sigma_deg"] = {
       {"x", number_or_null(s.x())}, {"y", number_or_null(s.y())}, {"z", number_or_null(s.z())}};
-  j["axis_in_tool"] = Json3(view.axis_in_tool);
+  j["axis_in_tool"] = VectorJson(view.axis_in_tool);
   j["axis_sigma_deg"] = view.axis_sigma_deg;
   nlohmann::ordered_json cov = nlohmann::ordered_json::array();
   for (int r = 0; r < 6; ++r) {
@@ -116,10 +109,10 @@ nlohmann::ordered_json ToolFrameJson(const ToolFrameView& view) {
   j["covariance"] = cov;
   j["z_from"] = view.z_from;
   j["x_toward"] = view.x_toward;
-  j["declared_flange_from_tool"] = Transform(view.declared_flange_from_tool);
+  j["declared_flange_from_tool"] = TransformJson(view.declared_flange_from_tool);
   nlohmann::ordered_json targets = nlohmann::ordered_json::array();
   for (const ToolTarget& t : view.targets)
-    targets.push_back({{"id", t.id}, {"position_in_tool_mm", Json3(t.p_in_tool)}});
+    targets.push_back({{"id", t.id}, {"position_in_tool_mm", VectorJson(t.p_in_tool)}});
   j["targets"] = targets;
   return j;
 }

@@ -17,6 +17,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/linear_algebra.h"
+#include "tcpcal/util/number_format.h"
 
 namespace tcpcal {
 namespace {
@@ -90,12 +91,6 @@ ceres::CostFunction* NewCost(const Traits& traits, const typename Traits::Sample
                              const Eigen::Matrix<double, Traits::kDim, Traits::kDim>& w) {
   return new ceres::AutoDiffCostFunction<WhitenedCost<Traits>, Traits::kDim, 4, 3, 3>(
       new WhitenedCost<Traits>{traits, s.base_from_flange, Traits::Measured(s), w});
-}
-
-std::string FormatG(double v, int precision = 3) {
-  std::ostringstream os;
-  os << std::setprecision(precision) << v;
-  return os.str();
 }
 
 template <class Traits>
@@ -227,9 +222,10 @@ void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& c
   const double factor = std::sqrt(ratio);
   if (cdf > 1.0 - kMisfitProbability) {
     estimate->misfit_factor = factor;
-    std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " + FormatG(factor) +
-                    " (chi2 " + FormatG(estimate->chi2, 4) + " for " +
-                    std::to_string(estimate->dof) + " dof, p < " + FormatG(kMisfitProbability) +
+    std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " +
+                    FormatSignificant(factor) + " (chi2 " + FormatSignificant(estimate->chi2, 4) +
+                    " for " + std::to_string(estimate->dof) + " dof, p < " +
+                    FormatSignificant(kMisfitProbability) +
                     "): the robot's kinematic model is off (its error is systematic: every "
                     "pose's residual grows alike), or the noise model (pixel noise, robot "
                     "repeatability) is set too low";
@@ -243,7 +239,8 @@ void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& c
   } else if (cdf < kMisfitProbability) {
     estimate->warnings.push_back(
         "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
-        FormatG(factor) + "): the reported sigmas are likely pessimistic by about that factor");
+        FormatSignificant(factor) +
+        "): the reported sigmas are likely pessimistic by about that factor");
   }
 }
 
@@ -283,7 +280,7 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
       return Degenerate(DescribeCollinearMotion(init_points));
     if (across < options.min_point_spread_mm)
       return Degenerate(
-          "the target moves only " + FormatG(across, 2) +
+          "the target moves only " + FormatSignificant(across, 2) +
           " mm (RMS across the second axis of its motion) over the poses, so the rotation of "
           "sensor_from_base is not determined: the tilts turn about the tool tip itself. Add "
           "pure translations (e.g. +-15 mm along base X, Y and Z, as the paper does), or tilt "

@@ -8,15 +8,11 @@
 
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/number_format.h"
+#include "tcpcal/util/robust_statistics.h"
 
 namespace tcpcal {
 namespace {
-
-std::string FormatG(double v, int precision = 3) {
-  std::ostringstream os;
-  os << std::setprecision(precision) << v;
-  return os.str();
-}
 
 // A pose's test: its fit and its upper-tail probability (0 when its chi2 is not finite).
 struct Tested {
@@ -32,14 +28,6 @@ bool Worse(const Tested& a, const Tested& b) {
   if (a.fit.dof == b.fit.dof) return a.fit.chi2 > b.fit.chi2;
   if (a.tail != b.tail) return a.tail < b.tail;
   return a.fit.chi2 / a.fit.dof > b.fit.chi2 / b.fit.dof;
-}
-
-double Median(std::vector<double> v) {
-  TCPCAL_CHECK(!v.empty());
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  if (v.size() % 2 == 1) return v[mid];
-  return 0.5 * (v[mid] + *std::max_element(v.begin(), v.begin() + mid));
 }
 
 // The data's chi-square scale over the used poses (see the header), >= 1.
@@ -116,9 +104,9 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
     const std::string& id = v.id;
     const std::string dof = std::to_string(worst.fit.dof);
     if (n_used - 1 < options.min_poses) {
-      v.reason = "pose " + id + " fails the outlier test (chi2 " + FormatG(worst.fit.chi2) + " > " +
-                 FormatG(threshold) + ", dof " + dof +
-                 ") but was kept: rejecting it would leave fewer than " +
+      v.reason = "pose " + id + " fails the outlier test (chi2 " +
+                 FormatSignificant(worst.fit.chi2) + " > " + FormatSignificant(threshold) +
+                 ", dof " + dof + ") but was kept: rejecting it would leave fewer than " +
                  std::to_string(options.min_poses) + " poses";
       out.verdicts.push_back(v);
       break;
@@ -127,19 +115,21 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
     trial[worst.index] = false;
     const Status observable = callbacks.observable(trial);
     if (!observable.ok()) {
-      v.reason = "pose " + id + " fails the outlier test (chi2 " + FormatG(worst.fit.chi2) +
-                 ") but was kept: without it " + observable.message();
+      v.reason = "pose " + id + " fails the outlier test (chi2 " +
+                 FormatSignificant(worst.fit.chi2) + ") but was kept: without it " +
+                 observable.message();
       out.verdicts.push_back(v);
       break;
     }
     out.used = trial;
     v.rejected = true;
-    v.reason = "rejected pose " + id + " as an outlier: chi2 " + FormatG(worst.fit.chi2, 4) +
-               " > " + FormatG(threshold, 4) + " (dof " + dof + ", p < " +
-               FormatG(options.outlier_probability) +
-               (out.scale2 > 1.0 ? ", at the residuals' own scale " + FormatG(out.scale2) + " x"
-                                 : std::string()) +
-               "), RMS residual " + FormatG(worst.fit.rms, 4) + " " + options.residual_unit;
+    v.reason =
+        "rejected pose " + id + " as an outlier: chi2 " + FormatSignificant(worst.fit.chi2, 4) +
+        " > " + FormatSignificant(threshold, 4) + " (dof " + dof + ", p < " +
+        FormatSignificant(options.outlier_probability) +
+        (out.scale2 > 1.0 ? ", at the residuals' own scale " + FormatSignificant(out.scale2) + " x"
+                          : std::string()) +
+        "), RMS residual " + FormatSignificant(worst.fit.rms, 4) + " " + options.residual_unit;
     out.verdicts.push_back(v);
     s = callbacks.solve(out.used, true);
     if (!s.ok()) return s;

@@ -15,6 +15,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/linear_algebra.h"
+#include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -57,15 +58,6 @@ std::vector<int> Inliers(const std::vector<TouchUpPose>& poses, const PivotSolut
   for (int i = 0; i < static_cast<int>(poses.size()); ++i)
     if (Residual(poses[i], s) <= threshold) in.push_back(i);
   return in;
-}
-
-double Median(std::vector<double> v) {
-  TCPCAL_CHECK(!v.empty());
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  const double upper = v[mid];
-  if (v.size() % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + mid));
 }
 
 // Three distinct pose indices drawn from [0, n).

@@ -24,16 +24,11 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/linear_algebra.h"
+#include "tcpcal/util/number_format.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
-
-std::string FormatG(double v, int precision = 3) {
-  std::ostringstream os;
-  os << std::setprecision(precision) << v;
-  return os.str();
-}
 
 // The targets' best-fit line: centroid, direction (unit) and RMS distance from it.
 struct TargetLine {
@@ -573,7 +568,7 @@ StatusOr<ToolFrameObservability> ClassifyTargets(const std::vector<ToolTarget>& 
   const Eigen::Vector3d off = -line.centroid - line.direction * line.direction.dot(-line.centroid);
   if (off.norm() > options.collinear_tolerance_mm)
     return Degenerate("the targets lie on one line that misses the tool origin (the TCP) by " +
-                      FormatG(off.norm()) +
+                      FormatSignificant(off.norm()) +
                       " mm: with collinear targets the TCP must be on their line. Declare a "
                       "target at the TCP, or add a target off the line for the full frame");
   return ToolFrameObservability::kAxis;

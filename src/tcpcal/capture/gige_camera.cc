@@ -61,7 +61,7 @@ std::string CameraList() {
 }
 
 // One opened camera with its stream.
-struct Camera {
+struct AravisCamera {
   std::string side;  // "left", "right"
   std::string id;    // as given
   std::string description;
@@ -69,10 +69,10 @@ struct Camera {
   ArvStream* stream = nullptr;
   bool answering = true;  // false after a command timed out: no AcquisitionStop on close
 
-  Camera() = default;
-  Camera(const Camera&) = delete;
-  Camera& operator=(const Camera&) = delete;
-  ~Camera() {
+  AravisCamera() = default;
+  AravisCamera(const AravisCamera&) = delete;
+  AravisCamera& operator=(const AravisCamera&) = delete;
+  ~AravisCamera() {
     if (camera != nullptr && answering) arv_camera_stop_acquisition(camera, nullptr);
     if (stream != nullptr) g_object_unref(stream);
     if (camera != nullptr) g_object_unref(camera);
@@ -87,8 +87,8 @@ struct Camera {
 };
 
 Status Open(const GigeCameraOptions& o, const std::string& side, int num_buffers,
-            std::unique_ptr<Camera>* out) {
-  auto cam = std::make_unique<Camera>();
+            std::unique_ptr<AravisCamera>* out) {
+  auto cam = std::make_unique<AravisCamera>();
   cam->side = side;
   cam->id = o.id;
   GError* error = nullptr;
@@ -201,7 +201,7 @@ std::vector<GigeCameraInfo> ListGigeCameras() {
 
 struct GigeStereoCamera::Impl {
   GigeStereoOptions options;
-  std::unique_ptr<Camera> cameras[2];
+  std::unique_ptr<AravisCamera> cameras[2];
   // A camera stopped answering: close both and open them again at the next grab (a camera
   // that was power-cycled has lost its settings and its stream destination).
   bool reopen = false;
@@ -256,7 +256,7 @@ StatusOr<StereoFrame> GigeStereoCamera::Grab() {
     cv::Mat images[2];
     bool complete = true;
     for (int c = 0; c < 2; ++c) {
-      Camera& cam = *impl_->cameras[c];
+      AravisCamera& cam = *impl_->cameras[c];
       ArvBuffer* buffer = arv_stream_timeout_pop_buffer(cam.stream, timeout_us);
       if (buffer == nullptr) {
         ++counters_.late_frames;

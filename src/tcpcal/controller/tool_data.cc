@@ -11,6 +11,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/number_format.h"
+#include "tcpcal/util/text.h"
 
 namespace tcpcal {
 namespace {
@@ -79,11 +80,6 @@ class AggregateParser {
   }
 
  private:
-  static std::string_view Trim(std::string_view s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-    return s;
-  }
   void SkipSpace(size_t& pos) const {
     while (pos < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos]))) ++pos;
   }
@@ -111,8 +107,7 @@ std::string ReplaceTframe(const std::string& existing, const std::string& tframe
   const size_t assign = existing.find(":=");
   const size_t open = existing.find('[', assign == std::string::npos ? 0 : assign);
   if (open == std::string::npos) Fail("no '[' aggregate in the text");
-  std::string head = existing.substr(0, open);
-  for (char& ch : head) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string head = ToLower(existing.substr(0, open));
   if (assign != std::string::npos && head.find("tooldata") == std::string::npos) {
     Fail("the declaration is not of type tooldata");
   }

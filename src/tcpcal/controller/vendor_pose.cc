@@ -13,6 +13,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/input_limits.h"
+#include "tcpcal/util/text.h"
 
 namespace tcpcal {
 namespace {
@@ -73,12 +74,6 @@ bool IsIdentChar(char ch) {
 bool IsNumberChar(char ch) {
   return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '.' || ch == '+' || ch == '-' ||
          ch == '_';
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && IsSpace(s.front())) s.remove_prefix(1);
-  while (!s.empty() && IsSpace(s.back())) s.remove_suffix(1);
-  return s;
 }
 
 // Text up to the first `comment` character (robot languages' line comments).

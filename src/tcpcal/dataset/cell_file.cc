@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
@@ -15,25 +16,19 @@
 namespace tcpcal {
 namespace {
 
-using json = nlohmann::ordered_json;
+using nlohmann::ordered_json;
 
-json Matrix(const Eigen::MatrixXd& m) {
-  json rows = json::array();
+ordered_json Matrix(const Eigen::MatrixXd& m) {
+  ordered_json rows = ordered_json::array();
   for (int r = 0; r < m.rows(); ++r) {
-    json row = json::array();
+    ordered_json row = ordered_json::array();
     for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
     rows.push_back(row);
   }
   return rows;
 }
 
-json Transform(const Rigid3& t) {
-  const Eigen::Quaterniond q = CanonicalQuaternion(t.rotation);
-  return {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-          {"translation_mm", Matrix(t.translation.transpose())[0]}};
-}
-
-json CameraJson(const Camera& c) {
+ordered_json CameraJson(const Camera& c) {
   return {{"width", c.width},
           {"height", c.height},
           {"fx", c.fx},
@@ -51,21 +46,22 @@ class Reader {
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
     throw InputError(file_ + ": key " + key + ": " + what);
   }
-  const json& At(const json& j, const std::string& parent, const std::string& key) const {
+  const ordered_json& At(const ordered_json& j, const std::string& parent,
+                         const std::string& key) const {
     if (!j.is_object()) Fail(parent, "expected an object");
     const auto it = j.find(key);
     if (it == j.end()) Fail(Path(parent, key), "missing");
     return *it;
   }
-  double Number(const json& j, const std::string& key) const {
+  double Number(const ordered_json& j, const std::string& key) const {
     if (!j.is_number()) Fail(key, "expected a number, got " + j.dump());
     const double x = j.get<double>();
     if (!std::isfinite(x)) Fail(key, "not finite");
     return x;
   }
   // Number with |x| <= limit (util/input_limits.h), `why` saying what the limit stands for.
-  double Bounded(const json& j, const std::string& key, double limit, const std::string& unit,
-                 const std::string& why) const {
+  double Bounded(const ordered_json& j, const std::string& key, double limit,
+                 const std::string& unit, const std::string& why) const {
     const double x = Number(j, key);
     if (!(std::abs(x) <= limit)) {
       char buffer[160];
@@ -75,11 +71,12 @@ class Reader {
     }
     return x;
   }
-  std::string String(const json& j, const std::string& key) const {
+  std::string String(const ordered_json& j, const std::string& key) const {
     if (!j.is_string()) Fail(key, "expected a string, got " + j.dump());
     return j.get<std::string>();
   }
-  Eigen::MatrixXd MatrixOf(const json& j, const std::string& key, int rows, int cols) const {
+  Eigen::MatrixXd MatrixOf(const ordered_json& j, const std::string& key, int rows,
+                           int cols) const {
     const std::string shape = std::to_string(rows) + "x" + std::to_string(cols);
     if (!j.is_array() || static_cast<int>(j.size()) != rows)
       Fail(key, "expected a " + shape + " array of arrays");
@@ -91,14 +88,14 @@ class Reader {
     }
     return m;
   }
-  Eigen::VectorXd VectorOf(const json& j, const std::string& key, int n) const {
+  Eigen::VectorXd VectorOf(const ordered_json& j, const std::string& key, int n) const {
     if (!j.is_array() || static_cast<int>(j.size()) != n)
       Fail(key, "expected an array of " + std::to_string(n) + " numbers");
     Eigen::VectorXd v(n);
     for (int i = 0; i < n; ++i) v(i) = Number(j[i], key);
     return v;
   }
-  Rigid3 TransformOf(const json& j, const std::string& key) const {
+  Rigid3 TransformOf(const ordered_json& j, const std::string& key) const {
     const Eigen::VectorXd q = VectorOf(At(j, key, "rotation_wxyz"), key + ".rotation_wxyz", 4);
     if (std::abs(q.norm() - 1.0) > 1e-6)
       Fail(key + ".rotation_wxyz", "not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
@@ -111,7 +108,7 @@ class Reader {
     }
     return Rigid3(Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized(), t);
   }
-  Eigen::MatrixXd Covariance(const json& j, const std::string& key, int n) const {
+  Eigen::MatrixXd Covariance(const ordered_json& j, const std::string& key, int n) const {
     const Eigen::MatrixXd m = MatrixOf(j, key, n, n);
     // Variances of mm and rad: a standard deviation beyond 100 m (or 1e5 rad) is no estimate.
     constexpr double kMaxCovariance = kMaxInputPosition_mm * kMaxInputPosition_mm;
@@ -127,7 +124,7 @@ class Reader {
                     std::to_string(eig.eigenvalues().minCoeff()) + ")");
     return m;
   }
-  Camera CameraOf(const json& j, const std::string& key) const {
+  Camera CameraOf(const ordered_json& j, const std::string& key) const {
     Camera c;
     for (const auto& [name, field] :
          {std::pair{"width", &c.width}, std::pair{"height", &c.height}}) {
@@ -208,7 +205,7 @@ void SetToolFrame(const ToolFrameEstimate& frame, CellTool* tool) {
 }
 
 std::string FormatCellJson(const CellFile& cell) {
-  json j;
+  ordered_json j;
   j["format"] = "tcpcal-cell";
   j["version"] = kCellFileVersion;
   j["created_utc"] = cell.created_utc;
@@ -216,14 +213,14 @@ std::string FormatCellJson(const CellFile& cell) {
     j["rig"] = {{"name", cell.rig->name},
                 {"left", CameraJson(cell.rig->left)},
                 {"right", CameraJson(cell.rig->right)},
-                {"right_from_left", Transform(cell.rig->right_from_left)}};
+                {"right_from_left", TransformJson(cell.rig->right_from_left)}};
   } else {
     j["rig"] = nullptr;
   }
-  j["sensor_from_base"] = Transform(cell.sensor_from_base);
+  j["sensor_from_base"] = TransformJson(cell.sensor_from_base);
   j["sensor_from_base_covariance"] = Matrix(cell.sensor_from_base_covariance);
   j["tool"] = {{"name", cell.tool.name},
-               {"flange_from_tool", Transform(cell.tool.flange_from_tool)},
+               {"flange_from_tool", TransformJson(cell.tool.flange_from_tool)},
                {"tcp_covariance_mm2", Matrix(cell.tool.tcp_covariance_mm2)},
                {"cell_tcp_covariance", Matrix(cell.tool.cell_tcp_covariance)},
                {"frame", cell.tool.frame},
@@ -240,10 +237,10 @@ std::string FormatCellJson(const CellFile& cell) {
 }
 
 CellFile ParseCellJson(const std::string& text, const std::string& file) {
-  json j;
+  ordered_json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
+    j = ordered_json::parse(text);
+  } catch (const ordered_json::parse_error& e) {
     throw InputError(file + ": not JSON: " + e.what());
   }
   const Reader r(file);
@@ -253,7 +250,7 @@ CellFile ParseCellJson(const std::string& text, const std::string& file) {
   // hand-written file may not); newer versions come from a newer tcpcal and are refused whole,
   // since a key this build does not know may change what the others mean.
   if (j.contains("version")) {
-    const json& version = j.at("version");
+    const ordered_json& version = j.at("version");
     if (!version.is_number_integer() || version.get<long long>() < 1)
       r.Fail("version", "expected a whole number >= 1, got " + version.dump());
     if (version.get<long long>() > kCellFileVersion)
@@ -265,7 +262,7 @@ CellFile ParseCellJson(const std::string& text, const std::string& file) {
   }
   CellFile cell;
   cell.created_utc = r.String(r.At(j, "", "created_utc"), "created_utc");
-  const json& rig = r.At(j, "", "rig");
+  const ordered_json& rig = r.At(j, "", "rig");
   if (!rig.is_null()) {
     StereoRig s;
     s.name = r.String(r.At(rig, "rig", "name"), "rig.name");
@@ -277,7 +274,7 @@ CellFile ParseCellJson(const std::string& text, const std::string& file) {
   cell.sensor_from_base = r.TransformOf(r.At(j, "", "sensor_from_base"), "sensor_from_base");
   cell.sensor_from_base_covariance =
       r.Covariance(r.At(j, "", "sensor_from_base_covariance"), "sensor_from_base_covariance", 6);
-  const json& tool = r.At(j, "", "tool");
+  const ordered_json& tool = r.At(j, "", "tool");
   cell.tool.name = r.String(r.At(tool, "tool", "name"), "tool.name");
   if (cell.tool.name.empty()) r.Fail("tool.name", "empty");
   cell.tool.flange_from_tool =

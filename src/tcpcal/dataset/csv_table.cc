@@ -10,35 +10,10 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/input_limits.h"
+#include "tcpcal/util/text.h"
 
 namespace tcpcal {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string Trim(std::string_view s) {
-  const auto not_space = [](unsigned char c) { return !std::isspace(c); };
-  const auto b = std::find_if(s.begin(), s.end(), not_space);
-  const auto e = std::find_if(s.rbegin(), s.rend(), not_space).base();
-  return b < e ? std::string(b, e) : std::string();
-}
-
-std::vector<std::string> SplitCells(std::string_view line) {
-  std::vector<std::string> cells;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    cells.push_back(
-        Trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
 
 std::string Join(const std::vector<std::string>& v) {
   std::string out;
@@ -61,15 +36,16 @@ CsvTable CsvTable::Parse(std::string_view contents, const std::string& file) {
     pos = nl == std::string_view::npos ? contents.size() + 1 : nl + 1;
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const std::string trimmed = Trim(line);
+    const std::string_view trimmed = Trim(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
-    std::vector<std::string> cells = SplitCells(line);
+    std::vector<std::string> cells;
+    for (std::string_view cell : SplitCells(line)) cells.emplace_back(cell);
     if (!have_header) {
       for (size_t c = 0; c < cells.size(); ++c) {
         if (cells[c].empty())
           ThrowInputError(file, line_number, "", "empty column name in the header");
         for (size_t d = 0; d < c; ++d)
-          if (Lower(cells[d]) == Lower(cells[c]))
+          if (ToLower(cells[d]) == ToLower(cells[c]))
             ThrowInputError(file, line_number, cells[c], "duplicate column");
       }
       table.header_ = std::move(cells);
@@ -91,9 +67,9 @@ CsvTable CsvTable::Read(const std::filesystem::path& path) {
 }
 
 int CsvTable::FindColumn(std::string_view name) const {
-  const std::string lower = Lower(name);
+  const std::string lower = ToLower(name);
   for (size_t c = 0; c < header_.size(); ++c)
-    if (Lower(header_[c]) == lower) return static_cast<int>(c);
+    if (ToLower(header_[c]) == lower) return static_cast<int>(c);
   return -1;
 }
 
@@ -108,7 +84,7 @@ int CsvTable::RequireColumn(std::string_view name) const {
 void CsvTable::RejectUnknownColumns(const std::vector<std::string>& allowed) const {
   for (const std::string& h : header_) {
     bool ok = false;
-    for (const std::string& a : allowed) ok = ok || Lower(a) == Lower(h);
+    for (const std::string& a : allowed) ok = ok || ToLower(a) == ToLower(h);
     if (!ok) ThrowInputError(file_, 1, h, "unknown column (expected " + Join(allowed) + ")");
   }
 }

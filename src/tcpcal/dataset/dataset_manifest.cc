@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/input_limits.h"
@@ -12,8 +13,7 @@ namespace tcpcal {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::json;
-using ordered_json = nlohmann::ordered_json;
+using nlohmann::ordered_json;
 
 TargetType ParseMarkerType(const std::string& name, const std::string& where) {
   if (name == "disk") return TargetType::kDisk;
@@ -21,7 +21,7 @@ TargetType ParseMarkerType(const std::string& name, const std::string& where) {
   throw InputError(where + ": unknown marker type '" + name + "' (expected disk or sphere)");
 }
 
-Eigen::Vector3d Vector3(const json& value, const std::string& where) {
+Eigen::Vector3d Vector3(const nlohmann::json& value, const std::string& where) {
   if (!value.is_array() || value.size() != 3) throw InputError(where + ": expected 3 numbers");
   const auto c = value.get<std::vector<double>>();
   const Eigen::Vector3d v(c[0], c[1], c[2]);
@@ -30,13 +30,14 @@ Eigen::Vector3d Vector3(const json& value, const std::string& where) {
   return v;
 }
 
-const json& RequiredKey(const json& object, const std::string& key, const std::string& where) {
+const nlohmann::json& RequiredKey(const nlohmann::json& object, const std::string& key,
+                                  const std::string& where) {
   if (!object.contains(key)) throw InputError(where + ": missing key " + key);
   return object.at(key);
 }
 
 // One entry of `targets` (new_format) or of the legacy `markers`. where = "FILE: key targets[i]".
-ToolTarget ParseTarget(const json& m, bool new_format, const std::string& where) {
+ToolTarget ParseTarget(const nlohmann::json& m, bool new_format, const std::string& where) {
   if (!m.is_object()) throw InputError(where + ": expected an object");
   ToolTarget target;
   if (new_format) {
@@ -69,8 +70,6 @@ ToolTarget ParseTarget(const json& m, bool new_format, const std::string& where)
   return target;
 }
 
-ordered_json Vector(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
-
 }  // namespace
 
 DatasetManifest ReadDatasetManifest(const fs::path& path) {
@@ -80,16 +79,16 @@ DatasetManifest ReadDatasetManifest(const fs::path& path) {
 
 DatasetManifest ParseDatasetManifest(std::string_view contents, const std::string& file) {
   DatasetManifest out;
-  json j;
+  nlohmann::json j;
   try {
-    j = json::parse(contents);
-  } catch (const json::parse_error& e) {
+    j = nlohmann::json::parse(contents);
+  } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw InputError(file + ": expected a JSON object");
   try {
     if (j.contains("version")) {
-      const json& version = j.at("version");
+      const nlohmann::json& version = j.at("version");
       // As double: a 20-digit integer must be refused, not wrap around in an int.
       if (!version.is_number_integer() || version.get<double>() < 1) {
         throw InputError(file + ": key version: expected a whole number >= 1, got " +
@@ -113,7 +112,7 @@ DatasetManifest ParseDatasetManifest(std::string_view contents, const std::strin
       throw InputError(file + ": keys targets and markers: give one (markers is the older name)");
     }
     if (j.contains("targets")) {
-      const json& targets = j.at("targets");
+      const nlohmann::json& targets = j.at("targets");
       if (!targets.is_array() || targets.empty()) {
         throw InputError(file + ": key targets: expected a non-empty array");
       }
@@ -131,7 +130,7 @@ DatasetManifest ParseDatasetManifest(std::string_view contents, const std::strin
       out.declares_targets = true;
     } else if (j.contains("markers")) {
       // The older key: its first marker is the TCP target, as before `targets` existed.
-      const json& markers = j.at("markers");
+      const nlohmann::json& markers = j.at("markers");
       if (!markers.is_array() || markers.empty()) {
         throw InputError(file + ": key markers: expected a non-empty array");
       }
@@ -143,7 +142,7 @@ DatasetManifest ParseDatasetManifest(std::string_view contents, const std::strin
       }
       out.declares_targets = true;
     }
-  } catch (const json::exception& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(file + ": " + e.what());
   }
   return out;
@@ -155,8 +154,9 @@ ordered_json TargetsJson(const std::vector<ToolTarget>& targets) {
     ordered_json j{{"id", t.id},
                    {"type", TargetTypeName(t.type)},
                    {"diameter_mm", t.diameter_mm},
-                   {"position_in_tool_mm", Vector(t.p_in_tool)}};
-    if (t.type == TargetType::kDisk) j["normal_in_tool"] = Vector(t.normal_in_tool.normalized());
+                   {"position_in_tool_mm", VectorJson(t.p_in_tool)}};
+    if (t.type == TargetType::kDisk)
+      j["normal_in_tool"] = VectorJson(t.normal_in_tool.normalized());
     array.push_back(j);
   }
   return array;

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "tcpcal/dataset/dataset_manifest.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
@@ -23,27 +24,11 @@ using nlohmann::ordered_json;
 constexpr const char* kTopLevelFiles[] = {"dataset.json", "rig.yaml", "poses.csv",
                                           "observations.csv", "truth.json"};
 
-ordered_json Vector(const Eigen::VectorXd& v) {
-  ordered_json array = ordered_json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) array.push_back(v[i]);
-  return array;
-}
-
-ordered_json Wxyz(const Eigen::Quaterniond& q) {
-  const Eigen::Quaterniond c = CanonicalQuaternion(q.normalized());
-  return ordered_json::array({c.w(), c.x(), c.y(), c.z()});
-}
-
-ordered_json Transform(const Rigid3& t) {
-  return ordered_json{{"rotation_wxyz", Wxyz(t.rotation)},
-                      {"translation_mm", Vector(t.translation)}};
-}
-
 ordered_json SceneItemsJson(const std::vector<SceneItem>& items) {
   ordered_json array = ordered_json::array();
   for (const SceneItem& item : items) {
     array.push_back({{"kind", SceneItemKindName(item.kind)},
-                     {"uv_px", Vector(item.uv_px)},
+                     {"uv_px", VectorJson(item.uv_px)},
                      {"radius_px", item.radius_px},
                      {"dn", item.dn},
                      {"in_image", item.in_image}});
@@ -186,16 +171,16 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
   truth["format"] = "tcpcal-truth";
   truth["version"] = kDatasetFormatVersion;
   truth["seed"] = o.seed;
-  truth["tcp_mm"] = Vector(cell.gt_flange_from_tool.translation);
-  truth["flange_from_tool"] = Transform(cell.gt_flange_from_tool);
-  truth["sensor_from_base"] = Transform(cell.gt_sensor_from_base);
-  truth["nominal_flange_from_tool"] = Transform(o.trajectory.nominal_flange_from_tool);
+  truth["tcp_mm"] = VectorJson(cell.gt_flange_from_tool.translation);
+  truth["flange_from_tool"] = TransformJson(cell.gt_flange_from_tool);
+  truth["sensor_from_base"] = TransformJson(cell.gt_sensor_from_base);
+  truth["nominal_flange_from_tool"] = TransformJson(o.trajectory.nominal_flange_from_tool);
   truth["targets"] = TargetsJson(cell.markers);
   if (!o.bump_translation_mm.isZero() || o.bump_rotation_x_rad != 0.0) {
     // Only bumped datasets carry the key, so earlier truth files stay byte-identical.
-    truth["bump"] = {{"translation_mm", Vector(o.bump_translation_mm)},
+    truth["bump"] = {{"translation_mm", VectorJson(o.bump_translation_mm)},
                      {"rotation_x_deg", o.bump_rotation_x_rad * kRadToDeg},
-                     {"reference_flange_from_tool", Transform(o.cell.gt_flange_from_tool)}};
+                     {"reference_flange_from_tool", TransformJson(o.cell.gt_flange_from_tool)}};
   }
 
   const bool cluttered = o.scene.kind == SceneKind::kCluttered;
@@ -204,8 +189,8 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
 
   ordered_json robot;
   robot["model"] = cell.nominal_robot.name();
-  robot["start_q_controller_deg"] = Vector(cell.start_q_controller * kRadToDeg);
-  robot["start_base_from_flange"] = Transform(cell.start_base_from_flange);
+  robot["start_q_controller_deg"] = VectorJson(cell.start_q_controller * kRadToDeg);
+  robot["start_base_from_flange"] = TransformJson(cell.start_base_from_flange);
   robot["kinematic_errors"] = o.kinematic_errors;
   if (o.kinematic_errors) {
     robot["kinematic_error_sigmas"] = {
@@ -222,7 +207,7 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
   }
   robot["dh_delta"] = dh;
   robot["joint_zero_offset_controller_deg"] =
-      Vector(dataset.gt_kinematic_errors.joint_zero_offset_controller_rad * kRadToDeg);
+      VectorJson(dataset.gt_kinematic_errors.joint_zero_offset_controller_rad * kRadToDeg);
   truth["robot"] = robot;
 
   truth["noise"] = {{"image_read_noise_dn", o.render.read_noise_dn},
@@ -245,24 +230,24 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
   for (const SimulatedPose& pose : dataset.poses) {
     ordered_json p{{"id", pose.id},
                    {"kind", PoseKindName(pose.kind)},
-                   {"q_controller_deg", Vector(pose.q_controller * kRadToDeg)},
-                   {"q_serial_rad", Vector(pose.q_serial)},
-                   {"base_from_flange", Transform(pose.base_from_flange)},
-                   {"gt_base_from_flange", Transform(pose.gt_base_from_flange)},
-                   {"gt_tcp_in_sensor_mm", Vector(pose.gt_tcp_in_sensor)},
-                   {"gt_uv_left_px", Vector(pose.gt_uv_left)},
-                   {"gt_uv_right_px", Vector(pose.gt_uv_right)}};
+                   {"q_controller_deg", VectorJson(pose.q_controller * kRadToDeg)},
+                   {"q_serial_rad", VectorJson(pose.q_serial)},
+                   {"base_from_flange", TransformJson(pose.base_from_flange)},
+                   {"gt_base_from_flange", TransformJson(pose.gt_base_from_flange)},
+                   {"gt_tcp_in_sensor_mm", VectorJson(pose.gt_tcp_in_sensor)},
+                   {"gt_uv_left_px", VectorJson(pose.gt_uv_left)},
+                   {"gt_uv_right_px", VectorJson(pose.gt_uv_right)}};
     if (cell.markers.size() > 1) {
       // Only multi-target tools carry the key: for one target it would repeat gt_uv_*.
       ordered_json targets = ordered_json::array();
       for (const SimulatedTargetProjection& t : pose.gt_targets) {
         ordered_json target{{"id", t.id},
-                            {"gt_center_in_sensor_mm", Vector(t.gt_center_in_sensor)}};
+                            {"gt_center_in_sensor_mm", VectorJson(t.gt_center_in_sensor)}};
         if (!t.gt_normal_in_sensor.isZero()) {
-          target["gt_normal_in_sensor"] = Vector(t.gt_normal_in_sensor);
+          target["gt_normal_in_sensor"] = VectorJson(t.gt_normal_in_sensor);
         }
-        target["gt_uv_left_px"] = Vector(t.gt_uv_left);
-        target["gt_uv_right_px"] = Vector(t.gt_uv_right);
+        target["gt_uv_left_px"] = VectorJson(t.gt_uv_left);
+        target["gt_uv_right_px"] = VectorJson(t.gt_uv_right);
         targets.push_back(target);
       }
       p["gt_targets"] = targets;

@@ -10,55 +10,15 @@
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/text.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return out;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
 std::string Quote(std::string_view s) {
   constexpr size_t kMax = 60;
   return "'" + std::string(s.substr(0, kMax)) + (s.size() > kMax ? "...'" : "'");
-}
-
-// Lines without their terminator ("\n" or "\r\n"), numbered from 1.
-std::vector<std::string_view> SplitLines(std::string_view contents) {
-  std::vector<std::string_view> lines;
-  size_t start = 0;
-  while (start <= contents.size()) {
-    size_t end = contents.find('\n', start);
-    if (end == std::string_view::npos) end = contents.size();
-    std::string_view line = contents.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    if (end == contents.size()) break;
-    start = end + 1;
-  }
-  return lines;
-}
-
-std::vector<std::string_view> SplitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(
-        start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
 }
 
 double ParseCellNumber(std::string_view cell, const std::string& file, int line,
@@ -90,7 +50,7 @@ void CheckId(std::string_view id, const std::string& file, int line) {
 }
 
 std::optional<PoseKind> ParseKind(std::string_view cell, const std::string& file, int line) {
-  const std::string kind = Lower(cell);
+  const std::string kind = ToLower(cell);
   if (kind.empty() || kind == "unspecified") return std::nullopt;
   if (kind == PoseKindName(PoseKind::kTranslation)) return PoseKind::kTranslation;
   if (kind == PoseKindName(PoseKind::kOrientation)) return PoseKind::kOrientation;
@@ -127,7 +87,7 @@ std::vector<std::string> CsvColumnsFor(PoseConvention convention) {
   const std::vector<std::string>& fields = VendorPoseFieldNames(convention);
   std::vector<std::string> columns = {"id"};
   for (size_t i = 0; i < fields.size(); ++i) {
-    std::string name = Lower(fields[i]);
+    std::string name = ToLower(fields[i]);
     switch (convention) {
       case PoseConvention::kAbb:
         if (i < 3) name += "_mm";  // q1..q4 carry no unit
@@ -187,7 +147,7 @@ std::vector<RobotPose> ParseCsv(std::string_view contents, const PoseFileFormat&
   std::map<std::string, size_t> column_of;
   const std::vector<std::string_view> header = SplitCells(lines[header_index]);
   for (size_t i = 0; i < header.size(); ++i) {
-    const std::string name = Lower(header[i]);
+    const std::string name = ToLower(header[i]);
     const bool known =
         name == "kind" || std::find(expected.begin(), expected.end(), name) != expected.end();
     if (!known) {
@@ -377,7 +337,7 @@ std::string FormatFixed6(double value) {
 }  // namespace
 
 PoseFileFormat ParsePoseFileFormat(std::string_view name, const std::string& context) {
-  std::string key = Lower(Trim(name));
+  std::string key = ToLower(Trim(name));
   if (key == "rapid") key = "abb-text";
   if (key == "krl") key = "kuka-text";
   if (key == "urscript") key = "ur-text";

@@ -14,6 +14,7 @@
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/robust_statistics.h"
 
 namespace tcpcal {
 namespace {
@@ -153,15 +154,6 @@ ViewResidualStats EvaluateView(const RigState& state, const StereoBoardView& vie
     }
   }
   return stats;
-}
-
-double Median(std::vector<double> values) {
-  TCPCAL_CHECK(!values.empty());
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + mid));
 }
 
 std::string FormatPx(double value) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
+#include <sstream>
 
 #include "tcpcal/util/check.h"
 
@@ -20,6 +22,13 @@ std::string FormatFixed(double value, int decimals) {
   std::string text = FormatFixedAsPrintf(value, decimals);
   if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
   return text;
+}
+
+std::string FormatSignificant(double value, int significant) {
+  TCPCAL_CHECK_MSG(significant >= 1 && significant <= 17, "significant=" << significant);
+  std::ostringstream os;
+  os << std::setprecision(significant) << value;
+  return os.str();
 }
 
 }  // namespace tcpcal

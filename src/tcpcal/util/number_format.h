@@ -17,4 +17,9 @@ std::string FormatFixed(double value, int decimals);
 // byte for byte alike (docs/robot-link.md).
 std::string FormatFixedAsPrintf(double value, int decimals);
 
+// A number for a message: `significant` significant digits (1..17, CHECKed) in the shortest of
+// fixed or scientific notation, as `std::ostream << std::setprecision(significant)` writes it
+// ("0.0123", "1.23e+04", "inf").
+std::string FormatSignificant(double value, int significant = 3);
+
 }  // namespace tcpcal

@@ -40,5 +40,14 @@ TEST(FormatFixed, TheLargestDoubleFits) {
   EXPECT_EQ(text.substr(0, 4), "-179");
 }
 
+TEST(FormatSignificantTest, WritesTheShortestOfFixedAndScientific) {
+  EXPECT_EQ(FormatSignificant(0.0123456), "0.0123");
+  EXPECT_EQ(FormatSignificant(12345.6), "1.23e+04");
+  EXPECT_EQ(FormatSignificant(2.5), "2.5");
+  EXPECT_EQ(FormatSignificant(-7.0), "-7");
+  EXPECT_EQ(FormatSignificant(1.0 / 3.0, 6), "0.333333");
+  EXPECT_EQ(FormatSignificant(std::numeric_limits<double>::infinity()), "inf");
+}
+
 }  // namespace
 }  // namespace tcpcal

@@ -9,6 +9,7 @@
 
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/linear_algebra.h"
+#include "tcpcal/util/robust_statistics.h"
 
 namespace tcpcal {
 namespace {
@@ -73,13 +74,6 @@ Eigen::Vector3d NullVector3(const Eigen::Matrix3d& b) {
     if (v.squaredNorm() > best.squaredNorm()) best = v;
   }
   return best.squaredNorm() > 0.0 ? Eigen::Vector3d(best.normalized()) : best;
-}
-
-double Median(std::vector<double> values) {
-  TCPCAL_CHECK(!values.empty());
-  const auto mid = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
 }
 
 struct LmResult {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
 
@@ -132,13 +133,6 @@ EdgeOutcome EdgeAlongNormal(const cv::Mat& img, const Eigen::Vector2d& p, const 
     out->width = std::max(0.0, s_out - s_in) * step;
   }
   return EdgeOutcome::kOk;
-}
-
-double Median(std::vector<double> v) {
-  TCPCAL_CHECK(!v.empty());
-  const auto mid = v.begin() + v.size() / 2;
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // Otsu's threshold over the histogram bins (first, 255]: the level that best splits the bright
