@@ -21,6 +21,7 @@ target_link_libraries(tcpcal_cli PRIVATE ${layer_targets} CLI11::CLI11 nlohmann_
 if(TCPCAL_BUILD_TESTS)
   file(GLOB cli_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
   add_executable(cli_test ${cli_test_sources})
+  tcpcal_unity(cli_test)
   target_compile_options(cli_test PRIVATE ${TCPCAL_WARNINGS})
   target_compile_definitions(cli_test PRIVATE TCPCAL_CLI="$<TARGET_FILE:tcpcal_cli>"
     TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -14,6 +14,7 @@
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/paper_method.h"
+#include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/util/units.h"
@@ -22,11 +23,7 @@ namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
-
-const StereoRig& PaperRig() {
-  static const StereoRig rig = StereoRigPreset("paper-2015").value();
-  return rig;
-}
+using testing::PaperRig;
 
 SyntheticSceneOptions SceneOptions(double sigma_px, uint64_t seed) {
   SyntheticSceneOptions o;

@@ -3,15 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/sim/synthetic_scene.h"
 
 namespace tcpcal {
 namespace {
 
-const StereoRig& PaperRig() {
-  static const StereoRig rig = StereoRigPreset("paper-2015").value();
-  return rig;
-}
+using testing::PaperRig;
 
 TEST(Recalibration, OrientationPosesAloneGiveTheTcp) {
   PaperDesignOptions design_options;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/synthetic_tool_scene.h"
 #include "tcpcal/util/units.h"
@@ -20,11 +21,7 @@ namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
-
-const StereoRig& PaperRig() {
-  static const StereoRig rig = StereoRigPreset("paper-2015").value();
-  return rig;
-}
+using testing::PaperRig;
 
 // A tip target at the TCP and two 20 mm away across the tool axis: the full frame.
 std::vector<ToolTarget> ThreeTargets() {

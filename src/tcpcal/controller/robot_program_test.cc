@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tcpcal/controller/testing/printed_pose_tolerance.h"
 #include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/sim/cell.h"
@@ -21,25 +22,8 @@ namespace tcpcal {
 namespace {
 
 using ::testing::HasSubstr;
-
-// Six printed decimals (docs/vendor-poses.md): h = 5e-7 of each number's unit.
-constexpr double kH = 5e-7;
-const double kSlack = 1.0 + 1e-6;
-
-struct Tolerance {
-  double translation_mm;
-  double rotation_rad;
-};
-Tolerance TolFor(PoseConvention c) {
-  switch (c) {
-    case PoseConvention::kAbb:
-      return {std::sqrt(3.0) * kH * kSlack, 4.0 * kH * kSlack};
-    case PoseConvention::kUr:
-      return {1000.0 * std::sqrt(3.0) * kH * kSlack, std::sqrt(3.0) * kH * kSlack + 2e-9};
-    default:
-      return {std::sqrt(3.0) * kH * kSlack, 3.0 * kH * kDegToRad * kSlack};
-  }
-}
+using testing::PrintedPoseTolerance;
+using testing::PrintedPoseToleranceFor;
 
 // What a program does, as read back from its text: the poses it stops at and captures, in
 // order, with the id each capture call passes.
@@ -143,7 +127,7 @@ ReadBack ReadUrScript(const std::string& script) {
 
 void ExpectVisitsExactly(const ReadBack& back, const Rigid3& start,
                          const std::vector<ProgramPose>& planned, PoseConvention c) {
-  const Tolerance tol = TolFor(c);
+  const PrintedPoseTolerance tol = PrintedPoseToleranceFor(c);
   ASSERT_EQ(back.captures.size(), planned.size());
   EXPECT_LE(TranslationDistance(back.first_move, start), tol.translation_mm);
   EXPECT_LE(TranslationDistance(back.last_move, start), tol.translation_mm);
@@ -160,7 +144,7 @@ void ExpectVisitsExactly(const ReadBack& back, const Rigid3& start,
 }
 
 // The paper's trajectory about the simulator's start pose, with IK joints for robconf.
-std::vector<ProgramPose> PaperPoses(Rigid3* start) {
+std::vector<ProgramPose> DenseTrajectoryPoses(Rigid3* start) {
   StatusOr<Cell> cell = MakeCell(CellOptions{});
   EXPECT_TRUE(cell.ok());
   *start = cell->start_base_from_flange;
@@ -179,7 +163,7 @@ std::vector<ProgramPose> PaperPoses(Rigid3* start) {
 
 TEST(RobotProgram, EveryLanguageVisitsExactlyThePlannedPosesInOrder) {
   Rigid3 start;
-  const std::vector<ProgramPose> poses = PaperPoses(&start);
+  const std::vector<ProgramPose> poses = DenseTrajectoryPoses(&start);
   for (CaptureSignal signal :
        {CaptureSignal::kOperator, CaptureSignal::kHandshake, CaptureSignal::kSocket}) {
     SCOPED_TRACE(CaptureSignalName(signal));
@@ -221,7 +205,7 @@ TEST(RobotProgram, RandomPosesRoundTrip) {
 
 TEST(RobotProgram, StructureAndCaptureSignals) {
   Rigid3 start;
-  std::vector<ProgramPose> poses = PaperPoses(&start);
+  std::vector<ProgramPose> poses = DenseTrajectoryPoses(&start);
   poses.resize(2);
   RobotProgramOptions options;
   options.header_comments = {"rig paper-2015"};

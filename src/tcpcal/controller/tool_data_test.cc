@@ -9,48 +9,23 @@
 #include <random>
 #include <string>
 
+#include "tcpcal/controller/testing/printed_pose_tolerance.h"
 #include "tcpcal/controller/vendor_pose.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/testing/input_error_message.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::ErrorOf;
 using ::testing::HasSubstr;
+using testing::PrintedPoseTolerance;
+using testing::PrintedPoseToleranceFor;
 using ::testing::StartsWith;
 
-// Six printed decimals: each number within h = 5e-7 of its unit (docs/vendor-poses.md), so a
-// translation within sqrt(3) h mm (metres for UR) and a rotation within 4 h rad (ABB), 3 h deg
-// (Euler) or sqrt(3) h rad (UR).
-constexpr double kH = 5e-7;
-const double kSlack = 1.0 + 1e-6;
-
-struct Tolerance {
-  double translation_mm;
-  double rotation_rad;
-};
-Tolerance TolFor(PoseConvention c) {
-  switch (c) {
-    case PoseConvention::kAbb:
-      return {std::sqrt(3.0) * kH * kSlack, 4.0 * kH * kSlack};
-    case PoseConvention::kUr:
-      return {1000.0 * std::sqrt(3.0) * kH * kSlack, std::sqrt(3.0) * kH * kSlack + 2e-9};
-    default:
-      return {std::sqrt(3.0) * kH * kSlack, 3.0 * kH * kDegToRad * kSlack};
-  }
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 void ExpectNear(const Rigid3& a, const Rigid3& b, PoseConvention c) {
-  const Tolerance tol = TolFor(c);
+  const PrintedPoseTolerance tol = PrintedPoseToleranceFor(c);
   EXPECT_LE(TranslationDistance(a, b), tol.translation_mm) << PoseConventionName(c);
   EXPECT_LE(RotationDistance(a, b), tol.rotation_rad) << PoseConventionName(c);
 }

@@ -5,20 +5,13 @@
 
 #include "tcpcal/dataset/csv_table.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/testing/input_error_message.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::ErrorOf;
 using ::testing::HasSubstr;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(CsvTable, SkipsCommentsAndNamesLinesInErrors) {
   const CsvTable t = CsvTable::Parse("# comment\nid, a ,B\n\n1,2,3\r\n2,4,x\n", "f.csv");

@@ -11,11 +11,13 @@
 
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/testing/input_error_message.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::ErrorOf;
 using ::testing::HasSubstr;
 
 // Six printed decimals round each number by at most h = 5e-7 of its unit
@@ -62,15 +64,6 @@ std::vector<RobotPose> RandomPoses(int n, std::uint64_t seed) {
 }
 
 // The message of the InputError `f` throws ("" when it does not throw).
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 std::string CsvError(const std::string& contents, const std::string& format = "abb",
                      const SerialChain* robot = nullptr) {
   return ErrorOf([&] {

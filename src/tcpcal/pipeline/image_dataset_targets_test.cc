@@ -12,28 +12,20 @@
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/sim/testing/simulate_or_die.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/testing/fresh_dir.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::FreshTestDir;
+using testing::SimulateOrDie;
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("tcpcal_targets_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-SimulatedDataset SimulateOrDie(const SimulationOptions& options) {
-  auto ds = Simulate(options);
-  EXPECT_TRUE(ds.ok()) << ds.status().ToString();
-  return std::move(ds).value();
-}
 
 SimulationOptions ThreeDiskOptions(std::uint64_t seed) {
   SimulationOptions options;
@@ -53,7 +45,7 @@ bool Contains(const std::string& text, const std::string& part) {
 // projection. Returns the RMS centre error (px, per image point) over all targets and poses.
 double ExpectEveryTargetNamed(const SimulationOptions& options, const std::string& name) {
   const SimulatedDataset sim = SimulateOrDie(options);
-  const fs::path dir = FreshDir(name);
+  const fs::path dir = FreshTestDir("targets_" + name);
   WriteDataset(sim, dir);
   const ImageDataset ds = LoadImageDataset(dir);
   fs::remove_all(dir);
@@ -134,7 +126,7 @@ fs::path WriteSmallThreeDiskDataset(const std::string& name) {
   SimulationOptions options = ThreeDiskOptions(13);
   options.trajectory.num_translations = 1;
   options.trajectory.num_orientations = 1;
-  const fs::path dir = FreshDir(name);
+  const fs::path dir = FreshTestDir("targets_" + name);
   WriteDataset(SimulateOrDie(options), dir);
   return dir;
 }
@@ -209,7 +201,7 @@ TEST(ImageDatasetTargets, AMissingTargetIsLeftOutOfThePoseOnly) {
   options.trajectory.num_orientations = 2;
   options.cell.markers.pop_back();  // b is not on the simulated tool
   const SimulatedDataset sim = SimulateOrDie(options);
-  const fs::path dir = FreshDir("missing");
+  const fs::path dir = FreshTestDir("targets_missing");
   WriteDataset(sim, dir);
   json meta = ReadJson(dir / "dataset.json");
   const ToolTarget b = ThreeDiskToolTargets()[2];
@@ -267,7 +259,7 @@ TEST(ImageDatasetTargets, LegacyMarkersKeyStillLoads) {
   options.seed = 14;
   options.trajectory.num_translations = 2;
   options.trajectory.num_orientations = 2;
-  const fs::path dir = FreshDir("legacy");
+  const fs::path dir = FreshTestDir("targets_legacy");
   WriteDataset(SimulateOrDie(options), dir);
   const ImageDataset with_targets = LoadImageDataset(dir);
   json meta = ReadJson(dir / "dataset.json");
@@ -298,7 +290,7 @@ TEST(ImageDatasetTargets, LegacyMarkersKeyStillLoads) {
 
 // dataset.json declarations that are wrong: InputError naming the file and the key.
 TEST(ImageDatasetTargets, BadTargetDeclarationsAreNamedInputErrors) {
-  const fs::path dir = FreshDir("bad_targets");
+  const fs::path dir = FreshTestDir("targets_bad_targets");
   fs::create_directories(dir);
   const json good = {
       {"format", "tcpcal-dataset"},
@@ -365,7 +357,7 @@ TEST(ImageDatasetTargets, SingleDiskNormalInSensorIsTheTrueNormal) {
   SimulationOptions options;
   options.seed = 15;
   const SimulatedDataset sim = SimulateOrDie(options);
-  const fs::path dir = FreshDir("normal");
+  const fs::path dir = FreshTestDir("targets_normal");
   WriteDataset(sim, dir);
   const ImageDataset ds = LoadImageDataset(dir);
   fs::remove_all(dir);

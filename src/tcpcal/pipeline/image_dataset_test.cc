@@ -9,28 +9,20 @@
 #include "tcpcal/calib/maximum_likelihood.h"
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/sim/testing/simulate_or_die.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/testing/fresh_dir.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::FreshTestDir;
+using testing::SimulateOrDie;
+
 namespace fs = std::filesystem;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("tcpcal_imgds_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-SimulatedDataset SimulateOrDie(const SimulationOptions& options) {
-  auto ds = Simulate(options);
-  EXPECT_TRUE(ds.ok()) << ds.status().ToString();
-  return std::move(ds).value();
-}
 
 double MaxPixelError(const ImageDataset& ds, const SimulatedDataset& sim, bool raw) {
   double worst = 0.0;
@@ -53,7 +45,7 @@ void RunEndToEnd(TargetType type, double diameter_mm, const std::string& name) {
   options.cell.markers[0].type = type;
   options.cell.markers[0].diameter_mm = diameter_mm;
   const SimulatedDataset sim = SimulateOrDie(options);
-  const fs::path dir = FreshDir(name);
+  const fs::path dir = FreshTestDir("imgds_" + name);
   WriteDataset(sim, dir);
 
   const ImageDataset ds = LoadImageDataset(dir);
@@ -97,7 +89,7 @@ TEST(ImageDatasetTest, MissingAndBlankImagesSkipThePoseWithItsReason) {
   SimulationOptions options;
   options.seed = 5;
   const SimulatedDataset sim = SimulateOrDie(options);
-  const fs::path dir = FreshDir("skips");
+  const fs::path dir = FreshTestDir("imgds_skips");
   WriteDataset(sim, dir);
   const std::string missing = sim.poses[1].id, blank = sim.poses[7].id, garbage = sim.poses[9].id;
   fs::remove(dir / "left" / (missing + ".png"));
@@ -123,7 +115,7 @@ TEST(ImageDatasetTest, OpenCvOnlyRigTakesImageSizeFromImages) {
   options.trajectory.num_translations = 4;
   options.trajectory.num_orientations = 3;
   const SimulatedDataset sim = SimulateOrDie(options);
-  const fs::path dir = FreshDir("opencv_rig");
+  const fs::path dir = FreshTestDir("imgds_opencv_rig");
   WriteDataset(sim, dir);
   // Rewrite rig.yaml with only the keys OpenCV's stereo_calib sample writes.
   const StereoRig& rig = sim.cell.rig;
@@ -150,7 +142,7 @@ TEST(ImageDatasetTest, OpenCvOnlyRigTakesImageSizeFromImages) {
 
 TEST(ImageDatasetTest, BadFolderAndRigAreInputErrors) {
   EXPECT_THROW(LoadImageDataset("/nonexistent/tcpcal/dataset"), InputError);
-  const fs::path dir = FreshDir("bad");
+  const fs::path dir = FreshTestDir("imgds_bad");
   fs::create_directories(dir);
   try {
     LoadImageDataset(dir);

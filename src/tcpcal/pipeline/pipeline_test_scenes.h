@@ -3,16 +3,12 @@
 #pragma once
 
 #include "tcpcal/calib/tcp_calibration.h"
+#include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/util/check.h"
 
 namespace tcpcal::testing {
-
-inline const StereoRig& PaperRig() {
-  static const StereoRig rig = StereoRigPreset("paper-2015").value();
-  return rig;
-}
 
 inline NoiseModel PixelNoise() {
   NoiseModel noise;

@@ -11,21 +11,17 @@
 #include "tcpcal/report/testing/xml_check.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/testing/count_occurrences.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::CountOccurrences;
 using testing::MakeSimulatedReport;
 using testing::SimulatedReportOptions;
 
 const char* kMaliciousId = "<script>alert(\"x&y\")</script>";
-
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
-  return n;
-}
 
 // The smallest design all three methods accept (paper: >= 4 translations and 3 tilts), rendered
 // and detected like a real run, with a 2.5 px blunder in o02's left image and a skipped pose
@@ -99,9 +95,9 @@ TEST_F(CalibrationReportTest, IsSelfContained) {
   EXPECT_EQ(html_->find("url("), std::string::npos);
   // Every crop is embedded: two per detected pose, none for the skipped one.
   const int detected = static_cast<int>(report_->poses.size()) - 1;
-  EXPECT_EQ(Count(*html_, "href=\"data:image/png;base64,"), 2 * detected);
+  EXPECT_EQ(CountOccurrences(*html_, "href=\"data:image/png;base64,"), 2 * detected);
   // Every ellipse is drawn over its crop.
-  EXPECT_EQ(Count(*html_, "<polygon fill=\"none\" stroke=\"#39d353\""), 2 * detected);
+  EXPECT_EQ(CountOccurrences(*html_, "<polygon fill=\"none\" stroke=\"#39d353\""), 2 * detected);
 }
 
 TEST_F(CalibrationReportTest, TheBlunderIsRejectedAndShownWithItsChiSquare) {
@@ -121,8 +117,8 @@ TEST_F(CalibrationReportTest, TheBlunderIsRejectedAndShownWithItsChiSquare) {
   // at ~14 px/mm) gives ~0.3 px per coordinate, so 1.2 px is about 3 sigma of the norm.
   EXPECT_NEAR(o02->residual_left_px->norm(), SimulatedReportOptions{}.outlier_shift_px.norm(), 1.0);
   EXPECT_LT(o02->residual_right_px->norm(), 1.2);
-  EXPECT_EQ(Count(*html_, "<tr class=\"rejected\">"), 1);
-  EXPECT_EQ(Count(*html_, "<tr class=\"skipped\">"), 1);
+  EXPECT_EQ(CountOccurrences(*html_, "<tr class=\"rejected\">"), 1);
+  EXPECT_EQ(CountOccurrences(*html_, "<tr class=\"skipped\">"), 1);
 }
 
 // The report recomputes the residuals with the solvers' model: at the ML estimate they must be

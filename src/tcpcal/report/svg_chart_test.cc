@@ -3,15 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "tcpcal/report/testing/xml_check.h"
+#include "tcpcal/util/testing/count_occurrences.h"
 
 namespace tcpcal {
 namespace {
 
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
-  return n;
-}
+using testing::CountOccurrences;
 
 TEST(SvgChartTest, NiceTickStepIsOneTwoOrFiveTimesAPowerOfTen) {
   EXPECT_DOUBLE_EQ(NiceTickStep(1.0, 5), 0.2);
@@ -37,7 +34,8 @@ TEST(SvgChartTest, BarChartHasOneBarPerValueAndHighlights) {
       {{"left", "#00f", {0.05, 2.5, 0.04}}, {"right", "#f80", {0.03, std::nullopt, 0.06}}},
       options);
   EXPECT_EQ(testing::XmlWellFormednessError(svg), "");
-  EXPECT_EQ(Count(svg, "<title>"), 5);  // one tooltip per bar; the missing value draws nothing
+  EXPECT_EQ(CountOccurrences(svg, "<title>"),
+            5);  // one tooltip per bar; the missing value draws nothing
   EXPECT_NE(svg.find("t02 left: 2.5000"), std::string::npos);
   EXPECT_NE(svg.find("o&amp;1"), std::string::npos);
   EXPECT_NE(svg.find("residuals &lt;px&gt;"), std::string::npos);

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/rig/board_detection.h"
 #include "tcpcal/rig/board_spec.h"
@@ -25,6 +26,8 @@
 
 namespace tcpcal {
 namespace {
+
+using testing::PaperRig;
 
 namespace fs = std::filesystem;
 
@@ -134,8 +137,6 @@ Eigen::Matrix<double, 24, 1> ErrorVector(const RigCalibrationSummary& summary,
 }
 
 const cv::Size kImageSize(1280, 1024);
-
-StereoRig PaperRig() { return StereoRigPreset("paper-2015").value(); }
 
 TEST(RigCalibrationTest, ExactObservationsGiveTheTruthAndZeroResidual) {
   const StereoRig gt = PaperRig();

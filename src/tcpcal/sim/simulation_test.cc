@@ -6,13 +6,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tcpcal/robot/irb2400.h"
+#include "tcpcal/sim/testing/ik_tolerance.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
-// IK converges to 1e-10 mm; FK of ~1000 mm values rounds at ~1e-13.
-constexpr double kIkToleranceMm = 1e-9;
+using testing::kIkToleranceMm;
+
 constexpr double kIkToleranceRad = 1e-11;
 // cv::projectPoints and Camera::Project evaluate the same polynomial in another order.
 constexpr double kProjectionAgreementPx = 1e-8;

@@ -4,16 +4,17 @@
 
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/cell.h"
+#include "tcpcal/sim/testing/ik_tolerance.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
 namespace {
 
+using testing::kIkToleranceMm;
+
 // Poses are composed in closed form from the start: agreement to rounding of ~1000 mm values.
 constexpr double kComposeToleranceMm = 1e-9;
 constexpr double kComposeToleranceRad = 1e-12;
-// IK converges to 1e-10 mm / 1e-12 rad (IkOptions defaults).
-constexpr double kIkToleranceMm = 1e-9;
 
 Cell DefaultCell() {
   StatusOr<Cell> cell = MakeCell(CellOptions{});
