@@ -53,6 +53,16 @@ nlohmann::ordered_json DetectionJson(const ImageDataset& dataset) {
   return poses;
 }
 
+nlohmann::ordered_json RobotPredictionJson(const RobotPredictionSummary& summary) {
+  nlohmann::ordered_json j = {{"ran", summary.ran},
+                              {"first_solve_poses", summary.first_solve_poses},
+                              {"remeasured", summary.remeasured},
+                              {"recovered", summary.recovered},
+                              {"contradicted", summary.contradicted}};
+  if (!summary.why_not.empty()) j["why_not"] = summary.why_not;
+  return j;
+}
+
 nlohmann::ordered_json DiskAxisJson(const NormalAxisEstimate& a) {
   return {{"axis_in_flange", {a.axis_in_flange.x(), a.axis_in_flange.y(), a.axis_in_flange.z()}},
           {"sigma_deg", a.sigma_deg},

@@ -7,6 +7,7 @@
 #include "tcpcal/calib/normal_axis.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/pipeline/image_dataset.h"
+#include "tcpcal/pipeline/robot_prediction.h"
 
 namespace tcpcal::cli {
 
@@ -17,6 +18,9 @@ nlohmann::ordered_json EstimateJson(const TcpEstimate& e);
 // Per pose, target and camera: how many candidates the detector saw and accepted, the evidence
 // that chose the target, and the image-quality signals (docs/cli.md, `detection`).
 nlohmann::ordered_json DetectionJson(const ImageDataset& dataset);
+
+// `robot_prediction` of calibrate --json (docs/cli.md): the second pass over skipped poses.
+nlohmann::ordered_json RobotPredictionJson(const RobotPredictionSummary& summary);
 
 // axis_in_flange, sigma_deg, angle_to_flange_z_deg, scatter_rms_deg, poses, note.
 nlohmann::ordered_json DiskAxisJson(const NormalAxisEstimate& a);

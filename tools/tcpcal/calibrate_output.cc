@@ -52,7 +52,10 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
   nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
   for (const auto& [id, reason] : run.skipped) skipped.push_back({{"id", id}, {"reason", reason}});
   j["skipped_poses"] = skipped;
-  if (run.images) j["detection"] = DetectionJson(run.images->dataset);
+  if (run.images) {
+    j["detection"] = DetectionJson(run.images->dataset);
+    j["robot_prediction"] = RobotPredictionJson(run.images->robot_prediction);
+  }
   if (run.results.size() > 1) {
     nlohmann::ordered_json compare = nlohmann::ordered_json::array();
     for (const MethodResult& r : run.results) {

@@ -2,6 +2,7 @@
 // (`detector_candidates`) on a cluttered cell, as docs/cli.md spells their keys.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -61,6 +62,24 @@ TEST(CliDetectionJson, CalibrateAccountsForEveryPoseTargetAndCamera) {
   }
   EXPECT_EQ(ids.size(), detection.size()) << "one entry per pose";
   EXPECT_EQ(used, out.at("poses_used").get<int>());
+  // The second pass accounts for what it did: a recovered pose is one of the skipped poses it
+  // measured again, and is now used; when it could not run it says why.
+  const json& prediction = out.at("robot_prediction");
+  if (!prediction.at("ran").get<bool>()) {
+    EXPECT_TRUE(prediction.contains("why_not")) << prediction.dump();
+  }
+  EXPECT_GE(prediction.at("first_solve_poses").get<int>(), 0);
+  EXPECT_TRUE(prediction.at("contradicted").is_array());
+  for (const json& id : prediction.at("recovered")) {
+    const json& remeasured = prediction.at("remeasured");
+    EXPECT_NE(std::find(remeasured.begin(), remeasured.end(), id), remeasured.end())
+        << prediction.dump();
+    for (const json& pose : detection) {
+      if (pose.at("id") == id) {
+        EXPECT_TRUE(pose.at("used").get<bool>()) << pose.dump();
+      }
+    }
+  }
 }
 
 TEST(CliDetectionJson, DetectListsEveryCandidateWithItsVerdict) {

@@ -33,6 +33,7 @@ void DatasetCalibrationOptions::Check() const {
   paper.Check();
   linear.Check();
   tool_frame.Check();
+  robot_prediction.Check();
 }
 
 std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& dataset,
@@ -83,6 +84,11 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
   options.Check();
   DatasetCalibration out;
   out.dataset = LoadImageDataset(dir, options.dataset);
+  out.robot_prediction = ApplyRobotPrediction(
+      [&](const std::vector<PixelSample>& samples) {
+        return Solve(TcpMethod::kMaximumLikelihood, out.dataset.rig, samples, options);
+      },
+      options.noise, options.robot_prediction, options.dataset, &out.dataset);
   const std::vector<PixelSample> samples = out.dataset.Samples();
   for (TcpMethod method : options.methods) {
     out.results.push_back({method, Solve(method, out.dataset.rig, samples, options)});

@@ -16,6 +16,7 @@
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/pipeline/image_dataset.h"
+#include "tcpcal/pipeline/robot_prediction.h"
 #include "tcpcal/util/status.h"
 
 namespace tcpcal {
@@ -35,6 +36,9 @@ struct DatasetCalibrationOptions {
   // the first method, the ml result is the tool frame's (all targets in one cost), and
   // paper/linear run on the TCP target alone.
   ToolFrameOptions tool_frame;
+  // Poses skipped in the first pass are measured again at the TCP target's images predicted
+  // from an ml solve on the others (pipeline/robot_prediction.h).
+  RobotPredictionOptions robot_prediction;
   void Check() const;
 };
 
@@ -47,6 +51,8 @@ struct MethodResult {
 
 struct DatasetCalibration {
   ImageDataset dataset;
+  // What the second pass over the skipped poses did (dataset.notes has it in words).
+  RobotPredictionSummary robot_prediction;
   std::vector<MethodResult> results;  // in options.methods order
   // Several targets: the tool frame, or why it could not be had (then the ml result is the TCP
   // target's alone, and a dataset note says so). nullopt for a one-target dataset.

@@ -76,6 +76,35 @@ void MeasurePose(const ImageDataset& ds, const ImagePair& images, const std::str
   pose->normal_in_sensor = tcp.normal_in_sensor;
 }
 
+// Reads one pose's images from ds.dir and measures them (a pose whose images cannot be read is
+// skipped with the reason); every declared target gets an entry.
+void ReadAndMeasurePose(const ImageDataset& ds, const std::string& too_similar,
+                        const ImageDatasetOptions& options, DatasetPose* pose) {
+  const std::string name = pose->pose.id + ".png";
+  const ImagePair images = ReadPair(ds.dir, name);
+  pose->targets.clear();
+  pose->images_read = !images.left.empty() && !images.right.empty();
+  if (!pose->images_read) {
+    pose->skip_reason = images.reason;
+  } else {
+    MeasurePose(ds, images, name, too_similar, options, pose);
+  }
+  if (pose->targets.empty()) {
+    for (const ToolTarget& m : ds.targets) {
+      TargetDetection t;
+      t.target_id = m.id;
+      t.skip_reason = pose->skip_reason;
+      pose->targets.push_back(std::move(t));
+    }
+  }
+}
+
+std::string TooSimilar(const ImageDataset& ds, const ImageDatasetOptions& options) {
+  return ds.targets.size() > 1
+             ? TooSimilarDiameters(ds.targets, options.measurement.min_diameter_difference)
+             : std::string();
+}
+
 // Runs work(i) for i in [0, n) on `threads` threads; rethrows the exception of the lowest i that
 // threw, after every thread has stopped.
 template <typename Work>
@@ -183,10 +212,7 @@ ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& op
   if (options.marker_diameter_mm) ds.targets[0].diameter_mm = *options.marker_diameter_mm;
   ds.marker = ds.targets[0];
   for (const std::string& n : meta.notes) ds.notes.push_back(n);
-  const std::string too_similar =
-      ds.targets.size() > 1
-          ? TooSimilarDiameters(ds.targets, options.measurement.min_diameter_difference)
-          : std::string();
+  const std::string too_similar = TooSimilar(ds, options);
   if (!too_similar.empty()) ds.notes.push_back("dataset.json: " + too_similar);
   if (!meta.declares_targets && !options.marker_diameter_mm) {
     ds.notes.push_back("no target declared in dataset.json and no diameter given: assuming a " +
@@ -236,27 +262,28 @@ ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& op
   };
   const std::thread::id caller = std::this_thread::get_id();
   ParallelFor(total, ThreadCount(options.threads), [&](int i) {
-    DatasetPose& pose = ds.poses[i];
-    const std::string name = pose.pose.id + ".png";
-    const ImagePair images = ReadPair(dir, name);
-    if (images.left.empty() || images.right.empty()) {
-      pose.skip_reason = images.reason;
-    } else {
-      MeasurePose(ds, images, name, too_similar, options, &pose);
-    }
-    if (pose.targets.empty()) {
-      for (const ToolTarget& m : ds.targets) {
-        TargetDetection t;
-        t.target_id = m.id;
-        t.skip_reason = pose.skip_reason;
-        pose.targets.push_back(std::move(t));
-      }
-    }
+    ReadAndMeasurePose(ds, too_similar, options, &ds.poses[i]);
     done[i] = true;
     if (std::this_thread::get_id() == caller) report_progress();
   });
   report_progress();
   return ds;
+}
+
+void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predictions,
+                    const ImageDatasetOptions& options, ImageDataset* ds) {
+  TCPCAL_CHECK(predictions.size() == ds->poses.size());
+  const std::string too_similar = TooSimilar(*ds, options);
+  std::vector<int> todo;
+  for (int i = 0; i < static_cast<int>(predictions.size()); ++i) {
+    if (predictions[i]) todo.push_back(i);
+  }
+  ParallelFor(static_cast<int>(todo.size()), ThreadCount(options.threads), [&](int k) {
+    const int i = todo[k];
+    ImageDatasetOptions with_prediction = options;
+    with_prediction.measurement.predictions.push_back(*predictions[i]);
+    ReadAndMeasurePose(*ds, too_similar, with_prediction, &ds->poses[i]);
+  });
 }
 
 }  // namespace tcpcal

@@ -62,6 +62,8 @@ struct DatasetPose {
   // Every declared target, in dataset.json's order (one entry for a one-target dataset, equal
   // to left/right above).
   std::vector<TargetDetection> targets;
+  // Both images were read and decoded (then a skip is the measurement's verdict).
+  bool images_read = false;
   // Empty when the pose is usable; else why it was skipped ("left/o03.png: no target found").
   std::string skip_reason;
   bool used() const { return skip_reason.empty(); }
@@ -98,5 +100,13 @@ std::vector<ToolTarget> DeclaredTargets(const std::filesystem::path& dir);
 // its reason.
 ImageDataset LoadImageDataset(const std::filesystem::path& dir,
                               const ImageDatasetOptions& options = {});
+
+// Measures again, from ds->dir, every pose i with predictions[i] set (one entry per pose), with
+// that prediction of its TCP target added to options.measurement.predictions: a candidate
+// pair outside the predicted region is refused (vision/stereo_target_measurement.h). The pose's
+// measurement is replaced by the new one, whose account says the prediction was used. The
+// images are read again (the first pass keeps none). options as given to LoadImageDataset.
+void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predictions,
+                    const ImageDatasetOptions& options, ImageDataset* ds);
 
 }  // namespace tcpcal

@@ -1,0 +1,153 @@
+#include "tcpcal/pipeline/robot_prediction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "tcpcal/util/check.h"
+#include "tcpcal/util/units.h"
+
+namespace tcpcal {
+namespace {
+
+// The image of a point with covariance in one camera, or nullopt behind it.
+std::optional<PredictedImage> Image(const Camera& camera, const Eigen::Vector3d& p_in_cam,
+                                    const Eigen::Matrix3d& covariance_mm2, double min_sigma_px) {
+  Eigen::Matrix<double, 2, 3> duv_dp;
+  const std::optional<Eigen::Vector2d> uv = camera.Project(p_in_cam, &duv_dp);
+  if (!uv) return std::nullopt;
+  PredictedImage image;
+  image.center_px = *uv;
+  image.covariance_px2 = duv_dp * covariance_mm2 * duv_dp.transpose() +
+                         min_sigma_px * min_sigma_px * Eigen::Matrix2d::Identity();
+  return image;
+}
+
+// A found detection inside the predicted region (squared Mahalanobis distance with both
+// covariances at most gate2), as the identification's prediction gate measures it.
+bool Inside(const std::optional<PredictedImage>& predicted, const CameraDetection& found,
+            double gate2) {
+  if (!predicted || !found.found) return true;
+  const Eigen::Vector2d e = found.center_px - predicted->center_px;
+  const Eigen::Matrix2d c = predicted->covariance_px2 + found.covariance_px2;
+  return e.dot(c.inverse() * e) <= gate2;
+}
+
+std::string Join(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const std::string& id : ids) out += (out.empty() ? "" : ", ") + id;
+  return out;
+}
+
+}  // namespace
+
+void RobotPredictionOptions::Check() const {
+  TCPCAL_CHECK(min_used_poses >= 1);
+  TCPCAL_CHECK(std::isfinite(min_sigma_px) && min_sigma_px > 0.0);
+}
+
+TargetPrediction PredictTcpTarget(const StereoRig& rig, const TcpEstimate& estimate,
+                                  const Rigid3& base_from_flange, const NoiseModel& noise,
+                                  const std::string& target_id, double min_sigma_px) {
+  const Eigen::Vector3d tcp_in_base = base_from_flange * estimate.tcp_in_flange;
+  const Eigen::Vector3d p_in_sensor = estimate.sensor_from_base * tcp_in_base;
+  // In the base frame: the TCP's own uncertainty, and the robot's repeatability (a base-frame
+  // translation d_t and rotation d_rot of the flange: dp = d_t + d_rot x (R * tcp)).
+  const Eigen::Matrix3d r_flange = base_from_flange.RotationMatrix();
+  const Eigen::Vector3d arm = r_flange * estimate.tcp_in_flange;
+  const double sigma_rad = noise.robot_sigma_deg * kDegToRad;
+  const Eigen::Matrix3d robot_mm2 =
+      noise.robot_sigma_mm * noise.robot_sigma_mm * Eigen::Matrix3d::Identity() +
+      sigma_rad * sigma_rad *
+          (arm.squaredNorm() * Eigen::Matrix3d::Identity() - arm * arm.transpose());
+  const Eigen::Matrix3d in_base =
+      r_flange * estimate.tcp_covariance_mm2 * r_flange.transpose() + robot_mm2;
+  const Eigen::Matrix3d r_sensor = estimate.sensor_from_base.RotationMatrix();
+  const Eigen::Matrix3d in_sensor = r_sensor * in_base * r_sensor.transpose();
+  const Eigen::Matrix3d r_right = rig.right_from_left.RotationMatrix();
+
+  TargetPrediction prediction;
+  prediction.target_id = target_id;
+  prediction.left = Image(rig.left, p_in_sensor, in_sensor, min_sigma_px);
+  prediction.right = Image(rig.right, rig.right_from_left * p_in_sensor,
+                           r_right * in_sensor * r_right.transpose(), min_sigma_px);
+  return prediction;
+}
+
+RobotPredictionSummary ApplyRobotPrediction(
+    const std::function<StatusOr<TcpEstimate>(const std::vector<PixelSample>&)>& solve,
+    const NoiseModel& noise, const RobotPredictionOptions& options,
+    const ImageDatasetOptions& dataset_options, ImageDataset* dataset) {
+  options.Check();
+  RobotPredictionSummary summary;
+  const int n = static_cast<int>(dataset->poses.size());
+  if (!options.enabled || n == 0) return summary;
+  const std::vector<PixelSample> samples = dataset->Samples();
+  summary.first_solve_poses = static_cast<int>(samples.size());
+  std::optional<TcpEstimate> first;
+  if (summary.first_solve_poses < options.min_used_poses) {
+    summary.why_not = "only " + std::to_string(samples.size()) + " usable poses (at least " +
+                      std::to_string(options.min_used_poses) + " needed for a first solve)";
+  } else {
+    StatusOr<TcpEstimate> solved = solve(samples);
+    if (solved.ok()) {
+      first = std::move(solved).value();
+    } else {
+      summary.why_not = "the first solve on the " + std::to_string(samples.size()) +
+                        " usable poses failed: " + solved.status().message();
+    }
+  }
+  if (first) {
+    const double gate2 = dataset_options.measurement.prediction_sigmas *
+                         dataset_options.measurement.prediction_sigmas;
+    std::vector<std::optional<TargetPrediction>> predictions(n);
+    for (int i = 0; i < n; ++i) {
+      DatasetPose& pose = dataset->poses[i];
+      if (!pose.images_read) continue;
+      TargetPrediction prediction =
+          PredictTcpTarget(dataset->rig, *first, pose.pose.base_from_flange, noise,
+                           dataset->targets.front().id, options.min_sigma_px);
+      if (!pose.used()) {
+        summary.remeasured.push_back(pose.pose.id);
+        predictions[i] = std::move(prediction);
+      } else if (!Inside(prediction.left, pose.left, gate2) ||
+                 !Inside(prediction.right, pose.right, gate2)) {
+        summary.contradicted.push_back(pose.pose.id);
+        predictions[i] = std::move(prediction);
+      }
+    }
+    summary.ran = true;
+    if (summary.remeasured.empty() && summary.contradicted.empty()) return summary;
+    RemeasurePoses(predictions, dataset_options, dataset);
+    for (int i = 0; i < n; ++i) {
+      const DatasetPose& pose = dataset->poses[i];
+      if (predictions[i] && pose.used() &&
+          std::find(summary.remeasured.begin(), summary.remeasured.end(), pose.pose.id) !=
+              summary.remeasured.end())
+        summary.recovered.push_back(pose.pose.id);
+    }
+  } else if (dataset->SkippedPoses().empty()) {
+    return summary;  // nothing to recover, and nothing to say
+  }
+  std::ostringstream note;
+  note << "robot prediction: ";
+  if (!summary.ran) {
+    note << "the picks were not checked against the robot and skipped poses not measured "
+            "again: "
+         << summary.why_not;
+  } else {
+    note << "from a first solve on " << summary.first_solve_poses << " poses, "
+         << summary.remeasured.size() << " skipped poses measured again at their predicted "
+         << "images, recovered " << summary.recovered.size();
+    if (!summary.recovered.empty()) note << " (" << Join(summary.recovered) << ")";
+    if (!summary.contradicted.empty()) {
+      note << "; " << summary.contradicted.size()
+           << " poses whose target was outside the robot's predicted image measured again ("
+           << Join(summary.contradicted) << ")";
+    }
+  }
+  dataset->notes.push_back(note.str());
+  return summary;
+}
+
+}  // namespace tcpcal

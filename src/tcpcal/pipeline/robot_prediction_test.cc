@@ -1,0 +1,167 @@
+#include "tcpcal/pipeline/robot_prediction.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "tcpcal/camera/testing/paper_rig.h"
+#include "tcpcal/dataset/dataset_writer.h"
+#include "tcpcal/geometry/so3.h"
+#include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/sim/cell.h"
+#include "tcpcal/sim/testing/simulate_or_die.h"
+#include "tcpcal/util/testing/fresh_dir.h"
+#include "tcpcal/util/units.h"
+
+namespace tcpcal {
+namespace {
+
+using testing::FreshTestDir;
+using testing::PaperRig;
+using testing::SimulateOrDie;
+
+double Mahalanobis2(const Eigen::Vector2d& e, const Eigen::Matrix2d& covariance) {
+  return e.dot(covariance.inverse() * e);
+}
+
+// The simulated cell's sensor and start pose, with the paper's TCP.
+struct StartPose {
+  Rigid3 sensor_from_base;
+  Rigid3 base_from_flange;
+  Eigen::Vector3d tcp_in_flange;
+};
+
+StartPose PaperStartPose() {
+  const StatusOr<Cell> cell = MakeCell(CellOptions{});
+  EXPECT_TRUE(cell.ok()) << cell.status().ToString();
+  return {cell->gt_sensor_from_base, cell->start_base_from_flange,
+          cell->gt_flange_from_tool.translation};
+}
+
+TEST(PredictTcpTargetTest, ExactEstimateWithoutNoisePredictsTheTrueProjections) {
+  const StartPose s = PaperStartPose();
+  TcpEstimate estimate;
+  estimate.tcp_in_flange = s.tcp_in_flange;
+  estimate.sensor_from_base = s.sensor_from_base;
+  const TargetPrediction p =
+      PredictTcpTarget(PaperRig(), estimate, s.base_from_flange, NoiseModel{}, "tcp", 0.5);
+  const Eigen::Vector3d in_sensor = s.sensor_from_base * (s.base_from_flange * s.tcp_in_flange);
+  ASSERT_TRUE(p.left && p.right);
+  EXPECT_EQ(p.target_id, "tcp");
+  EXPECT_LT((p.left->center_px - *PaperRig().left.Project(in_sensor)).norm(), 1e-9);
+  EXPECT_LT((p.right->center_px - *PaperRig().right.Project(PaperRig().right_from_left * in_sensor))
+                .norm(),
+            1e-9);
+  // Only the floor is left: 0.5 px per axis.
+  EXPECT_NEAR(p.left->covariance_px2(0, 0), 0.25, 1e-12);
+  EXPECT_NEAR(p.left->covariance_px2(0, 1), 0.0, 1e-12);
+}
+
+// Monte-Carlo: the true TCP drawn from the estimate's covariance and the flange pose from the
+// robot's repeatability; the true images' Mahalanobis distances from the prediction are then
+// chi-square(2), mean 2, when the floor is negligible.
+TEST(PredictTcpTargetTest, CovarianceMatchesTheScatterOfTheTrueImages) {
+  const StartPose s = PaperStartPose();
+  TcpEstimate estimate;
+  estimate.tcp_in_flange = s.tcp_in_flange;
+  estimate.sensor_from_base = s.sensor_from_base;
+  const Eigen::Vector3d sigma_tcp_mm(0.3, 0.1, 0.6);
+  estimate.tcp_covariance_mm2 = sigma_tcp_mm.cwiseAbs2().asDiagonal();
+  NoiseModel noise;
+  noise.robot_sigma_mm = 0.2;
+  noise.robot_sigma_deg = 0.05;
+  const TargetPrediction p =
+      PredictTcpTarget(PaperRig(), estimate, s.base_from_flange, noise, "tcp", 1e-6);
+  ASSERT_TRUE(p.left && p.right);
+
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const auto draw = [&](double sigma) -> Eigen::Vector3d {
+    return Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)) * sigma;
+  };
+  constexpr int kTrials = 4000;
+  double sum_left = 0.0;
+  double sum_right = 0.0;
+  for (int k = 0; k < kTrials; ++k) {
+    const Eigen::Vector3d tcp = s.tcp_in_flange + sigma_tcp_mm.cwiseProduct(draw(1.0));
+    // The robot's noise as NoiseModel defines it: R_true = Exp(d_rot) R, T_true = T + d_t.
+    const Rigid3 flange(QuaternionFromRotationVector(draw(noise.robot_sigma_deg * kDegToRad)) *
+                            s.base_from_flange.rotation,
+                        s.base_from_flange.translation + draw(noise.robot_sigma_mm));
+    const Eigen::Vector3d in_sensor = s.sensor_from_base * (flange * tcp);
+    sum_left += Mahalanobis2(*PaperRig().left.Project(in_sensor) - p.left->center_px,
+                             p.left->covariance_px2);
+    sum_right += Mahalanobis2(
+        *PaperRig().right.Project(PaperRig().right_from_left * in_sensor) - p.right->center_px,
+        p.right->covariance_px2);
+  }
+  // chi-square(2) has variance 4: the mean of 4000 has sigma 0.032; 0.15 is > 4 sigma.
+  EXPECT_NEAR(sum_left / kTrials, 2.0, 0.15);
+  EXPECT_NEAR(sum_right / kTrials, 2.0, 0.15);
+}
+
+TEST(RobotPredictionOptionsTest, DefaultsAreValid) {
+  RobotPredictionOptions options;
+  options.Check();
+  EXPECT_TRUE(options.enabled);
+  EXPECT_GT(options.min_sigma_px, 0.0);
+}
+
+// The worst distance of a used TCP-target centre from the exact projection of the true centre,
+// over both cameras and every used pose.
+double WorstUsedCentreErrorPx(const ImageDataset& ds, const SimulatedDataset& sim) {
+  double worst = 0.0;
+  for (const DatasetPose& pose : ds.poses) {
+    if (!pose.used()) continue;
+    for (const SimulatedPose& truth : sim.poses) {
+      if (truth.id != pose.pose.id) continue;
+      worst = std::max(worst, (pose.left.center_px - truth.gt_uv_left).norm());
+      worst = std::max(worst, (pose.right.center_px - truth.gt_uv_right).norm());
+    }
+  }
+  return worst;
+}
+
+// Seed 36 of the cluttered cell (bench/cluttered_scenes found it): at o04 the target is hidden
+// and a bolt head of the same size and facing passes every image check. Without the robot the
+// bolt head is used; with it the pick is refused, and no used centre is off the target.
+TEST(ApplyRobotPredictionTest, ATwinPickedWhileTheTargetIsHiddenIsRefused) {
+  SimulationOptions o;
+  o.seed = 36;
+  o.scene.kind = SceneKind::kCluttered;
+  o.scene.occlusion_fraction = 0.1;
+  const SimulatedDataset sim = SimulateOrDie(o);
+  const std::filesystem::path dir = FreshTestDir("robot_prediction_twin");
+  WriteDataset(sim, dir);
+  DatasetCalibrationOptions options;
+  options.noise.robot_sigma_mm = 0.02;
+  options.noise.robot_sigma_deg = 0.002;
+
+  options.robot_prediction.enabled = false;
+  const StatusOr<DatasetCalibration> without = CalibrateDataset(dir, options);
+  ASSERT_TRUE(without.ok()) << without.status().ToString();
+  EXPECT_GT(WorstUsedCentreErrorPx(without->dataset, sim), 50.0)
+      << "the scene no longer has the twin this test is about";
+  EXPECT_FALSE(without->robot_prediction.ran);
+
+  options.robot_prediction.enabled = true;
+  const StatusOr<DatasetCalibration> with = CalibrateDataset(dir, options);
+  ASSERT_TRUE(with.ok()) << with.status().ToString();
+  EXPECT_TRUE(with->robot_prediction.ran) << with->robot_prediction.why_not;
+  EXPECT_THAT(with->robot_prediction.contradicted, ::testing::Contains("o04"));
+  EXPECT_LT(WorstUsedCentreErrorPx(with->dataset, sim), 1.0);
+  bool noted = false;
+  for (const std::string& n : with->dataset.notes)
+    noted = noted || n.rfind("robot prediction", 0) == 0;
+  EXPECT_TRUE(noted);
+  const Eigen::Vector3d error =
+      with->Result().tcp_in_flange - sim.cell.gt_flange_from_tool.translation;
+  EXPECT_LT(error.norm(), 0.2) << error.transpose();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tcpcal
