@@ -48,14 +48,11 @@
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/util/number_format.h"
 #include "tcpcal/util/units.h"
-#include "tcpcal/vision/circle_pose.h"
-#include "tcpcal/vision/target_detector.h"
+#include "tcpcal/vision/stereo_target_measurement.h"
 
 namespace tcpcal {
 namespace {
 
-// As LoadImageDataset (image_dataset.cc): a centre sigma below this is not believed.
-constexpr double kMinCenterSigmaPx = 0.01;
 // The simulator's default repeatability is 0.02 mm and 0.002 deg per axis; the robot-noise
 // sweep scales both together (a robot twice as repeatable in position is in rotation too).
 constexpr double kRobotDegPerMm = 0.002 / 0.02;
@@ -102,41 +99,22 @@ struct StereoCentres {
   Eigen::Matrix4d covariance_px2 = Eigen::Matrix4d::Zero();
 };
 
-// What LoadImageDataset does for one pose (Detect + CorrectBias of image_dataset.cc, which are
-// not public): detect in both images, then the image of the marker's true centre.
+// What LoadImageDataset does for one pose, on the in-memory images: MeasureStereoTargets
+// (vision/stereo_target_measurement.h: detection, identification, the stereo check and the
+// perspective-bias correction), keeping the raw ellipse centres beside the corrected ones.
 std::optional<StereoCentres> DetectPose(const StereoRig& rig, const ToolTarget& marker,
                                         const cv::Mat& left, const cv::Mat& right) {
-  const TargetDetectorOptions detector;
-  auto l = DetectCircularTarget(left, &rig.left, detector);
-  auto r = DetectCircularTarget(right, &rig.right, detector);
-  if (!l.ok() || !r.ok()) return std::nullopt;
+  const StereoTargetMeasurement m =
+      MeasureStereoTargets(left, right, rig, {marker}, StereoTargetOptions{}, "pose");
+  if (!m.used() || !m.targets.front().used()) return std::nullopt;
+  const TargetDetection& t = m.targets.front();
   StereoCentres c;
-  c.raw_left = l->center_px;
-  c.raw_right = r->center_px;
-  const Eigen::Matrix2d jl = rig.left.DistortionJacobianPx(l->ellipse.center);
-  const Eigen::Matrix2d jr = rig.right.DistortionJacobianPx(r->ellipse.center);
-  const Eigen::Matrix2d floor2 =
-      Eigen::Matrix2d::Identity() * kMinCenterSigmaPx * kMinCenterSigmaPx;
-  c.covariance_px2.topLeftCorner<2, 2>() = jl * l->center_covariance_px2 * jl.transpose() + floor2;
-  c.covariance_px2.bottomRightCorner<2, 2>() =
-      jr * r->center_covariance_px2 * jr.transpose() + floor2;
-  const Eigen::Matrix3d ql = NormalizedConic(l->conic, rig.left);
-  const Eigen::Matrix3d qr = NormalizedConic(r->conic, rig.right);
-  const double radius_mm = 0.5 * marker.diameter_mm;
-  if (marker.type == TargetType::kSphere) {
-    auto sl = SphereCentreFromConic(ql, radius_mm);
-    auto sr = SphereCentreFromConic(qr, radius_mm);
-    if (!sl.ok() || !sr.ok()) return std::nullopt;
-    c.corrected_left = PixelFromNormalized(rig.left, sl->center_xn);
-    c.corrected_right = PixelFromNormalized(rig.right, sr->center_xn);
-    return c;
-  }
-  auto dl = DiskPosesFromConic(ql, radius_mm);
-  auto dr = DiskPosesFromConic(qr, radius_mm);
-  if (!dl.ok() || !dr.ok()) return std::nullopt;
-  const StereoDiskChoice choice = ChooseDiskPosesByStereo(*dl, *dr, rig.right_from_left);
-  c.corrected_left = PixelFromNormalized(rig.left, (*dl)[choice.left].center_xn);
-  c.corrected_right = PixelFromNormalized(rig.right, (*dr)[choice.right].center_xn);
+  c.raw_left = t.left.raw_center_px;
+  c.raw_right = t.right.raw_center_px;
+  c.corrected_left = t.left.center_px;
+  c.corrected_right = t.right.center_px;
+  c.covariance_px2.topLeftCorner<2, 2>() = t.left.covariance_px2;
+  c.covariance_px2.bottomRightCorner<2, 2>() = t.right.covariance_px2;
   return c;
 }
 
