@@ -1,6 +1,7 @@
 #include "tcpcal/pipeline/dataset_calibration.h"
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
 
 #include "tcpcal/util/check.h"
@@ -84,14 +85,24 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
   options.Check();
   DatasetCalibration out;
   out.dataset = LoadImageDataset(dir, options.dataset);
+  // The robot's first solve is the ml result itself when the second pass changes no pose (the
+  // common case: nothing skipped, every pick where the robot says): solved once, not twice.
+  std::optional<StatusOr<TcpEstimate>> first_ml;
   out.robot_prediction = ApplyRobotPrediction(
       [&](const std::vector<PixelSample>& samples) {
-        return Solve(TcpMethod::kMaximumLikelihood, out.dataset.rig, samples, options);
+        first_ml = Solve(TcpMethod::kMaximumLikelihood, out.dataset.rig, samples, options);
+        return *first_ml;
       },
       options.noise, options.robot_prediction, options.dataset, &out.dataset);
+  const bool samples_changed =
+      !out.robot_prediction.recovered.empty() || !out.robot_prediction.contradicted.empty();
   const std::vector<PixelSample> samples = out.dataset.Samples();
   for (TcpMethod method : options.methods) {
-    out.results.push_back({method, Solve(method, out.dataset.rig, samples, options)});
+    if (method == TcpMethod::kMaximumLikelihood && first_ml && !samples_changed) {
+      out.results.push_back({method, *first_ml});
+    } else {
+      out.results.push_back({method, Solve(method, out.dataset.rig, samples, options)});
+    }
   }
   AdoptToolFrame(SolveToolFrame(out.dataset, options.noise, options.tool_frame), &out);
   const Status& first = out.results.front().estimate.status();
