@@ -11,6 +11,8 @@ echo "== $build/bench/centre_accuracy --quick"
 "$build"/bench/centre_accuracy --quick
 echo "== $build/bench/tool_frame --quick"
 "$build"/bench/tool_frame --quick
+echo "== $build/bench/cluttered_scenes --seeds 4 --occlusion-fraction 0"
+"$build"/bench/cluttered_scenes --seeds 4 --occlusion-fraction 0
 for b in "$build"/bench/*_bench; do
   echo "== $b"
   "$b" --benchmark_min_time=0.3
