@@ -274,12 +274,12 @@ void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predicti
                     const ImageDatasetOptions& options, ImageDataset* ds) {
   TCPCAL_CHECK(predictions.size() == ds->poses.size());
   const std::string too_similar = TooSimilar(*ds, options);
-  std::vector<int> todo;
+  std::vector<int> to_measure;
   for (int i = 0; i < static_cast<int>(predictions.size()); ++i) {
-    if (predictions[i]) todo.push_back(i);
+    if (predictions[i]) to_measure.push_back(i);
   }
-  ParallelFor(static_cast<int>(todo.size()), ThreadCount(options.threads), [&](int k) {
-    const int i = todo[k];
+  ParallelFor(static_cast<int>(to_measure.size()), ThreadCount(options.threads), [&](int k) {
+    const int i = to_measure[k];
     ImageDatasetOptions with_prediction = options;
     with_prediction.measurement.predictions.push_back(*predictions[i]);
     ReadAndMeasurePose(*ds, too_similar, with_prediction, &ds->poses[i]);

@@ -1,6 +1,5 @@
 #include "tcpcal/pipeline/robot_prediction.h"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -101,6 +100,7 @@ RobotPredictionSummary ApplyRobotPrediction(
     const double gate2 = dataset_options.measurement.prediction_sigmas *
                          dataset_options.measurement.prediction_sigmas;
     std::vector<std::optional<TargetPrediction>> predictions(n);
+    std::vector<bool> was_skipped(n, false);
     for (int i = 0; i < n; ++i) {
       DatasetPose& pose = dataset->poses[i];
       if (!pose.images_read) continue;
@@ -108,6 +108,7 @@ RobotPredictionSummary ApplyRobotPrediction(
           PredictTcpTarget(dataset->rig, *first, pose.pose.base_from_flange, noise,
                            dataset->targets.front().id, options.min_sigma_px);
       if (!pose.used()) {
+        was_skipped[i] = true;
         summary.remeasured.push_back(pose.pose.id);
         predictions[i] = std::move(prediction);
       } else if (!Inside(prediction.left, pose.left, gate2) ||
@@ -121,10 +122,7 @@ RobotPredictionSummary ApplyRobotPrediction(
     RemeasurePoses(predictions, dataset_options, dataset);
     for (int i = 0; i < n; ++i) {
       const DatasetPose& pose = dataset->poses[i];
-      if (predictions[i] && pose.used() &&
-          std::find(summary.remeasured.begin(), summary.remeasured.end(), pose.pose.id) !=
-              summary.remeasured.end())
-        summary.recovered.push_back(pose.pose.id);
+      if (was_skipped[i] && pose.used()) summary.recovered.push_back(pose.pose.id);
     }
   } else if (dataset->SkippedPoses().empty()) {
     return summary;  // nothing to recover, and nothing to say
