@@ -3,7 +3,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "tcpcal/camera/triangulation.h"
 #include "tcpcal/util/check.h"
+#include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -38,11 +40,96 @@ std::string Join(const std::vector<std::string>& ids) {
   return out;
 }
 
+bool Ambiguous(const DatasetPose& pose) {
+  return !pose.used() && pose.images_read && !pose.targets.empty() &&
+         !pose.targets.front().tied_pairs.empty();
+}
+
+// Every pose's candidate TCP points: a usable pose's centres (the raw ellipse centres, as the
+// tied pairs are) triangulated, an ambiguous pose's tied pairs; other poses have none. Also the
+// typical triangulation sigma per axis (mm) of the usable poses.
+std::vector<CandidatePose> CandidatePoses(const ImageDataset& dataset, double* sigma_mm) {
+  std::vector<CandidatePose> out;
+  std::vector<double> sigmas;
+  for (const DatasetPose& pose : dataset.poses) {
+    CandidatePose c{pose.pose.id, pose.pose.base_from_flange, pose.pose.kind, {}};
+    if (pose.used()) {
+      TriangulationOptions options;
+      options.sigma_px = std::sqrt(0.5 * pose.left.covariance_px2.trace());
+      const StatusOr<Triangulation> t = TriangulateLinear(dataset.rig, pose.left.raw_center_px,
+                                                          pose.right.raw_center_px, options);
+      if (t.ok()) {
+        c.candidates_in_sensor.push_back(t->p_in_sensor);
+        sigmas.push_back(std::sqrt(t->covariance_mm2.trace() / 3.0));
+      }
+    } else if (Ambiguous(pose)) {
+      for (const CandidatePair& pair : pose.targets.front().tied_pairs)
+        c.candidates_in_sensor.push_back(pair.p_in_sensor);
+    }
+    out.push_back(std::move(c));
+  }
+  *sigma_mm = sigmas.empty() ? 0.0 : Median(sigmas);
+  return out;
+}
+
+// The robot's consistency across poses (file comment): ambiguous poses whose one consistent
+// pair is found are measured again at that pair's images.
+void ResolveByConsistency(const NoiseModel& noise, const RobotPredictionOptions& options,
+                          const ImageDatasetOptions& dataset_options, ImageDataset* dataset,
+                          RobotPredictionSummary* summary) {
+  const int n = static_cast<int>(dataset->poses.size());
+  bool any = false;
+  for (const DatasetPose& pose : dataset->poses) any = any || Ambiguous(pose);
+  if (!options.resolve_by_consistency || !any) return;
+  double triangulation_sigma_mm = 0.0;
+  const std::vector<CandidatePose> candidates = CandidatePoses(*dataset, &triangulation_sigma_mm);
+  PoseConsensusOptions consensus = options.consensus;
+  consensus.min_scale_mm =
+      std::max(consensus.min_scale_mm, std::hypot(noise.robot_sigma_mm, triangulation_sigma_mm));
+  consensus.max_scale_mm = std::max(consensus.max_scale_mm, consensus.min_scale_mm);
+  summary->consistency_ran = true;
+  const StatusOr<PoseConsensus> found = FindPoseConsensus(candidates, consensus);
+  if (!found.ok()) {
+    summary->consistency_note = "no consensus: " + found.status().message();
+    return;
+  }
+  summary->consistency_note = found->tie;
+  std::vector<std::optional<TargetPrediction>> predictions(n);
+  const double s2 = options.min_sigma_px * options.min_sigma_px;
+  for (int i = 0; i < n; ++i) {
+    const DatasetPose& pose = dataset->poses[i];
+    const int c = found->choice[i];
+    if (!Ambiguous(pose) || c < 0) continue;
+    const CandidatePair& pair = pose.targets.front().tied_pairs[c];
+    TargetPrediction prediction;
+    prediction.target_id = dataset->targets.front().id;
+    prediction.left = PredictedImage{pair.left_px, s2 * Eigen::Matrix2d::Identity()};
+    prediction.right = PredictedImage{pair.right_px, s2 * Eigen::Matrix2d::Identity()};
+    predictions[i] = std::move(prediction);
+  }
+  RemeasurePoses(predictions, dataset_options, dataset);
+  for (int i = 0; i < n; ++i) {
+    if (predictions[i] && dataset->poses[i].used())
+      summary->resolved.push_back(dataset->poses[i].pose.id);
+  }
+}
+
+// The dataset note of the consistency search, when it ran.
+std::string ConsistencyNote(const RobotPredictionSummary& summary, int ambiguous) {
+  std::ostringstream note;
+  note << "robot consistency: " << ambiguous << " ambiguous poses, " << summary.resolved.size()
+       << " resolved by the one choice of their pairs that a TCP fixed to the flange fits";
+  if (!summary.resolved.empty()) note << " (" << Join(summary.resolved) << ")";
+  if (!summary.consistency_note.empty()) note << "; " << summary.consistency_note;
+  return note.str();
+}
+
 }  // namespace
 
 void RobotPredictionOptions::Check() const {
   TCPCAL_CHECK(min_used_poses >= 1);
   TCPCAL_CHECK(std::isfinite(min_sigma_px) && min_sigma_px > 0.0);
+  consensus.Check();
 }
 
 TargetPrediction PredictTcpTarget(const StereoRig& rig, const TcpEstimate& estimate,
@@ -81,6 +168,10 @@ RobotPredictionSummary ApplyRobotPrediction(
   RobotPredictionSummary summary;
   const int n = static_cast<int>(dataset->poses.size());
   if (!options.enabled || n == 0) return summary;
+  int ambiguous = 0;
+  for (const DatasetPose& pose : dataset->poses) ambiguous += Ambiguous(pose) ? 1 : 0;
+  ResolveByConsistency(noise, options, dataset_options, dataset, &summary);
+  if (summary.consistency_ran) dataset->notes.push_back(ConsistencyNote(summary, ambiguous));
   const std::vector<PixelSample> samples = dataset->Samples();
   summary.first_solve_poses = static_cast<int>(samples.size());
   std::optional<TcpEstimate> first;

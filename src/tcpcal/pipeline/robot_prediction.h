@@ -8,6 +8,14 @@
 // the predicted region is refused (vision/stereo_target_measurement.h, evidence 4), so the
 // pose is recovered when exactly one pair is inside it, and stays skipped otherwise. A pose
 // whose first pick lies outside the region is measured again the same way.
+//
+// Before that first solve, the poses that are ambiguous are offered to the robot's consistency
+// across poses (calib/pose_consensus.h): every usable pose's TCP point and every tied pair of an
+// ambiguous pose, triangulated, searched for the one labelling that fits a point fixed to the
+// flange. An ambiguous pose whose one consistent pair this finds is measured again at that
+// pair's images. This is what recovers a cell where a twin of the target (a round part of the
+// same size, facing the same way) leaves too few unambiguous poses for a first solve; a twin at
+// every pose, or nearly every pose, is a tie, and those poses stay skipped.
 #pragma once
 
 #include <functional>
@@ -15,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "tcpcal/calib/pose_consensus.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -34,6 +43,9 @@ struct RobotPredictionOptions {
   // leaves out (the robot's accuracy beyond its repeatability, lens-model errors). The gate is
   // StereoTargetOptions::prediction_sigmas of this and the propagated covariance.
   double min_sigma_px = 2.0;
+  // Resolve ambiguous poses by the robot's consistency before the first solve (file comment).
+  bool resolve_by_consistency = true;
+  PoseConsensusOptions consensus;  // min_scale_mm is set from the noise model
   void Check() const;
 };
 
@@ -52,6 +64,10 @@ struct RobotPredictionSummary {
   std::vector<std::string> remeasured;    // skipped pose ids measured again
   std::vector<std::string> recovered;     // of them, the ones now usable
   std::vector<std::string> contradicted;  // used poses whose pick was outside the prediction
+  // The robot's consistency across poses, when some poses were ambiguous.
+  bool consistency_ran = false;
+  std::vector<std::string> resolved;  // ambiguous poses measured again at their consistent pair
+  std::string consistency_note;       // a tie, or why the search found no consensus
 };
 
 // The second pass over `dataset` (loaded by LoadImageDataset with `dataset_options`): a first

@@ -163,5 +163,52 @@ TEST(ApplyRobotPredictionTest, ATwinPickedWhileTheTargetIsHiddenIsRefused) {
   std::filesystem::remove_all(dir);
 }
 
+// Seed 16 of the cluttered cell (bench/cluttered_scenes): a round part on the tool of the
+// target's size and facing makes 8 of the 12 poses ambiguous; the 4 left are too few for a
+// first solve. The robot's consistency across poses tells the target from the twin at every
+// one of them, so all 12 are used and none is off the target.
+TEST(ApplyRobotPredictionTest, TwinsAtMostPosesAreResolvedByTheRobotsConsistency) {
+  SimulationOptions o;
+  o.seed = 16;
+  o.scene.kind = SceneKind::kCluttered;
+  o.scene.occlusion_fraction = 0.0;
+  const SimulatedDataset sim = SimulateOrDie(o);
+  const std::filesystem::path dir = FreshTestDir("robot_prediction_consistency");
+  WriteDataset(sim, dir);
+  DatasetCalibrationOptions options;
+  options.noise.robot_sigma_mm = 0.02;
+  options.noise.robot_sigma_deg = 0.002;
+
+  options.robot_prediction.resolve_by_consistency = false;
+  const StatusOr<DatasetCalibration> without = CalibrateDataset(dir, options);
+  ASSERT_FALSE(without.ok()) << "the scene no longer has the twins this test is about";
+  EXPECT_EQ(without.status().code(), StatusCode::kDegenerate) << without.status().ToString();
+
+  options.robot_prediction.resolve_by_consistency = true;
+  const StatusOr<DatasetCalibration> with = CalibrateDataset(dir, options);
+  ASSERT_TRUE(with.ok()) << with.status().ToString();
+  const RobotPredictionSummary& summary = with->robot_prediction;
+  EXPECT_TRUE(summary.consistency_ran);
+  EXPECT_EQ(summary.resolved.size(), 8u) << summary.consistency_note;
+  EXPECT_TRUE(summary.consistency_note.empty()) << summary.consistency_note;
+  EXPECT_EQ(with->dataset.Samples().size(), 12u);
+  EXPECT_LT(WorstUsedCentreErrorPx(with->dataset, sim), 1.0);
+  // A resolved pose was measured again at its consistent pair: chosen by that prediction.
+  for (const DatasetPose& pose : with->dataset.poses) {
+    if (std::find(summary.resolved.begin(), summary.resolved.end(), pose.pose.id) ==
+        summary.resolved.end())
+      continue;
+    EXPECT_EQ(pose.targets.front().evidence, IdentificationEvidence::kPrediction) << pose.pose.id;
+  }
+  bool noted = false;
+  for (const std::string& n : with->dataset.notes)
+    noted = noted || n.rfind("robot consistency: 8 ambiguous poses, 8 resolved", 0) == 0;
+  EXPECT_TRUE(noted);
+  const Eigen::Vector3d error =
+      with->Result().tcp_in_flange - sim.cell.gt_flange_from_tool.translation;
+  EXPECT_LT(error.norm(), 0.2) << error.transpose();
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tcpcal

@@ -447,6 +447,10 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
             << nr << " targets, " << n << " declared: " << DescribeTargets(targets) << "); ";
       }
       if (assignment.ambiguous[k]) {
+        for (size_t m = 0; m < passing[k].size(); ++m) {
+          const auto [i, j] = passing[k][m];
+          t.tied_pairs.push_back({lt[i].center_px, rt[j].center_px, points[k][m]});
+        }
         why << "ambiguous: " << passing[k].size()
             << " left/right pairs pass every check and nothing tells them apart ("
             << t.evidence_text << ")";

@@ -148,6 +148,13 @@ struct CameraDetection {
   std::string identification;
 };
 
+// A left/right pair of candidates that passed every image check for a target.
+struct CandidatePair {
+  Eigen::Vector2d left_px = Eigen::Vector2d::Zero();  // ellipse centres (image pixels)
+  Eigen::Vector2d right_px = Eigen::Vector2d::Zero();
+  Eigen::Vector3d p_in_sensor = Eigen::Vector3d::Zero();  // triangulated (linear), mm
+};
+
 // One declared target in one stereo pair.
 struct TargetDetection {
   std::string target_id;  // ToolTarget::id
@@ -170,6 +177,10 @@ struct TargetDetection {
   // The chosen pair's epipolar distance (px, right image) and its sigma; NaN when not measured.
   double epipolar_px = std::numeric_limits<double>::quiet_NaN();
   double epipolar_sigma_px = std::numeric_limits<double>::quiet_NaN();
+  // When the target is ambiguous (several pairs pass every check and nothing in the images tells
+  // them apart): those pairs, for evidence from outside the images (the robot's consistency
+  // across poses, calib/pose_consensus.h). Empty otherwise.
+  std::vector<CandidatePair> tied_pairs;
   // Empty when both centres are usable; else why this target is left out of this pair.
   std::string skip_reason;
   bool used() const { return skip_reason.empty(); }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "tcpcal/camera/stereo_rig.h"
@@ -144,6 +145,14 @@ TEST(StereoTargetMeasurementTest, AnAmbiguityIsSkippedAndAPredictionResolvesIt) 
   ASSERT_FALSE(ambiguous.used()) << ambiguous.targets[0].left.identification << "\n"
                                  << ambiguous.targets[0].right.identification;
   EXPECT_TRUE(Contains(ambiguous.skip_reason, "ambiguous")) << ambiguous.skip_reason;
+  // Both pairs are kept for evidence from outside the images: the disk and its twin, 12 mm
+  // apart in 3-D, one of them at the declared disk's image.
+  const std::vector<CandidatePair>& tied = ambiguous.targets[0].tied_pairs;
+  ASSERT_EQ(tied.size(), 2u);
+  EXPECT_NEAR((tied[0].p_in_sensor - tied[1].p_in_sensor).norm(), 12.0, 0.5);
+  const double nearest = std::min((tied[0].left_px - pair.gt_left_px).norm(),
+                                  (tied[1].left_px - pair.gt_left_px).norm());
+  EXPECT_LT(nearest, 1.0);
 
   StereoTargetOptions options;
   TargetPrediction predicted;
