@@ -93,9 +93,14 @@ StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
         first_ml = Solve(TcpMethod::kMaximumLikelihood, out.dataset.rig, samples, options);
         return *first_ml;
       },
-      options.noise, options.robot_prediction, options.dataset, &out.dataset);
-  const bool samples_changed =
-      !out.robot_prediction.recovered.empty() || !out.robot_prediction.contradicted.empty();
+      options.noise, options.robot_prediction, options.dataset, &out.dataset,
+      [&](const std::vector<ToolPixelSample>& samples) {
+        return EstimateToolFrame(out.dataset.rig, out.dataset.targets, samples, options.noise,
+                                 options.tool_frame);
+      });
+  const bool samples_changed = !out.robot_prediction.recovered.empty() ||
+                               !out.robot_prediction.contradicted.empty() ||
+                               !out.robot_prediction.targets_recovered.empty();
   const std::vector<PixelSample> samples = out.dataset.Samples();
   for (TcpMethod method : options.methods) {
     if (method == TcpMethod::kMaximumLikelihood && first_ml && !samples_changed) {

@@ -270,18 +270,19 @@ ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& op
   return ds;
 }
 
-void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predictions,
+void RemeasurePoses(const std::vector<std::vector<TargetPrediction>>& predictions,
                     const ImageDatasetOptions& options, ImageDataset* ds) {
   TCPCAL_CHECK(predictions.size() == ds->poses.size());
   const std::string too_similar = TooSimilar(*ds, options);
   std::vector<int> to_measure;
   for (int i = 0; i < static_cast<int>(predictions.size()); ++i) {
-    if (predictions[i]) to_measure.push_back(i);
+    if (!predictions[i].empty()) to_measure.push_back(i);
   }
   ParallelFor(static_cast<int>(to_measure.size()), ThreadCount(options.threads), [&](int k) {
     const int i = to_measure[k];
     ImageDatasetOptions with_prediction = options;
-    with_prediction.measurement.predictions.push_back(*predictions[i]);
+    for (const TargetPrediction& p : predictions[i])
+      with_prediction.measurement.predictions.push_back(p);
     ReadAndMeasurePose(*ds, too_similar, with_prediction, &ds->poses[i]);
   });
 }

@@ -101,12 +101,13 @@ std::vector<ToolTarget> DeclaredTargets(const std::filesystem::path& dir);
 ImageDataset LoadImageDataset(const std::filesystem::path& dir,
                               const ImageDatasetOptions& options = {});
 
-// Measures again, from ds->dir, every pose i with predictions[i] set (one entry per pose), with
-// that prediction of its TCP target added to options.measurement.predictions: a candidate
-// pair outside the predicted region is refused (vision/stereo_target_measurement.h). The pose's
-// measurement is replaced by the new one, whose account says the prediction was used. The
-// images are read again (the first pass keeps none). options as given to LoadImageDataset.
-void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predictions,
+// Measures again, from ds->dir, every pose i with predictions[i] not empty (one entry per pose),
+// with those predictions of its targets added to options.measurement.predictions: a candidate
+// pair outside a target's predicted region is refused for it (vision/stereo_target_measurement.h).
+// The pose's measurement is replaced by the new one, whose account says the prediction was
+// used. The images are read again (the first pass keeps none). options as given to
+// LoadImageDataset.
+void RemeasurePoses(const std::vector<std::vector<TargetPrediction>>& predictions,
                     const ImageDatasetOptions& options, ImageDataset* ds);
 
 }  // namespace tcpcal

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "tcpcal/camera/triangulation.h"
+#include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
@@ -94,7 +95,7 @@ void ResolveByConsistency(const NoiseModel& noise, const RobotPredictionOptions&
     return;
   }
   summary->consistency_note = found->tie;
-  std::vector<std::optional<TargetPrediction>> predictions(n);
+  std::vector<std::vector<TargetPrediction>> predictions(n);
   const double s2 = options.min_sigma_px * options.min_sigma_px;
   for (int i = 0; i < n; ++i) {
     const DatasetPose& pose = dataset->poses[i];
@@ -105,11 +106,11 @@ void ResolveByConsistency(const NoiseModel& noise, const RobotPredictionOptions&
     prediction.target_id = dataset->targets.front().id;
     prediction.left = PredictedImage{pair.left_px, s2 * Eigen::Matrix2d::Identity()};
     prediction.right = PredictedImage{pair.right_px, s2 * Eigen::Matrix2d::Identity()};
-    predictions[i] = std::move(prediction);
+    predictions[i] = {std::move(prediction)};
   }
   RemeasurePoses(predictions, dataset_options, dataset);
   for (int i = 0; i < n; ++i) {
-    if (predictions[i] && dataset->poses[i].used())
+    if (!predictions[i].empty() && dataset->poses[i].used())
       summary->resolved.push_back(dataset->poses[i].pose.id);
   }
 }
@@ -124,7 +125,54 @@ std::string ConsistencyNote(const RobotPredictionSummary& summary, int ambiguous
   return note.str();
 }
 
+// With several targets: the tool frame from a first solve on every usable target, which places
+// the other targets; nullopt (and why, in the summary) when it cannot be had.
+std::optional<ToolFrameEstimate> FirstToolFrame(const ToolFrameSolve& solve,
+                                                const ImageDataset& dataset,
+                                                RobotPredictionSummary* summary) {
+  if (dataset.targets.size() < 2 || !solve) return std::nullopt;
+  StatusOr<ToolFrameEstimate> frame = solve(dataset.ToolSamples());
+  if (!frame.ok()) {
+    summary->tool_frame_note = "only the TCP target was predicted: the first tool-frame solve " +
+                               std::string("failed: ") + frame.status().message();
+    return std::nullopt;
+  }
+  return std::move(frame).value();
+}
+
 }  // namespace
+
+TargetPrediction PredictToolTarget(const StereoRig& rig, const ToolFrameEstimate& frame,
+                                   const ToolTarget& target, const Rigid3& base_from_flange,
+                                   const NoiseModel& noise, double min_sigma_px) {
+  // The target in the flange, P = R_ft p + T_ft, and its covariance from the frame's (phi, T_ft)
+  // covariance: dP/dphi = -R_ft [p]x, dP/dT_ft = I.
+  const Eigen::Matrix3d r_ft = frame.flange_from_tool.RotationMatrix();
+  Eigen::Matrix<double, 3, 6> j;
+  j.leftCols<3>() = -r_ft * Hat(target.p_in_tool);
+  j.rightCols<3>().setIdentity();
+  TcpEstimate placed;
+  placed.tcp_in_flange = frame.flange_from_tool * target.p_in_tool;
+  placed.tcp_covariance_mm2 = j * frame.flange_from_tool_covariance * j.transpose();
+  placed.sensor_from_base = frame.sensor_from_base;
+  return PredictTcpTarget(rig, placed, base_from_flange, noise, target.id, min_sigma_px);
+}
+
+std::vector<TargetPrediction> PredictTargets(const StereoRig& rig, const TcpEstimate& tcp,
+                                             const std::optional<ToolFrameEstimate>& frame,
+                                             const std::vector<ToolTarget>& targets,
+                                             const Rigid3& base_from_flange,
+                                             const NoiseModel& noise, double min_sigma_px) {
+  std::vector<TargetPrediction> out;
+  out.push_back(
+      PredictTcpTarget(rig, tcp, base_from_flange, noise, targets.front().id, min_sigma_px));
+  if (!frame) return out;
+  for (size_t k = 1; k < targets.size(); ++k) {
+    out.push_back(
+        PredictToolTarget(rig, *frame, targets[k], base_from_flange, noise, min_sigma_px));
+  }
+  return out;
+}
 
 void RobotPredictionOptions::Check() const {
   TCPCAL_CHECK(min_used_poses >= 1);
@@ -160,10 +208,11 @@ TargetPrediction PredictTcpTarget(const StereoRig& rig, const TcpEstimate& estim
   return prediction;
 }
 
-RobotPredictionSummary ApplyRobotPrediction(
-    const std::function<StatusOr<TcpEstimate>(const std::vector<PixelSample>&)>& solve,
-    const NoiseModel& noise, const RobotPredictionOptions& options,
-    const ImageDatasetOptions& dataset_options, ImageDataset* dataset) {
+RobotPredictionSummary ApplyRobotPrediction(const TcpSolve& solve, const NoiseModel& noise,
+                                            const RobotPredictionOptions& options,
+                                            const ImageDatasetOptions& dataset_options,
+                                            ImageDataset* dataset,
+                                            const ToolFrameSolve& solve_tool_frame) {
   options.Check();
   RobotPredictionSummary summary;
   const int n = static_cast<int>(dataset->poses.size());
@@ -188,32 +237,52 @@ RobotPredictionSummary ApplyRobotPrediction(
     }
   }
   if (first) {
+    const std::optional<ToolFrameEstimate> frame =
+        FirstToolFrame(solve_tool_frame, *dataset, &summary);
     const double gate2 = dataset_options.measurement.prediction_sigmas *
                          dataset_options.measurement.prediction_sigmas;
-    std::vector<std::optional<TargetPrediction>> predictions(n);
+    std::vector<std::vector<TargetPrediction>> predictions(n);
     std::vector<bool> was_skipped(n, false);
+    std::vector<std::vector<bool>> target_was_used(n);
     for (int i = 0; i < n; ++i) {
       DatasetPose& pose = dataset->poses[i];
       if (!pose.images_read) continue;
-      TargetPrediction prediction =
-          PredictTcpTarget(dataset->rig, *first, pose.pose.base_from_flange, noise,
-                           dataset->targets.front().id, options.min_sigma_px);
+      std::vector<TargetPrediction> predicted =
+          PredictTargets(dataset->rig, *first, frame, dataset->targets, pose.pose.base_from_flange,
+                         noise, options.min_sigma_px);
+      bool outside = false, missing = false;
+      for (size_t k = 0; k < pose.targets.size() && k < predicted.size(); ++k) {
+        const TargetDetection& t = pose.targets[k];
+        target_was_used[i].push_back(t.used());
+        if (!t.used()) {
+          missing = true;
+        } else if (!Inside(predicted[k].left, t.left, gate2) ||
+                   !Inside(predicted[k].right, t.right, gate2)) {
+          outside = true;
+        }
+      }
       if (!pose.used()) {
         was_skipped[i] = true;
         summary.remeasured.push_back(pose.pose.id);
-        predictions[i] = std::move(prediction);
-      } else if (!Inside(prediction.left, pose.left, gate2) ||
-                 !Inside(prediction.right, pose.right, gate2)) {
+      } else if (outside) {
         summary.contradicted.push_back(pose.pose.id);
-        predictions[i] = std::move(prediction);
+      } else if (!(frame && missing)) {
+        continue;
       }
+      predictions[i] = std::move(predicted);
     }
     summary.ran = true;
-    if (summary.remeasured.empty() && summary.contradicted.empty()) return summary;
+    bool any = false;
+    for (const std::vector<TargetPrediction>& p : predictions) any = any || !p.empty();
+    if (!any) return summary;
     RemeasurePoses(predictions, dataset_options, dataset);
     for (int i = 0; i < n; ++i) {
       const DatasetPose& pose = dataset->poses[i];
       if (was_skipped[i] && pose.used()) summary.recovered.push_back(pose.pose.id);
+      for (size_t k = 1; k < target_was_used[i].size() && k < pose.targets.size(); ++k) {
+        if (!target_was_used[i][k] && pose.targets[k].used())
+          summary.targets_recovered.push_back(pose.pose.id + " " + pose.targets[k].target_id);
+      }
     }
   } else if (dataset->SkippedPoses().empty()) {
     return summary;  // nothing to recover, and nothing to say
@@ -234,6 +303,11 @@ RobotPredictionSummary ApplyRobotPrediction(
            << " poses whose target was outside the robot's predicted image measured again ("
            << Join(summary.contradicted) << ")";
     }
+    if (!summary.targets_recovered.empty()) {
+      note << "; other targets found at their predicted images: "
+           << Join(summary.targets_recovered);
+    }
+    if (!summary.tool_frame_note.empty()) note << "; " << summary.tool_frame_note;
   }
   dataset->notes.push_back(note.str());
   return summary;

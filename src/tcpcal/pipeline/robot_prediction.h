@@ -26,6 +26,7 @@
 #include "tcpcal/calib/pose_consensus.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_sample.h"
+#include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/pipeline/image_dataset.h"
@@ -56,6 +57,21 @@ TargetPrediction PredictTcpTarget(const StereoRig& rig, const TcpEstimate& estim
                                   const Rigid3& base_from_flange, const NoiseModel& noise,
                                   const std::string& target_id, double min_sigma_px);
 
+// Where a target other than the TCP target images at `base_from_flange` according to a tool
+// frame estimate: the declared p_in_tool placed by flange_from_tool, with the frame's covariance
+// propagated, as PredictTcpTarget does for the TCP.
+TargetPrediction PredictToolTarget(const StereoRig& rig, const ToolFrameEstimate& frame,
+                                   const ToolTarget& target, const Rigid3& base_from_flange,
+                                   const NoiseModel& noise, double min_sigma_px);
+
+// Every declared target's prediction at one pose: the TCP target from `tcp`, the others from
+// `frame` when given (else the TCP target alone).
+std::vector<TargetPrediction> PredictTargets(const StereoRig& rig, const TcpEstimate& tcp,
+                                             const std::optional<ToolFrameEstimate>& frame,
+                                             const std::vector<ToolTarget>& targets,
+                                             const Rigid3& base_from_flange,
+                                             const NoiseModel& noise, double min_sigma_px);
+
 // What the second pass did, for the dataset's notes and the CLI's summary.
 struct RobotPredictionSummary {
   bool ran = false;     // a first solve succeeded: every pick was checked against the robot
@@ -64,22 +80,33 @@ struct RobotPredictionSummary {
   std::vector<std::string> remeasured;    // skipped pose ids measured again
   std::vector<std::string> recovered;     // of them, the ones now usable
   std::vector<std::string> contradicted;  // used poses whose pick was outside the prediction
+  // Several targets: targets other than the TCP target found at their predicted images ("o03
+  // a"), and why the others were not predicted when the first tool-frame solve failed.
+  std::vector<std::string> targets_recovered;
+  std::string tool_frame_note;
   // The robot's consistency across poses, when some poses were ambiguous.
   bool consistency_ran = false;
   std::vector<std::string> resolved;  // ambiguous poses measured again at their consistent pair
   std::string consistency_note;       // a tie, or why the search found no consensus
 };
 
-// The second pass over `dataset` (loaded by LoadImageDataset with `dataset_options`): a first
-// solve with `solve` (ml with its outlier test) on the usable poses, then the TCP target's
-// prediction at every pose. A skipped pose with both images is measured again with it; so is a
-// used pose whose chosen centre lies outside the predicted region in either camera (a twin of
-// the target picked when the target itself was hidden: a candidate inconsistent with the robot
-// is never used), which then finds the target or is skipped. Adds one note to
-// dataset->notes saying what it did.
-RobotPredictionSummary ApplyRobotPrediction(
-    const std::function<StatusOr<TcpEstimate>(const std::vector<PixelSample>&)>& solve,
-    const NoiseModel& noise, const RobotPredictionOptions& options,
-    const ImageDatasetOptions& dataset_options, ImageDataset* dataset);
+using TcpSolve = std::function<StatusOr<TcpEstimate>(const std::vector<PixelSample>&)>;
+using ToolFrameSolve =
+    std::function<StatusOr<ToolFrameEstimate>(const std::vector<ToolPixelSample>&)>;
+
+// The second pass over `dataset` (loaded by LoadImageDataset with `dataset_options`): ambiguous
+// poses offered to the robot's consistency (file comment), then a first solve with `solve` (ml
+// with its outlier test) on the usable poses, and with several targets a first tool-frame solve
+// with `solve_tool_frame`, then every target's prediction at every pose. A skipped pose with
+// both images is measured again with them; so is a used pose whose chosen centre of any target
+// lies outside its predicted region in either camera (a twin picked when the target itself was
+// hidden: a candidate inconsistent with the robot is never used), which then finds the targets
+// or is skipped, and a pose missing one of several targets. Adds notes to dataset->notes saying
+// what it did.
+RobotPredictionSummary ApplyRobotPrediction(const TcpSolve& solve, const NoiseModel& noise,
+                                            const RobotPredictionOptions& options,
+                                            const ImageDatasetOptions& dataset_options,
+                                            ImageDataset* dataset,
+                                            const ToolFrameSolve& solve_tool_frame = nullptr);
 
 }  // namespace tcpcal

@@ -13,6 +13,7 @@
 #include "tcpcal/pipeline/dataset_calibration.h"
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/sim/testing/simulate_or_die.h"
+#include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/testing/fresh_dir.h"
 #include "tcpcal/util/units.h"
 
@@ -101,6 +102,48 @@ TEST(PredictTcpTargetTest, CovarianceMatchesTheScatterOfTheTrueImages) {
   // chi-square(2) has variance 4: the mean of 4000 has sigma 0.032; 0.15 is > 4 sigma.
   EXPECT_NEAR(sum_left / kTrials, 2.0, 0.15);
   EXPECT_NEAR(sum_right / kTrials, 2.0, 0.15);
+}
+
+// A target off the TCP is placed by the tool frame: exact frame, exact projections; the
+// frame's rotation uncertainty widens the prediction by its lever arm.
+TEST(PredictToolTargetTest, ExactFramePredictsTheTrueProjectionsAndRotationWidensIt) {
+  const StartPose s = PaperStartPose();
+  const std::vector<ToolTarget> targets = ThreeDiskToolTargets();
+  ToolFrameEstimate frame;
+  frame.flange_from_tool =
+      Rigid3::FromRotationVector(Eigen::Vector3d(0.0, 0.0, 0.4), s.tcp_in_flange);
+  frame.sensor_from_base = s.sensor_from_base;
+  TcpEstimate tcp;
+  tcp.tcp_in_flange = s.tcp_in_flange;
+  tcp.sensor_from_base = s.sensor_from_base;
+  const std::vector<TargetPrediction> p =
+      PredictTargets(PaperRig(), tcp, frame, targets, s.base_from_flange, NoiseModel{}, 0.5);
+  ASSERT_EQ(p.size(), targets.size());
+  for (size_t k = 0; k < targets.size(); ++k) {
+    SCOPED_TRACE(targets[k].id);
+    EXPECT_EQ(p[k].target_id, targets[k].id);
+    const Eigen::Vector3d in_sensor =
+        s.sensor_from_base * (s.base_from_flange * (frame.flange_from_tool * targets[k].p_in_tool));
+    ASSERT_TRUE(p[k].left);
+    EXPECT_LT((p[k].left->center_px - *PaperRig().left.Project(in_sensor)).norm(), 1e-9);
+  }
+  // Without a frame, the TCP target alone.
+  EXPECT_EQ(
+      PredictTargets(PaperRig(), tcp, std::nullopt, targets, s.base_from_flange, NoiseModel{}, 0.5)
+          .size(),
+      1u);
+  // 1 deg of rotation sigma about every axis: a target 20 mm off the TCP moves ~0.35 mm, some
+  // pixels at the paper's scale; the TCP target itself does not.
+  const double sigma_rad = 1.0 * kDegToRad;
+  frame.flange_from_tool_covariance.topLeftCorner<3, 3>() =
+      sigma_rad * sigma_rad * Eigen::Matrix3d::Identity();
+  const TargetPrediction wide =
+      PredictToolTarget(PaperRig(), frame, targets[1], s.base_from_flange, NoiseModel{}, 0.5);
+  const TargetPrediction at_tcp =
+      PredictToolTarget(PaperRig(), frame, targets[0], s.base_from_flange, NoiseModel{}, 0.5);
+  EXPECT_GT(wide.left->covariance_px2.trace(), 2.0 * 0.25 + 1.0);
+  ASSERT_EQ(targets[0].p_in_tool, Eigen::Vector3d::Zero());
+  EXPECT_NEAR(at_tcp.left->covariance_px2.trace(), 2.0 * 0.25, 1e-9);
 }
 
 TEST(RobotPredictionOptionsTest, DefaultsAreValid) {
