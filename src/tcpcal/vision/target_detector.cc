@@ -135,21 +135,42 @@ EdgeOutcome EdgeAlongNormal(const cv::Mat& img, const Eigen::Vector2d& p, const 
   return EdgeOutcome::kOk;
 }
 
-// Otsu's threshold over the histogram bins (first, 255]: the level that best splits the bright
-// class of a first Otsu split into two (a bright disk against bright clutter).
-int OtsuAbove(const cv::Mat& image, int first) {
-  std::array<double, 256> hist{};
+// The grey-level histogram of an 8-bit image, with its darkest and brightest occupied levels:
+// one pass serves the contrast check and both Otsu levels.
+struct Histogram {
+  std::array<double, 256> count{};
+  int min_dn = 0;
+  int max_dn = 0;
+};
+
+Histogram HistogramOf(const cv::Mat& image) {
+  std::array<uint32_t, 256> counts{};
   for (int y = 0; y < image.rows; ++y) {
     const uchar* row = image.ptr<uchar>(y);
-    for (int x = 0; x < image.cols; ++x) hist[row[x]] += 1.0;
+    for (int x = 0; x < image.cols; ++x) ++counts[row[x]];
   }
+  Histogram h;
+  for (int v = 0; v < 256; ++v) h.count[v] = counts[v];
+  h.min_dn = 0;
+  while (h.min_dn < 255 && counts[h.min_dn] == 0) ++h.min_dn;
+  h.max_dn = 255;
+  while (h.max_dn > 0 && counts[h.max_dn] == 0) --h.max_dn;
+  return h;
+}
+
+// Otsu's threshold over the histogram bins (first, 255]: the level t that best splits them into
+// (first, t] and (t, 255] by between-class variance. first = -1 is Otsu's threshold of the whole
+// image (pixels above t are the bright class); a first Otsu level splits the bright class again
+// (a bright disk against bright clutter).
+int OtsuAbove(const Histogram& h, int first) {
+  const std::array<double, 256>& hist = h.count;
   double total = 0.0, sum = 0.0;
   for (int v = first + 1; v < 256; ++v) {
     total += hist[v];
     sum += v * hist[v];
   }
   double w0 = 0.0, sum0 = 0.0, best = -1.0;
-  int level = first;
+  int level = std::max(first, 0);
   for (int v = first + 1; v < 255; ++v) {
     w0 += hist[v];
     sum0 += v * hist[v];
@@ -173,6 +194,35 @@ struct Candidate {
   Status rejection;  // OK when accepted
   CandidateVerdict verdict = CandidateVerdict::kAccepted;
 };
+
+// The ellipse of a blob from its boundary contour: the ellipse with the region's area, centroid
+// and second moments (Green's theorem over the polygon, linear in its length: a filled ellipse
+// of semi-axes a, b has variances a^2 / 4 and b^2 / 4 along its axes). An algebraic fit to the
+// contour points (cv::fitEllipse) costs an SVD of every contour, a third of a cluttered frame's
+// detection; this seeds the same sub-pixel refinement. The contour runs through the blob's
+// boundary pixel centres, half a pixel inside the edge, so half a pixel is added to each axis.
+// A contour enclosing no area (a line of pixels) gives its points' extent as the major axis.
+Ellipse CoarseEllipse(const std::vector<cv::Point>& contour) {
+  const cv::Moments m = cv::moments(contour);
+  Ellipse e;
+  const double area = std::abs(m.m00);
+  if (area < 1.0) {
+    const cv::Rect box = cv::boundingRect(contour);
+    e.center = Eigen::Vector2d(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
+    e.semi_major = 0.5 * std::hypot(box.width - 1, box.height - 1) + 0.5;
+    e.semi_minor = 0.5;
+    e.angle_rad = std::atan2(box.height - 1, box.width - 1);
+    return e;
+  }
+  e.center = Eigen::Vector2d(m.m10 / m.m00, m.m01 / m.m00);
+  const double xx = m.mu20 / m.m00, yy = m.mu02 / m.m00, xy = m.mu11 / m.m00;
+  const double mean = 0.5 * (xx + yy);
+  const double spread = std::hypot(0.5 * (xx - yy), xy);
+  e.semi_major = 2.0 * std::sqrt(std::max(mean + spread, 0.0)) + 0.5;
+  e.semi_minor = 2.0 * std::sqrt(std::max(mean - spread, 0.0)) + 0.5;
+  e.angle_rad = std::remainder(0.5 * std::atan2(2.0 * xy, xx - yy), M_PI);
+  return e;
+}
 
 cv::RotatedRect ToRotatedRect(const Ellipse& e, double grow) {
   return cv::RotatedRect(
@@ -389,8 +439,8 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
                                 region.height);
   const cv::Mat search = work(region_in_work);
 
-  double min_dn = 0.0, max_dn = 0.0;
-  cv::minMaxLoc(search, &min_dn, &max_dn);
+  const Histogram histogram = HistogramOf(search);
+  const double min_dn = histogram.min_dn, max_dn = histogram.max_dn;
   if (max_dn - min_dn < options.min_contrast_dn) {
     std::ostringstream os;
     os << "no target: the " << (region == full ? "image" : "ROI") << " is uniform (" << min_dn
@@ -403,10 +453,10 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
   // bright as the first level merges with it there, not at the second).
   std::vector<cv::Mat> binaries(1);
   if (options.threshold == ThresholdMethod::kOtsu) {
-    const double level =
-        cv::threshold(search, binaries[0], 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    const int level = OtsuAbove(histogram, -1);
+    cv::threshold(search, binaries[0], level, 255, cv::THRESH_BINARY);
     if (options.threshold_levels > 1) {
-      const int upper = OtsuAbove(search, static_cast<int>(level));
+      const int upper = OtsuAbove(histogram, level);
       if (upper > level + options.min_contrast_dn && upper < max_dn) {
         binaries.emplace_back();
         cv::threshold(search, binaries[1], upper, 255, cv::THRESH_BINARY);
@@ -444,19 +494,9 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     if (area < options.min_blob_area_px) continue;
     Candidate c;
     c.area_px = area;
-    const cv::RotatedRect rr = cv::fitEllipse(contour);
-    // The contour runs through the blob's boundary pixel centres, half a pixel inside the edge.
-    double a = 0.5 * rr.size.width + 0.5, b = 0.5 * rr.size.height + 0.5;
-    double angle = rr.angle * kDegToRad;
-    if (a < b) {
-      std::swap(a, b);
-      angle += M_PI / 2;
-    }
-    c.coarse.center =
-        Eigen::Vector2d(rr.center.x + region_in_work.x, rr.center.y + region_in_work.y);
-    c.coarse.semi_major = a;
-    c.coarse.semi_minor = b;
-    c.coarse.angle_rad = std::remainder(angle, M_PI);
+    c.coarse = CoarseEllipse(contour);
+    c.coarse.center += Eigen::Vector2d(region_in_work.x, region_in_work.y);
+    const double a = c.coarse.semi_major, b = c.coarse.semi_minor;
     if (contour_level[k] > 0) {
       // The same blob as a primary candidate (similar centre and size) is that candidate.
       bool duplicate = false;
