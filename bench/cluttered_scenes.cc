@@ -74,6 +74,9 @@ struct Trial {
   int disturbed_within_3_sigma = 0;
   int recovered = 0;               // poses the robot's prediction recovered
   int contradicted = 0;            // first picks the robot's prediction refused
+  int resolved = 0;                // ambiguous poses the robot's consistency resolved
+  int ties = 0;                    // trials where the consistency search found a tie
+  int targets_recovered = 0;       // other targets found at their predicted images
   std::vector<std::string> wrong;  // "seed 7 o03 left tcp: 4.2 px"
 };
 
@@ -112,6 +115,10 @@ Trial RunTrial(const Settings& settings, int seed, SceneKind scene) {
   const ImageDataset& ds = calibration->dataset;
   trial.recovered = static_cast<int>(calibration->robot_prediction.recovered.size());
   trial.contradicted = static_cast<int>(calibration->robot_prediction.contradicted.size());
+  trial.resolved = static_cast<int>(calibration->robot_prediction.resolved.size());
+  trial.ties = calibration->robot_prediction.consistency_note.empty() ? 0 : 1;
+  trial.targets_recovered =
+      static_cast<int>(calibration->robot_prediction.targets_recovered.size());
   trial.poses = static_cast<int>(ds.poses.size());
   for (const DatasetPose& pose : ds.poses) {
     const auto truth = std::find_if(sim->poses.begin(), sim->poses.end(),
@@ -173,6 +180,9 @@ struct Summary {
   int disturbed_within_3_sigma = 0;
   int recovered = 0;
   int contradicted = 0;
+  int resolved = 0;
+  int ties = 0;
+  int targets_recovered = 0;
   std::vector<std::string> failures;
   std::vector<std::string> wrong;
 
@@ -189,6 +199,9 @@ struct Summary {
     disturbed_within_3_sigma += t.disturbed_within_3_sigma;
     recovered += t.recovered;
     contradicted += t.contradicted;
+    resolved += t.resolved;
+    ties += t.ties;
+    targets_recovered += t.targets_recovered;
     wrong.insert(wrong.end(), t.wrong.begin(), t.wrong.end());
     if (t.solved) {
       ++solved;
@@ -286,6 +299,11 @@ int Main(int argc, char** argv) {
       "The robot's prediction (pipeline/robot_prediction.h) recovered %d skipped cluttered poses "
       "and refused %d first picks outside the predicted image.\n",
       c.recovered, c.contradicted);
+  std::printf(
+      "The robot's consistency across poses (calib/pose_consensus.h) resolved %d ambiguous "
+      "cluttered poses; %d trials had a tie or no consensus; other targets found at their "
+      "predicted images: %d.\n",
+      c.resolved, c.ties, c.targets_recovered);
   for (const Summary* s : {&clean_summary, &cluttered_summary}) {
     for (const std::string& f : s->failures)
       std::printf("failure (%s): %s\n", s == &clean_summary ? "clean" : "cluttered", f.c_str());

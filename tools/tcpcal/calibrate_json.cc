@@ -60,6 +60,13 @@ nlohmann::ordered_json RobotPredictionJson(const RobotPredictionSummary& summary
                               {"recovered", summary.recovered},
                               {"contradicted", summary.contradicted}};
   if (!summary.why_not.empty()) j["why_not"] = summary.why_not;
+  if (!summary.targets_recovered.empty() || !summary.tool_frame_note.empty()) {
+    j["targets_recovered"] = summary.targets_recovered;
+    if (!summary.tool_frame_note.empty()) j["tool_frame_note"] = summary.tool_frame_note;
+  }
+  if (summary.consistency_ran) {
+    j["consistency"] = {{"resolved", summary.resolved}, {"note", summary.consistency_note}};
+  }
   return j;
 }
 
