@@ -5,6 +5,7 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -211,6 +212,17 @@ StatusOr<CellAndTcp> Initialise(const std::vector<PointSample>& points,
   return SolveLinearMethod(points, options.linear);
 }
 
+// A status after the robust start left gross outliers out: says which, since the design
+// without them is what failed.
+Status AfterExclusions(const Status& status, const std::vector<std::string>& excluded) {
+  if (excluded.empty() || status.ok()) return status;
+  std::string ids;
+  for (const std::string& id : excluded) ids += (ids.empty() ? "" : ", ") + id;
+  return Status(status.code(),
+                status.message() + " (without the " + std::to_string(excluded.size()) +
+                    " poses the robust start found to be gross outliers: " + ids + ")");
+}
+
 // The final misfit test: the residuals against the noise model (chi2/dof at p < 1e-3). When they
 // exceed it, the warning gives the factor and the likely causes, and the covariance is inflated
 // by chi2/dof when options ask (the sigma the observed scatter supports).
@@ -286,20 +298,38 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
           "pure translations (e.g. +-15 mm along base X, Y and Z, as the paper does), or tilt "
           "about a point away from the tip");
   }
-  StatusOr<CellAndTcp> init = Initialise(init_points, options);
-  if (!init.ok()) return init.status();
+  std::vector<std::string> ids;
+  for (const auto& sample : samples) ids.push_back(sample.id);
+  // The robust start (robust_start.h): gross outliers left out before the first estimate.
+  RobustStart start;
+  start.excluded.assign(samples.size(), false);
+  if (!known && !options.initial.has_value())
+    start = FindRobustStart(ids, init_points, noise, options.robust_start);
+  std::vector<PointSample> start_points;
+  for (const PointSample& p : init_points) {
+    if (std::find(start.excluded_ids.begin(), start.excluded_ids.end(), p.id) ==
+        start.excluded_ids.end())
+      start_points.push_back(p);
+  }
+  std::vector<bool> kept(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) kept[i] = !start.excluded[i];
+  StatusOr<CellAndTcp> init = Initialise(start_points, options);
+  if (!init.ok()) return AfterExclusions(init.status(), start.excluded_ids);
   CellAndTcp current = *init;
   {
-    const StatusOr<ObservabilityReport> obs =
-        AnalyzeObservability(BaseFromFlanges(samples), current.sensor_from_base,
-                             current.tcp_in_flange, known, options.observability);
-    if (!obs.ok()) return obs.status();
+    const std::vector<Rigid3> poses = UsedPoses(samples, kept);
+    Status design = CheckTcpDesign(poses, min_poses, known, options.observability);
+    if (design.ok()) {
+      design = AnalyzeObservability(poses, current.sensor_from_base, current.tcp_in_flange, known,
+                                    options.observability)
+                   .status();
+    }
+    if (!design.ok()) return AfterExclusions(design, start.excluded_ids);
   }
 
   const MlSolver<Traits> solver(traits, samples, noise, options);
-  std::vector<std::string> ids;
-  for (const auto& sample : samples) ids.push_back(sample.id);
   OutlierRejectionOptions rejection;
+  rejection.excluded = start.excluded;
   rejection.reject_outliers = options.reject_outliers;
   rejection.outlier_probability = options.outlier_probability;
   rejection.min_poses = min_poses;
@@ -321,7 +351,8 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
            }});
   if (!rejected_or.ok()) return rejected_or.status();
   const std::vector<bool>& used = rejected_or->used;
-  const std::vector<std::string> rejected = rejected_or->RejectedIds();
+  std::vector<std::string> rejected = start.excluded_ids;
+  for (const std::string& id : rejected_or->RejectedIds()) rejected.push_back(id);
 
   const StatusOr<ObservabilityReport> obs =
       AnalyzeObservability(UsedPoses(samples, used), current.sensor_from_base,
@@ -339,7 +370,8 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   estimate.rejected_poses = rejected;
   const Status evaluated = evaluate(current, used, num_free, &estimate);
   if (!evaluated.ok()) return evaluated;
-  estimate.warnings = rejected_or->Warnings();
+  estimate.warnings = start.warnings;
+  for (const std::string& w : rejected_or->Warnings()) estimate.warnings.push_back(w);
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
   AddMisfitVerdict(options, *cov, &estimate);
   return estimate;
@@ -369,6 +401,7 @@ void MaximumLikelihoodOptions::Check() const {
                known_sensor_from_base.has_value());
   observability.Check();
   linear.Check();
+  robust_start.Check();
 }
 
 StatusOr<TcpEstimate> EstimateTcpMaximumLikelihood(const StereoRig& rig,

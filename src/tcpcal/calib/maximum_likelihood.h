@@ -24,6 +24,7 @@
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/linear_method.h"
 #include "tcpcal/calib/observability.h"
+#include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -66,6 +67,9 @@ struct MaximumLikelihoodOptions {
   // robot whose kinematic model is off are systematic and inflate every pose alike; the model's
   // sigma would then claim an accuracy the data contradict). false: keep the model's sigma.
   bool inflate_covariance_on_misfit = true;
+  // Gross outliers among the poses found and left out before the first estimate (robust_start.h)
+  // when sensor_from_base is unknown and no initial values are given.
+  RobustStartOptions robust_start;
   void Check() const;
 };
 

@@ -154,6 +154,7 @@ SearchResult Search(const std::vector<CandidatePose>& poses, const Allowed& allo
   double best_score = std::numeric_limits<double>::infinity();
   int required = options.max_iterations;
   int it = 0;
+  std::vector<CellAndTcp> hypotheses;
   for (; it < required; ++it) {
     std::vector<int> pick = usable;
     std::shuffle(pick.begin(), pick.end(), rng);
@@ -167,6 +168,7 @@ SearchResult Search(const std::vector<CandidatePose>& poses, const Allowed& allo
     }
     const StatusOr<CellAndTcp> hypothesis = SolveChosen(poses, choice);
     if (!hypothesis.ok()) continue;
+    hypotheses.push_back(*hypothesis);
     const double score = Median(Present(NearestCandidates(poses, allowed, *hypothesis).d2));
     if (!(score < best_score)) continue;
     best_score = score;
@@ -177,7 +179,20 @@ SearchResult Search(const std::vector<CandidatePose>& poses, const Allowed& allo
     required = RequiredIterations(good * mean_inverse_candidates, options.sample_size, options);
   }
   best.hypotheses = it;
-  if (best.found) Refine(poses, allowed, options, fixed_scale_mm, &best);
+  if (!best.found) return best;
+  // The least median picks the scale; the hypothesis is the one that most poses support at that
+  // scale (the truncated-quadratic cost of MSAC, Torr & Zisserman 2000). With few poses the
+  // median is a pose of the random set itself, and a set that is nearly degenerate (its tilts
+  // about one axis) fits itself best while sliding the TCP along the axis it does not fix; the
+  // poses that fix it then count against it.
+  const double gate2 = options.inlier_chi2 * best.scale_mm * best.scale_mm;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const CellAndTcp& h : hypotheses) {
+    double cost = 0.0;
+    for (double d2 : Present(NearestCandidates(poses, allowed, h).d2)) cost += std::min(d2, gate2);
+    if (cost < best_cost) best_cost = cost, best.solution = h;
+  }
+  Refine(poses, allowed, options, fixed_scale_mm, &best);
   return best;
 }
 

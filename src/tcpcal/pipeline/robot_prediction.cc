@@ -41,8 +41,14 @@ std::string Join(const std::vector<std::string>& ids) {
   return out;
 }
 
+// The TCP target usable at this pose: what Samples() takes (with several targets a pose can be
+// used for the others while the TCP target is missing).
+bool TcpTargetUsed(const DatasetPose& pose) {
+  return pose.used() && (pose.targets.empty() || pose.targets.front().used());
+}
+
 bool Ambiguous(const DatasetPose& pose) {
-  return !pose.used() && pose.images_read && !pose.targets.empty() &&
+  return !TcpTargetUsed(pose) && pose.images_read && !pose.targets.empty() &&
          !pose.targets.front().tied_pairs.empty();
 }
 
@@ -54,9 +60,12 @@ std::vector<CandidatePose> CandidatePoses(const ImageDataset& dataset, double* s
   std::vector<double> sigmas;
   for (const DatasetPose& pose : dataset.poses) {
     CandidatePose c{pose.pose.id, pose.pose.base_from_flange, pose.pose.kind, {}};
-    if (pose.used()) {
+    if (TcpTargetUsed(pose)) {
       TriangulationOptions options;
-      options.sigma_px = std::sqrt(0.5 * pose.left.covariance_px2.trace());
+      // The centre's own sigma scales the point's covariance (a centre without one: the
+      // triangulation's default).
+      const double sigma_px = std::sqrt(0.5 * pose.left.covariance_px2.trace());
+      if (std::isfinite(sigma_px) && sigma_px > 0.0) options.sigma_px = sigma_px;
       const StatusOr<Triangulation> t = TriangulateLinear(dataset.rig, pose.left.raw_center_px,
                                                           pose.right.raw_center_px, options);
       if (t.ok()) {
@@ -110,7 +119,7 @@ void ResolveByConsistency(const NoiseModel& noise, const RobotPredictionOptions&
   }
   RemeasurePoses(predictions, dataset_options, dataset);
   for (int i = 0; i < n; ++i) {
-    if (!predictions[i].empty() && dataset->poses[i].used())
+    if (!predictions[i].empty() && TcpTargetUsed(dataset->poses[i]))
       summary->resolved.push_back(dataset->poses[i].pose.id);
   }
 }
@@ -261,7 +270,7 @@ RobotPredictionSummary ApplyRobotPrediction(const TcpSolve& solve, const NoiseMo
           outside = true;
         }
       }
-      if (!pose.used()) {
+      if (!TcpTargetUsed(pose)) {
         was_skipped[i] = true;
         summary.remeasured.push_back(pose.pose.id);
       } else if (outside) {
@@ -278,7 +287,7 @@ RobotPredictionSummary ApplyRobotPrediction(const TcpSolve& solve, const NoiseMo
     RemeasurePoses(predictions, dataset_options, dataset);
     for (int i = 0; i < n; ++i) {
       const DatasetPose& pose = dataset->poses[i];
-      if (was_skipped[i] && pose.used()) summary.recovered.push_back(pose.pose.id);
+      if (was_skipped[i] && TcpTargetUsed(pose)) summary.recovered.push_back(pose.pose.id);
       for (size_t k = 1; k < target_was_used[i].size() && k < pose.targets.size(); ++k) {
         if (!target_was_used[i][k] && pose.targets[k].used())
           summary.targets_recovered.push_back(pose.pose.id + " " + pose.targets[k].target_id);

@@ -1,0 +1,47 @@
+// The robust start of the TCP solvers (docs/solvers.md, "Robust start and the scale of the
+// residuals"): before any least-squares estimate, the poses' measured TCP points are searched for
+// the largest set a TCP fixed to the flange fits (pose_consensus.h, at the scale the data show),
+// so that a gross error in a pose row (a typo of 200 mm, a wrong angle, a swapped image) is named
+// and left out instead of pulling the initial estimate, and the solve, off. Up to half the poses
+// may be gross outliers. A uniformly inflated set (a robot whose kinematic model is off) keeps
+// its poses: the scale is the data's, and the final misfit test says what it is.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tcpcal/calib/pose_consensus.h"
+#include "tcpcal/calib/tcp_fit.h"
+#include "tcpcal/calib/tcp_sample.h"
+
+namespace tcpcal {
+
+struct RobustStartOptions {
+  bool enabled = true;
+  // The search needs some poses beyond its random sets of PoseConsensusOptions::sample_size to
+  // tell an outlier from a pose that merely fails to fit: with fewer poses the start is skipped.
+  int min_poses = 8;
+  PoseConsensusOptions consensus;  // min_scale_mm is raised to the declared noise
+  void Check() const;
+};
+
+struct RobustStart {
+  bool ran = false;
+  std::string why_not;                // when !ran
+  std::optional<CellAndTcp> initial;  // the consensus' estimate, when found
+  std::vector<bool> excluded;         // per sample: a gross outlier
+  std::vector<std::string> excluded_ids;
+  std::vector<std::string> warnings;  // one per excluded pose
+  double scale_mm = 0.0;              // the residual scale of the consensus (per axis)
+};
+
+// The robust start over `samples` (one per pose, in order) given the points triangulated from
+// them (`points`, matched by id; a pose without a point is neither used nor excluded). The
+// declared noise of a base-frame TCP point (robot repeatability and the points' covariances) is
+// the floor of the scale.
+RobustStart FindRobustStart(const std::vector<std::string>& sample_ids,
+                            const std::vector<PointSample>& points, const NoiseModel& noise,
+                            const RobustStartOptions& options);
+
+}  // namespace tcpcal
