@@ -297,10 +297,10 @@ TEST(MaximumLikelihood, RejectsTwoGrossOutliersAmongFourteen) {
     ASSERT_EQ(e->rejected_poses.size(), 2u) << "trial " << t;
     EXPECT_THAT(e->rejected_poses,
                 ::testing::UnorderedElementsAre(scene.pixels[bad[0]].id, scene.pixels[bad[1]].id));
+    // Named by the robust start (a gross outlier, robust_start.h) or by the outlier test.
     bool named = false;
     for (const std::string& w : e->warnings)
-      named = named || (w.find("rejected pose " + scene.pixels[bad[0]].id) != std::string::npos &&
-                        w.find("RMS residual") != std::string::npos);
+      named = named || w.find("rejected pose " + scene.pixels[bad[0]].id + " as a") == 0;
     EXPECT_TRUE(named);
     acc.Add(e->tcp_in_flange - scene.gt_tcp_in_flange, e->tcp_covariance_mm2);
   }
