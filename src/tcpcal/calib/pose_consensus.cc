@@ -184,15 +184,39 @@ SearchResult Search(const std::vector<CandidatePose>& poses, const Allowed& allo
   // scale (the truncated-quadratic cost of MSAC, Torr & Zisserman 2000). With few poses the
   // median is a pose of the random set itself, and a set that is nearly degenerate (its tilts
   // about one axis) fits itself best while sliding the TCP along the axis it does not fix; the
-  // poses that fix it then count against it.
-  const double gate2 = options.inlier_chi2 * best.scale_mm * best.scale_mm;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (const CellAndTcp& h : hypotheses) {
+  // poses that fix it then count against it. A hypothesis from a random set carries that set's
+  // noise into every other pose, so the best few are refined (the local optimisation of
+  // LO-RANSAC, Chum et al. 2003) and compared again, at the smallest scale any of them shows.
+  const auto msac = [&](const CellAndTcp& h, double scale_mm) {
+    const double gate2 = options.inlier_chi2 * scale_mm * scale_mm;
     double cost = 0.0;
     for (double d2 : Present(NearestCandidates(poses, allowed, h).d2)) cost += std::min(d2, gate2);
-    if (cost < best_cost) best_cost = cost, best.solution = h;
+    return cost;
+  };
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t k = 0; k < hypotheses.size(); ++k)
+    ranked.push_back({msac(hypotheses[k], best.scale_mm), k});
+  std::sort(ranked.begin(), ranked.end());
+  constexpr size_t kRefined = 8;
+  std::vector<SearchResult> refined;
+  double common_scale_mm = std::numeric_limits<double>::infinity();
+  for (size_t r = 0; r < ranked.size() && r < kRefined; ++r) {
+    SearchResult candidate = best;
+    candidate.solution = hypotheses[ranked[r].second];
+    Refine(poses, allowed, options, fixed_scale_mm, &candidate);
+    common_scale_mm = std::min(common_scale_mm, candidate.scale_mm);
+    refined.push_back(std::move(candidate));
   }
-  Refine(poses, allowed, options, fixed_scale_mm, &best);
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (SearchResult& candidate : refined) {
+    const double cost = msac(candidate.solution, common_scale_mm);
+    if (cost < best_cost) {
+      best_cost = cost;
+      const int hypotheses_tried = best.hypotheses;
+      best = std::move(candidate);
+      best.hypotheses = hypotheses_tried;
+    }
+  }
   return best;
 }
 

@@ -22,7 +22,10 @@ struct RobustStartOptions {
   // The search needs some poses beyond its random sets of PoseConsensusOptions::sample_size to
   // tell an outlier from a pose that merely fails to fit: with fewer poses the start is skipped.
   int min_poses = 8;
-  PoseConsensusOptions consensus;  // min_scale_mm is raised to the declared noise
+  // The search's settings (its gate at 4.6 sigma: wider gates were measured to keep gross
+  // outliers of small designs in, bench/gross_outliers). min_scale_mm is raised to the declared
+  // noise.
+  PoseConsensusOptions consensus;
   void Check() const;
 };
 

@@ -1,6 +1,7 @@
 #include "tcpcal/calib/tcp_fit.h"
 
 #include <cmath>
+#include <limits>
 
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/geometry/so3.h"
@@ -69,8 +70,18 @@ Status EvaluatePixelResiduals(const StereoRig& rig, const std::vector<PixelSampl
     const auto uv_right = rig.right.Project(rig.right_from_left * p);
     const auto cov =
         PixelSampleCovariance(rig, s, solution.sensor_from_base, solution.tcp_in_flange, noise);
-    if (!uv_left || !uv_right || !cov)
-      return OutOfRange("pose " + s.id + ": the estimated TCP is behind a camera");
+    if (!uv_left || !uv_right || !cov) {
+      if (used[i]) return OutOfRange("pose " + s.id + ": the estimated TCP is behind a camera");
+      // A rejected pose whose robot pose is grossly wrong may put the TCP behind a camera: it
+      // has no finite residual, and says so.
+      PoseResidual pr;
+      pr.id = s.id;
+      pr.rms = std::numeric_limits<double>::infinity();
+      pr.chi2 = std::numeric_limits<double>::infinity();
+      pr.rejected = true;
+      estimate->residuals.push_back(pr);
+      continue;
+    }
     Eigen::Vector4d r;
     r << s.uv_left - *uv_left, s.uv_right - *uv_right;
     PoseResidual pr;
