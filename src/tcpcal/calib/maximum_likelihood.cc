@@ -330,6 +330,7 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   const MlSolver<Traits> solver(traits, samples, noise, options);
   OutlierRejectionOptions rejection;
   rejection.excluded = start.excluded;
+  if (start.ran) rejection.min_scale2 = start.scale2;
   rejection.reject_outliers = options.reject_outliers;
   rejection.outlier_probability = options.outlier_probability;
   rejection.min_poses = min_poses;

@@ -52,6 +52,8 @@ void OutlierRejectionOptions::Check() const {
   TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 1.0);
   TCPCAL_CHECK(min_poses >= 1);
   TCPCAL_CHECK(num_parameters >= 0);
+  TCPCAL_CHECK(std::isfinite(min_scale2) && min_scale2 >= 1.0);
+  TCPCAL_CHECK(max_scale2_to_test >= 1.0 && inflated_threshold_factor >= 1.0);
 }
 
 std::vector<std::string> OutlierRejection::RejectedIds() const {
@@ -64,6 +66,7 @@ std::vector<std::string> OutlierRejection::RejectedIds() const {
 std::vector<std::string> OutlierRejection::Warnings() const {
   std::vector<std::string> out;
   for (const OutlierVerdict& v : verdicts) out.push_back(v.reason);
+  if (!not_tested.empty()) out.push_back(not_tested);
   return out;
 }
 
@@ -92,12 +95,22 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
       if (worst.index < 0 || Worse(t, worst)) worst = t;
     }
     if (worst.index < 0) break;
-    out.scale2 = options.scale_from_data ? DataScale2(fits, options.num_parameters) : 1.0;
+    out.scale2 = std::max(options.min_scale2,
+                          options.scale_from_data ? DataScale2(fits, options.num_parameters) : 1.0);
+    if (out.verdicts.empty() && out.not_tested.empty() && out.scale2 > options.max_scale2_to_test) {
+      out.not_tested =
+          "the poses were tested only for gross outliers: the residuals are " +
+          FormatSignificant(std::sqrt(out.scale2), 3) +
+          " x the noise model over the bulk of the poses, a systematic error (the robot's "
+          "kinematic model, or a noise model set too low) that a finer per-pose test would "
+          "mistake for bad poses";
+    }
+    const double leniency = out.not_tested.empty() ? 1.0 : options.inflated_threshold_factor;
     if (std::isfinite(worst.fit.chi2)) {
       worst.tail = 1.0 - ChiSquareCdf(worst.fit.chi2 / out.scale2, worst.fit.dof);
     }
     const double threshold =
-        ChiSquareQuantile(1.0 - options.outlier_probability, worst.fit.dof) * out.scale2;
+        ChiSquareQuantile(1.0 - options.outlier_probability, worst.fit.dof) * out.scale2 * leniency;
     if (worst.fit.chi2 <= threshold) break;
 
     OutlierVerdict v{worst.index, pose_ids[worst.index], worst.fit, threshold, false, ""};

@@ -50,6 +50,21 @@ struct OutlierRejectionOptions {
   bool scale_from_data = true;
   // The estimated parameters, for the residual dof of the scale (9 for a TCP and a cell).
   int num_parameters = 0;
+  // A floor of scale2 (>= 1), e.g. the scale a robust start measured over every pose before any
+  // was rejected: the median above is of the poses still used, and a systematic error that
+  // grows with the tilt (a robot's kinematic error) would otherwise shrink it with each tilt
+  // rejected, and reject the next.
+  double min_scale2 = 1.0;
+  // When the data's scale at the first solve, before any rejection, exceeds this (residuals 1.4x
+  // the noise model over the bulk of the poses), the residuals are inflated across the board: a
+  // systematic error (a robot's kinematic model, a noise model set too low) that grows with the
+  // tilt, which a per-pose test would mistake for outlying tilts and reject into a weaker design.
+  // The test is then made inflated_threshold_factor times more lenient (10 x in residual: only
+  // a gross outlier is rejected, the kind the robust start would have named) and the summary
+  // says why. For data that fit the model the median-based scale exceeds 2 by chance in about
+  // 0.1 % of 12-pose sets.
+  double max_scale2_to_test = 2.0;
+  double inflated_threshold_factor = 100.0;
   // Poses left out from the start (e.g. gross outliers of a robust start): never used, never
   // tested. Empty, or one entry per pose.
   std::vector<bool> excluded;
@@ -86,8 +101,10 @@ struct OutlierVerdict {
 };
 
 struct OutlierRejection {
-  std::vector<bool> used;                        // per pose, after the rejections
-  double scale2 = 1.0;                           // the data's chi-square scale at the end
+  std::vector<bool> used;  // per pose, after the rejections
+  double scale2 = 1.0;     // the data's chi-square scale at the end
+  // Set when the test was made lenient because the residuals were inflated across the board.
+  std::string not_tested;
   std::vector<OutlierVerdict> verdicts;          // in the order they were reached
   std::vector<std::string> RejectedIds() const;  // in order of rejection
   std::vector<std::string> Warnings() const;     // every verdict's reason, in order

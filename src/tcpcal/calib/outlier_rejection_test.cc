@@ -121,6 +121,41 @@ TEST(OutlierRejection, UniformlyInflatedPosesKeepTheirPlaceAtTheDataScale) {
   EXPECT_FALSE(m->verdicts[1].rejected);
 }
 
+// A robot whose kinematic model is off: every residual inflated (the median 3x the model in
+// chi-square) and the tilts' most (30x the median, as seed 41 of the simulated cell with 0.3 mm /
+// 0.03 deg kinematic errors shows). The poses are tested only for gross outliers, so the tilts
+// stay; a pose 10^4 x the median is still rejected.
+TEST(OutlierRejection, ASystematicErrorThatGrowsWithTheTiltKeepsTheTilts) {
+  FakeSolver fake;
+  const double median = 3.0 * ChiSquareMedian(4);
+  fake.fits.assign(12, {median, 4, 1.0});
+  for (int i = 6; i < 12; ++i) fake.fits[i] = {median * (1.0 + 5.0 * (i - 6)), 4, 2.0};
+  const StatusOr<OutlierRejection> r =
+      SolveRejectingOutliers(Ids(12), OutlierRejectionOptions{}, fake.Callbacks());
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->RejectedIds().empty());
+  EXPECT_THAT(r->not_tested, HasSubstr("tested only for gross outliers"));
+  EXPECT_THAT(r->Warnings().back(), HasSubstr("the residuals are 1.73 x the noise model"));
+
+  FakeSolver gross;
+  gross.fits = fake.fits;
+  gross.fits[3] = {1e4 * median, 4, 100.0};
+  const StatusOr<OutlierRejection> g =
+      SolveRejectingOutliers(Ids(12), OutlierRejectionOptions{}, gross.Callbacks());
+  ASSERT_TRUE(g.ok());
+  EXPECT_THAT(g->RejectedIds(), ElementsAre("p3"));
+
+  // Residuals that fit the model: the fine test, at p = 1e-3.
+  FakeSolver fits;
+  fits.fits.assign(12, Good());
+  fits.fits[5] = {40.0, 4, 1.0};
+  const StatusOr<OutlierRejection> f =
+      SolveRejectingOutliers(Ids(12), OutlierRejectionOptions{}, fits.Callbacks());
+  ASSERT_TRUE(f.ok());
+  EXPECT_THAT(f->RejectedIds(), ElementsAre("p5"));
+  EXPECT_TRUE(f->not_tested.empty());
+}
+
 TEST(OutlierRejection, StopsWhenTheWorstPassesAndOffTestsNothing) {
   FakeSolver fake;
   fake.fits.assign(6, Good());

@@ -64,6 +64,12 @@ RobustStart FindRobustStart(const std::vector<std::string>& sample_ids,
   out.ran = true;
   out.initial = found->solution;
   out.scale_mm = found->scale_mm;
+  // The data's scale without the small-sample factor of the least-median estimate (it guards
+  // the gate; here the ratio to the noise model is wanted).
+  const double n = static_cast<double>(points.size());
+  const double small_sample = n > 5.0 ? 1.0 + 5.0 / (n - 5.0) : 2.0;
+  const double ratio = found->data_scale_mm / small_sample / consensus.min_scale_mm;
+  out.scale2 = std::max(1.0, ratio * ratio);
   std::map<std::string, size_t> index;
   for (size_t i = 0; i < sample_ids.size(); ++i) index.emplace(sample_ids[i], i);
   for (size_t k = 0; k < poses.size(); ++k) {

@@ -37,6 +37,10 @@ struct RobustStart {
   std::vector<std::string> excluded_ids;
   std::vector<std::string> warnings;  // one per excluded pose
   double scale_mm = 0.0;              // the residual scale of the consensus (per axis)
+  // The consensus' residual scale over the declared noise, squared (>= 1): how much larger than
+  // the noise model the data's scatter is, over every consistent pose. The solver's outlier test
+  // is scaled by at least this (OutlierRejectionOptions::min_scale2).
+  double scale2 = 1.0;
 };
 
 // The robust start over `samples` (one per pose, in order) given the points triangulated from
