@@ -5,6 +5,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The layers' static libraries are also linked into the Python module (python/), a shared
+# object, so they are compiled position-independent (on x86-64 as fast as the default PIE).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -83,6 +86,11 @@ foreach(layer IN LISTS TCPCAL_LAYERS)
 endforeach()
 
 add_subdirectory(tools/tcpcal)
+# The Python module `tcpcal` (python/, docs/python.md) is built with the tests: `make test` builds
+# and tests it, `make demo` does not need it.
+if(TCPCAL_BUILD_TESTS)
+  add_subdirectory(python)
+endif()
 # The report's rendering check needs Debian's chromium (scripts/install-deps.sh); label chromium.
 if(TCPCAL_BUILD_TESTS AND TARGET tcpcal_report)
   add_subdirectory(src/tcpcal/report/chromium)

@@ -17,6 +17,7 @@ if [ "${1:-}" = "--test" ]; then
   packages+=(
     clang-format libgtest-dev libgmock-dev googletest libbenchmark-dev
     chromium  # the report's rendering check
+    pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
   )
 fi
 

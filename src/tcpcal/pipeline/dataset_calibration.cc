@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "tcpcal/util/check.h"
 
@@ -83,8 +84,14 @@ const TcpEstimate& DatasetCalibration::Result() const {
 StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
                                               const DatasetCalibrationOptions& options) {
   options.Check();
+  return CalibrateImageDataset(LoadImageDataset(dir, options.dataset), options);
+}
+
+StatusOr<DatasetCalibration> CalibrateImageDataset(ImageDataset dataset,
+                                                   const DatasetCalibrationOptions& options) {
+  options.Check();
   DatasetCalibration out;
-  out.dataset = LoadImageDataset(dir, options.dataset);
+  out.dataset = std::move(dataset);
   // The robot's first solve is the ml result itself when the second pass changes no pose (the
   // common case: nothing skipped, every pick where the robot says): solved once, not twice.
   std::optional<StatusOr<TcpEstimate>> first_ml;

@@ -74,6 +74,12 @@ struct DatasetCalibration {
 StatusOr<DatasetCalibration> CalibrateDataset(const std::filesystem::path& dir,
                                               const DatasetCalibrationOptions& options);
 
+// The same on a dataset already measured (LoadImageDataset or MeasureImageDataset with
+// options.dataset): the second pass, the methods, the tool frame and the disk axis.
+// CalibrateDataset is LoadImageDataset followed by this.
+StatusOr<DatasetCalibration> CalibrateImageDataset(ImageDataset dataset,
+                                                   const DatasetCalibrationOptions& options);
+
 // The tool frame of a loaded multi-target dataset (nullopt for one target): EstimateToolFrame on
 // targets/ToolSamples() with options.tool_frame (which may hold a known cell).
 std::optional<StatusOr<ToolFrameEstimate>> SolveToolFrame(const ImageDataset& dataset,

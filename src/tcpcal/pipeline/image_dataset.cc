@@ -76,16 +76,27 @@ void MeasurePose(const ImageDataset& ds, const ImagePair& images, const std::str
   pose->normal_in_sensor = tcp.normal_in_sensor;
 }
 
-// Reads one pose's images from ds.dir and measures them (a pose whose images cannot be read is
-// skipped with the reason); every declared target gets an entry.
-void ReadAndMeasurePose(const ImageDataset& ds, const std::string& too_similar,
+// The images of pose i: from memory (MeasureImageDataset) or read from ds.dir; the name that
+// messages give them.
+ImagePair PoseImages(const ImageDataset& ds, int i, std::string* name) {
+  if (!ds.images.empty()) {
+    *name = ds.poses[i].pose.id;
+    return {ds.images[i].left, ds.images[i].right, ""};
+  }
+  *name = ds.poses[i].pose.id + ".png";
+  return ReadPair(ds.dir, *name);
+}
+
+// Reads pose i's images and measures them (a pose whose images cannot be read is skipped with
+// the reason); every declared target gets an entry.
+void ReadAndMeasurePose(const ImageDataset& ds, int i, const std::string& too_similar,
                         const ImageDatasetOptions& options, DatasetPose* pose) {
-  const std::string name = pose->pose.id + ".png";
-  const ImagePair images = ReadPair(ds.dir, name);
+  std::string name;
+  const ImagePair images = PoseImages(ds, i, &name);
   pose->targets.clear();
   pose->images_read = !images.left.empty() && !images.right.empty();
   if (!pose->images_read) {
-    pose->skip_reason = images.reason;
+    pose->skip_reason = images.reason.empty() ? name + ": no image" : images.reason;
   } else {
     MeasurePose(ds, images, name, too_similar, options, pose);
   }
@@ -133,6 +144,47 @@ void ParallelFor(int n, int threads, const Work& work) {
 int ThreadCount(int requested) {
   if (requested > 0) return requested;
   return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// Without an image size in the rig, the first pair with both images sets it (read once more for
+// a folder: a cheap price for a rare file that keeps every pose's work independent).
+void TakeImageSizeFromImages(ImageDataset* ds) {
+  if (ds->rig.left.HasImageSize()) return;
+  for (int i = 0; i < static_cast<int>(ds->poses.size()); ++i) {
+    std::string name;
+    const ImagePair first = PoseImages(*ds, i, &name);
+    if (first.left.empty() || first.right.empty()) continue;
+    ds->rig.left.width = first.left.cols;
+    ds->rig.left.height = first.left.rows;
+    ds->rig.right.width = first.right.cols;
+    ds->rig.right.height = first.right.rows;
+    ds->notes.push_back("image size taken from the images: " + std::to_string(first.left.cols) +
+                        "x" + std::to_string(first.left.rows));
+    break;
+  }
+}
+
+// Every pose is read and measured independently, in parallel; progress is reported in pose
+// order from the caller's thread as each next pose completes.
+void MeasureAllPoses(const std::string& too_similar, const ImageDatasetOptions& options,
+                     ImageDataset* ds) {
+  TakeImageSizeFromImages(ds);
+  const int total = static_cast<int>(ds->poses.size());
+  std::vector<std::atomic<bool>> done(total);
+  std::atomic<int> reported{0};
+  const auto report_progress = [&] {
+    if (!options.progress) return;
+    int k = reported.load();
+    while (k < total && done[k].load()) ++k;
+    for (int j = reported.exchange(k); j < k; ++j) options.progress(j + 1, total);
+  };
+  const std::thread::id caller = std::this_thread::get_id();
+  ParallelFor(total, ThreadCount(options.threads), [&](int i) {
+    ReadAndMeasurePose(*ds, i, too_similar, options, &ds->poses[i]);
+    done[i] = true;
+    if (std::this_thread::get_id() == caller) report_progress();
+  });
+  report_progress();
 }
 
 }  // namespace
@@ -234,39 +286,38 @@ ImageDataset LoadImageDataset(const fs::path& dir, const ImageDatasetOptions& op
   ds.poses.resize(total);
   for (int i = 0; i < total; ++i) ds.poses[i].pose = robot_poses[i];
 
-  // Without an image size in rig.yaml, the first readable pair sets it (read once more below:
-  // a cheap price for a rare file that keeps every pose's work independent).
-  if (!ds.rig.left.HasImageSize()) {
-    for (int i = 0; i < total; ++i) {
-      const ImagePair first = ReadPair(dir, ds.poses[i].pose.id + ".png");
-      if (first.left.empty() || first.right.empty()) continue;
-      ds.rig.left.width = first.left.cols;
-      ds.rig.left.height = first.left.rows;
-      ds.rig.right.width = first.right.cols;
-      ds.rig.right.height = first.right.rows;
-      ds.notes.push_back("image size taken from the images: " + std::to_string(first.left.cols) +
-                         "x" + std::to_string(first.left.rows));
-      break;
+  MeasureAllPoses(too_similar, options, &ds);
+  return ds;
+}
+
+ImageDataset MeasureImageDataset(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                                 const std::vector<RobotPose>& poses,
+                                 std::vector<StereoImages> images,
+                                 const ImageDatasetOptions& options) {
+  options.Check();
+  if (poses.empty()) throw InputError("no poses");
+  if (targets.empty()) throw InputError("no targets");
+  if (images.size() != poses.size())
+    throw InputError(std::to_string(images.size()) + " image pairs for " +
+                     std::to_string(poses.size()) + " poses: give one pair per pose");
+  for (size_t i = 0; i < images.size(); ++i) {
+    for (const cv::Mat* m : {&images[i].left, &images[i].right}) {
+      if (!m->empty() && m->type() != CV_8UC1)
+        throw InputError(poses[i].id + ": the images must be 8-bit grey (one channel)");
     }
   }
-
-  // Every pose is read and measured independently, in parallel; progress is reported in pose
-  // order from the caller's thread as each next pose completes.
-  std::vector<std::atomic<bool>> done(total);
-  std::atomic<int> reported{0};
-  const auto report_progress = [&] {
-    if (!options.progress) return;
-    int k = reported.load();
-    while (k < total && done[k].load()) ++k;
-    for (int j = reported.exchange(k); j < k; ++j) options.progress(j + 1, total);
-  };
-  const std::thread::id caller = std::this_thread::get_id();
-  ParallelFor(total, ThreadCount(options.threads), [&](int i) {
-    ReadAndMeasurePose(ds, too_similar, options, &ds.poses[i]);
-    done[i] = true;
-    if (std::this_thread::get_id() == caller) report_progress();
-  });
-  report_progress();
+  ImageDataset ds;
+  ds.rig = rig;
+  ds.targets = targets;
+  if (options.marker_type) ds.targets[0].type = *options.marker_type;
+  if (options.marker_diameter_mm) ds.targets[0].diameter_mm = *options.marker_diameter_mm;
+  ds.marker = ds.targets[0];
+  const std::string too_similar = TooSimilar(ds, options);
+  if (!too_similar.empty()) ds.notes.push_back(too_similar);
+  ds.poses.resize(poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) ds.poses[i].pose = poses[i];
+  ds.images = std::move(images);
+  MeasureAllPoses(too_similar, options, &ds);
   return ds;
 }
 
@@ -282,7 +333,7 @@ void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predicti
     const int i = to_measure[k];
     ImageDatasetOptions with_prediction = options;
     with_prediction.measurement.predictions.push_back(*predictions[i]);
-    ReadAndMeasurePose(*ds, too_similar, with_prediction, &ds->poses[i]);
+    ReadAndMeasurePose(*ds, i, too_similar, with_prediction, &ds->poses[i]);
   });
 }
 

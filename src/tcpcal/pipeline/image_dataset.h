@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,8 +70,15 @@ struct DatasetPose {
   bool used() const { return skip_reason.empty(); }
 };
 
+// One pose's two images held in memory (CV_8UC1, the rig's size), for a dataset measured
+// without a folder (MeasureImageDataset). The Mats may wrap a caller's buffer: they are read only.
+struct StereoImages {
+  cv::Mat left;
+  cv::Mat right;
+};
+
 struct ImageDataset {
-  std::filesystem::path dir;
+  std::filesystem::path dir;  // empty for a dataset measured from memory
   StereoRig rig;
   ToolTarget marker;                // the TCP target: targets[0]
   std::vector<ToolTarget> targets;  // every declared target (dataset.json `targets`)
@@ -78,6 +86,9 @@ struct ImageDataset {
   std::vector<DatasetPose> poses;
   // What loading had to decide or assume ("image size taken from the images: 1280x1024").
   std::vector<std::string> notes;
+  // MeasureImageDataset: the images, one pair per pose, read again by RemeasurePoses; empty for
+  // a folder (its files are read again instead).
+  std::vector<StereoImages> images;
 
   // The usable poses as solver input: centres and their 4x4 covariance (left, right).
   // Unchanged by other targets: a pose is in it when the TCP target is usable.
@@ -101,10 +112,20 @@ std::vector<ToolTarget> DeclaredTargets(const std::filesystem::path& dir);
 ImageDataset LoadImageDataset(const std::filesystem::path& dir,
                               const ImageDatasetOptions& options = {});
 
-// Measures again, from ds->dir, every pose i with predictions[i] set (one entry per pose), with
-// that prediction of its TCP target added to options.measurement.predictions: a candidate
-// pair outside the predicted region is refused (vision/stereo_target_measurement.h). The pose's
-// measurement is replaced by the new one, whose account says the prediction was used. The
+// The same measurement of images already in memory (an integrator's own capture): images[i]
+// belongs to poses[i]; targets[0] is the TCP target. A pair of another size than the rig's is
+// skipped as a folder's would be ("<id>: image size differs from the rig's"); without an image
+// size in the rig, the first pair sets it (with a note). Messages name a pose's images by its id.
+// Throws InputError when images and poses differ in number, or there are no poses or targets.
+ImageDataset MeasureImageDataset(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                                 const std::vector<RobotPose>& poses,
+                                 std::vector<StereoImages> images,
+                                 const ImageDatasetOptions& options = {});
+
+// Measures again, from ds->dir (or ds->images), every pose i with predictions[i] set (one entry per
+// pose), with that prediction of its TCP target added to options.measurement.predictions: a
+// candidate pair outside the predicted region is refused (vision/stereo_target_measurement.h). The
+// pose's measurement is replaced by the new one, whose account says the prediction was used. The
 // images are read again (the first pass keeps none). options as given to LoadImageDataset.
 void RemeasurePoses(const std::vector<std::optional<TargetPrediction>>& predictions,
                     const ImageDatasetOptions& options, ImageDataset* ds);

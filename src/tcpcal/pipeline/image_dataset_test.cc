@@ -155,5 +155,45 @@ TEST(ImageDatasetTest, BadFolderAndRigAreInputErrors) {
   fs::remove_all(dir);
 }
 
+// Images held in memory measure exactly as the same images in a folder: the same centres, the
+// same covariances, the same skips (a blank pair), named by the pose id instead of the file.
+TEST(ImageDatasetTest, ImagesInMemoryMeasureAsTheFolderDoes) {
+  SimulationOptions options;
+  options.seed = 5;
+  options.trajectory.num_translations = 3;
+  options.trajectory.num_orientations = 3;
+  SimulatedDataset sim = SimulateOrDie(options);
+  const cv::Mat blank = cv::Mat::zeros(sim.poses[1].left_image.size(), CV_8UC1);
+  sim.poses[1].left_image = blank.clone();
+  const fs::path dir = FreshTestDir("imgds_memory");
+  WriteDataset(sim, dir);
+  const ImageDataset from_folder = LoadImageDataset(dir);
+
+  std::vector<RobotPose> poses;
+  std::vector<StereoImages> images;
+  for (const DatasetPose& p : from_folder.poses) poses.push_back(p.pose);
+  for (const SimulatedPose& p : sim.poses) images.push_back({p.left_image, p.right_image});
+  const ImageDataset in_memory =
+      MeasureImageDataset(from_folder.rig, from_folder.targets, poses, images);
+  ASSERT_EQ(in_memory.poses.size(), from_folder.poses.size());
+  for (size_t i = 0; i < in_memory.poses.size(); ++i) {
+    const DatasetPose& a = in_memory.poses[i];
+    const DatasetPose& b = from_folder.poses[i];
+    EXPECT_EQ(a.used(), b.used()) << a.pose.id;
+    if (!b.used()) {
+      EXPECT_EQ(a.skip_reason.find(a.pose.id), 0u) << a.skip_reason;
+      continue;
+    }
+    EXPECT_EQ(a.left.center_px, b.left.center_px) << a.pose.id;
+    EXPECT_EQ(a.right.center_px, b.right.center_px) << a.pose.id;
+    EXPECT_EQ(a.left.covariance_px2, b.left.covariance_px2) << a.pose.id;
+  }
+  EXPECT_FALSE(in_memory.poses[1].used());
+  images.pop_back();
+  EXPECT_THROW(MeasureImageDataset(from_folder.rig, from_folder.targets, poses, images),
+               InputError);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tcpcal

@@ -167,14 +167,6 @@ cv::Mat DecodeJpeg(std::span<const uint8_t> bytes, const std::string& name) {
   return image;
 }
 
-cv::Mat HighByte(const cv::Mat& image16) {
-  cv::Mat image8(image16.size(), CV_8UC1);
-  const uint16_t* in = image16.ptr<uint16_t>();
-  uint8_t* out = image8.ptr<uint8_t>();
-  for (size_t i = 0, n = image16.total(); i < n; ++i) out[i] = static_cast<uint8_t>(in[i] >> 8);
-  return image8;
-}
-
 std::vector<uint8_t> ReadBytes(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
@@ -208,7 +200,7 @@ cv::Mat DecodeImage(std::span<const uint8_t> bytes, const std::string& name_for_
     throw ImageFileError(name_for_messages, "not a PNG or JPEG image");
   }
   TCPCAL_CHECK(!image.empty());
-  if (depth == ImageDepth::kEightBit && image.depth() == CV_16U) return HighByte(image);
+  if (depth == ImageDepth::kEightBit && image.depth() == CV_16U) return EightBitImage(image);
   return image;
 }
 
@@ -278,6 +270,18 @@ void WritePng(const fs::path& path, const cv::Mat& image) {
   const std::vector<uint8_t> png = EncodePng(image);
   WriteFileAtomically(path,
                       std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+cv::Mat EightBitImage(const cv::Mat& image) {
+  TCPCAL_CHECK(image.type() == CV_8UC1 || image.type() == CV_16UC1);
+  if (image.type() == CV_8UC1) return image;
+  cv::Mat image8(image.size(), CV_8UC1);
+  for (int r = 0; r < image.rows; ++r) {
+    const uint16_t* in = image.ptr<uint16_t>(r);
+    uint8_t* out = image8.ptr<uint8_t>(r);
+    for (int c = 0; c < image.cols; ++c) out[c] = static_cast<uint8_t>(in[c] >> 8);
+  }
+  return image8;
 }
 
 }  // namespace tcpcal

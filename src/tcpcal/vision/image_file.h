@@ -59,6 +59,11 @@ class ImageFileError : public InputError {
 // nor JPEG, is truncated or corrupt, or has more than kMaxImagePixels pixels.
 cv::Mat ReadImage(const std::filesystem::path& path, ImageDepth depth = ImageDepth::kAsStored);
 
+// A grey image as the detector takes it (CV_8UC1): an 8-bit image itself (no copy), a 16-bit
+// one's high byte (what ImageDepth::kEightBit reads from a 16-bit PNG). Rows may be strided.
+// CHECKs CV_8UC1 or CV_16UC1.
+cv::Mat EightBitImage(const cv::Mat& image);
+
 // The same for the bytes of a file already in memory; name_for_messages starts every message.
 cv::Mat DecodeImage(std::span<const uint8_t> bytes, const std::string& name_for_messages,
                     ImageDepth depth = ImageDepth::kAsStored);
