@@ -5,15 +5,16 @@
 
 #include "binding_util.h"
 #include "bindings.h"
+#include "pose_inputs.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/camera/triangulation.h"
 
 namespace tcpcal::python {
 namespace {
 
-StereoRig LoadRig(const std::string& path, const py::object& extrinsics) {
-  if (extrinsics.is_none()) return LoadStereoRig(path);
-  return LoadStereoRig(path, py::str(extrinsics).cast<std::string>());
+StereoRig LoadRig(const py::object& path, const py::object& extrinsics) {
+  if (extrinsics.is_none()) return LoadStereoRig(PathText(path));
+  return LoadStereoRig(PathText(path), PathText(extrinsics));
 }
 
 StereoRig PresetRig(const std::string& name) {
@@ -90,7 +91,8 @@ void BindRig(py::module_& m) {
                   "Raises InputError for an unknown name, listing the known ones.")
       .def_static("preset_names", &StereoRigPresetNames, "The built-in rigs' names.")
       .def(
-          "save", [](const StereoRig& rig, const std::string& path) { SaveStereoRig(rig, path); },
+          "save",
+          [](const StereoRig& rig, const py::object& path) { SaveStereoRig(rig, PathText(path)); },
           py::arg("path"),
           "Writes the one-file OpenCV YAML that load() reads, atomically. Raises InputError "
           "when the file cannot be written.")

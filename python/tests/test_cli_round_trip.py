@@ -126,16 +126,17 @@ def test_a_missing_dataset_folder_gives_the_cli_message(work_dir):
 
 def test_a_degenerate_design_gives_the_cli_message(dataset_dir, work_dir):
     # Three pure translations cannot determine the TCP.
-    poses = work_dir / "three_poses.csv"
-    poses.write_text("\n".join((dataset_dir / "poses.csv").read_text().splitlines()[:4]) + "\n")
+    poses, observations = work_dir / "three_poses.csv", work_dir / "three_observations.csv"
+    for name, path in [("poses.csv", poses), ("observations.csv", observations)]:
+        path.write_text("\n".join((dataset_dir / name).read_text().splitlines()[:4]) + "\n")
     code, _, err = run_cli("calibrate", "--rig", dataset_dir / "rig.yaml", "--poses", poses,
-                           "--observations", dataset_dir / "observations.csv", check=False)
+                           "--observations", observations, check=False)
     assert code == 2
     prefix = "tcpcal: calibration refused: "
     line = [l for l in err.splitlines() if l.startswith(prefix)][0]
     rig = tcpcal.StereoRig.load(dataset_dir / "rig.yaml")
     with pytest.raises(tcpcal.DegenerateDesignError) as e:
-        tcpcal.calibrate(rig, poses, observations=dataset_dir / "observations.csv")
+        tcpcal.calibrate(rig, poses, observations=observations)
     assert str(e.value) == line[len(prefix):]
 
 
