@@ -1,6 +1,7 @@
 # Benchmarks (speed and accuracy claims live here, never in timed tests). Run them from a
 # Release build: cmake -DTCPCAL_BUILD_BENCH=ON; BENCHMARKS.md has the commands and results.
 #  - every <name>_bench.cc is one Google Benchmark executable <name>_bench (speed);
+#  - calibrate_call times the C++ call behind tcpcal.calibrate (bench/python_overhead.py);
 #  - accuracy, centre_accuracy, cluttered_scenes and tool_frame are plain programs printing
 #    markdown tables (accuracy against ground truth and the Cramer-Rao bound, target picks among
 #    clutter; they measure errors, not time).
@@ -17,7 +18,7 @@ foreach(src IN LISTS bench_sources)
 endforeach()
 
 find_package(Threads REQUIRED)
-foreach(name IN ITEMS accuracy centre_accuracy cluttered_scenes tool_frame)
+foreach(name IN ITEMS accuracy calibrate_call centre_accuracy cluttered_scenes tool_frame)
   add_executable(${name} ${name}.cc)
   target_compile_options(${name} PRIVATE ${TCPCAL_WARNINGS})
   target_link_libraries(${name} PRIVATE ${layer_targets} Threads::Threads)

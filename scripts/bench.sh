@@ -13,6 +13,9 @@ echo "== $build/bench/tool_frame --quick"
 "$build"/bench/tool_frame --quick
 echo "== $build/bench/cluttered_scenes --seeds 4 --occlusion-fraction 0"
 "$build"/bench/cluttered_scenes --seeds 4 --occlusion-fraction 0
+echo "== PYTHONPATH=$build/python /usr/bin/python3 bench/python_overhead.py --build $build --rounds 5 --reps 50"
+PYTHONPATH="$build/python" /usr/bin/python3 "$(dirname "$0")/../bench/python_overhead.py" \
+  --build "$build" --rounds 5 --reps 50
 for b in "$build"/bench/*_bench; do
   echo "== $b"
   "$b" --benchmark_min_time=0.3
