@@ -3,6 +3,12 @@
 # type stubs) copied beside it, so that build/python/ is importable: PYTHONPATH=build/python.
 # Debian's python3-numpy and python3-pytest are installed for /usr/bin/python3, which is preferred
 # over any other python3 on PATH.
+# A sanitizer build leaves it out: an ASan-instrumented extension cannot be loaded into the
+# uninstrumented interpreter. CI's Release stage (make test) builds and tests it.
+if(TCPCAL_SANITIZE)
+  message(STATUS "TCPCAL_SANITIZE: building without the Python module")
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
@@ -10,12 +16,20 @@ find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
 if(Python3_FOUND)
   find_package(pybind11 2.10 CONFIG QUIET)
 endif()
-if(NOT Python3_FOUND OR NOT pybind11_FOUND)
-  if(TCPCAL_REQUIRE_TESTS)
-    message(FATAL_ERROR "pybind11, the Python headers or NumPy not found (the Python module): run "
-                        "scripts/install-deps.sh --test")
+set(have_pytest OFF)
+if(Python3_FOUND)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE pytest_import_result
+    OUTPUT_QUIET ERROR_QUIET)
+  if(pytest_import_result EQUAL 0)
+    set(have_pytest ON)
   endif()
-  message(STATUS "pybind11 or Python not found: building without the Python module")
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND OR NOT have_pytest)
+  if(TCPCAL_REQUIRE_TESTS)
+    message(FATAL_ERROR "pybind11, the Python headers, NumPy or pytest not found for "
+                        "${Python3_EXECUTABLE} (the Python module): run scripts/install-deps.sh --test")
+  endif()
+  message(STATUS "pybind11, NumPy or pytest not found: building without the Python module")
   return()
 endif()
 
@@ -45,4 +59,4 @@ add_test(NAME python_tests
 add_test(NAME python_example
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python_calibrate.py)
 set_tests_properties(python_tests python_example PROPERTIES LABELS python
-  ENVIRONMENT "PYTHONPATH=${TCPCAL_PYTHON_DIR};TCPCAL_CLI=$<TARGET_FILE:tcpcal_cli>;TCPCAL_TEST_TMP=${PROJECT_BINARY_DIR}/python_test_tmp")
+  ENVIRONMENT "PYTHONPATH=${TCPCAL_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;TCPCAL_CLI=$<TARGET_FILE:tcpcal_cli>;TCPCAL_TEST_TMP=${PROJECT_BINARY_DIR}/python_test_tmp")

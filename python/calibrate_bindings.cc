@@ -18,6 +18,13 @@
 namespace tcpcal::python {
 namespace {
 
+const StereoRig& RigArg(const py::object& rig) {
+  if (!py::isinstance<StereoRig>(rig))
+    throw py::type_error("rig: expected a tcpcal.StereoRig, got " +
+                         py::str(py::type::of(rig).attr("__name__")).cast<std::string>());
+  return rig.cast<const StereoRig&>();
+}
+
 // What calibrate() and calibrate_dataset() share: the methods and the noise model, as the CLI's
 // --method, --compare and noise flags.
 struct SolveArgs {
@@ -141,7 +148,7 @@ Calibration CalibrateSamplesCall(const py::object& rig, const std::vector<RobotP
   if (!observations.is_none()) {
     if (rig.is_none())
       RaiseInputError("calibrate: observations need the stereo rig: give rig (a StereoRig)");
-    const StereoRig& r = rig.cast<const StereoRig&>();
+    const StereoRig& r = RigArg(rig);
     const std::vector<PixelSample> pixels = PixelSamples(poses, observations, &skipped);
     if (IsPath(observations)) source = PathText(observations);
     py::gil_scoped_release release;
@@ -185,8 +192,7 @@ Calibration Calibrate(const py::object& rig, const py::object& poses,
   }
   if (rig.is_none()) RaiseInputError("calibrate: images need the stereo rig: give rig");
   const ImageArgs image_args{marker, marker_diameter_mm, bias_correction, threads};
-  return CalibrateImages(rig.cast<const StereoRig&>(), robot_poses, images, tool, solve,
-                         image_args);
+  return CalibrateImages(RigArg(rig), robot_poses, images, tool, solve, image_args);
 }
 
 Calibration CalibrateDatasetCall(const py::object& path, const std::string& method, bool compare,

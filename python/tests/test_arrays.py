@@ -122,3 +122,8 @@ def test_detect_corrects_the_bias_with_a_camera(dataset_dir):
     assert target["corrected_center_px"].shape == (2,)
     with pytest.raises(tcpcal.InputError, match="marker_diameter_mm: needs camera"):
         tcpcal.detect(image, None, 6.0)
+
+
+def test_a_rig_of_the_wrong_type(small_cell):
+    with pytest.raises(TypeError, match="rig: expected a tcpcal.StereoRig, got str"):
+        tcpcal.calibrate("paper-2015", small_cell.poses, observations=small_cell.observations)

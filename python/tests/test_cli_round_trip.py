@@ -199,3 +199,37 @@ def test_plan_matches_the_cli(work_dir):
     np.testing.assert_allclose(plan["tcp_sigma_mm"], expected["tcp_sigma_mm"], rtol=0, atol=1e-12)
     assert set(plan["programs"]) == {"poses.csv", "tcpcal_calib.mod", "tcpcal_calib.src",
                                      "tcpcal_calib.script"}
+
+
+def test_simulate_writes_the_folder_the_cli_writes(work_dir):
+    cli_dir, py_dir = work_dir / "sim_cli_5", work_dir / "sim_py_5"
+    run_cli("simulate", "--out", cli_dir, "--seed", 5, "--translations", 3, "--orientations", 4)
+    tcpcal.simulate(seed=5, translations=3, orientations=4).write(py_dir)
+    cli_files = sorted(p.relative_to(cli_dir) for p in cli_dir.rglob("*") if p.is_file())
+    py_files = sorted(p.relative_to(py_dir) for p in py_dir.rglob("*") if p.is_file())
+    assert cli_files == py_files and len(cli_files) == 5 + 2 * 7
+    for f in cli_files:
+        assert (cli_dir / f).read_bytes() == (py_dir / f).read_bytes(), f
+
+
+def test_check_matches_the_cli(dataset_dir, work_dir):
+    cell = work_dir / "check_cell" / "cell.json"
+    cell.parent.mkdir()
+    run_cli("calibrate", dataset_dir, "--cell", cell)
+    poses, observations = work_dir / "check_poses.csv", work_dir / "check_observations.csv"
+    for name, path in [("poses.csv", poses), ("observations.csv", observations)]:
+        lines = (dataset_dir / name).read_text().splitlines()
+        path.write_text("\n".join([lines[0]] + [l for l in lines if l.startswith("o0")][:3]) + "\n")
+    _, out, _ = run_cli("check", "--cell", cell, "--poses", poses, "--observations", observations,
+                        "--json")
+    expected = json.loads(out)
+    result = tcpcal.check(cell, poses, observations)
+    assert result["passed"] == (expected["status"] == "pass")
+    assert result["verdict"] == expected["verdict"]
+    np.testing.assert_allclose(result["deviation_mm"], expected["deviation_mm"], rtol=0,
+                               atol=TOL_MM)
+    assert [p["id"] for p in result["poses"]] == [p["id"] for p in expected["poses"]]
+    with pytest.raises(tcpcal.InputError) as e:
+        tcpcal.check(work_dir / "no_cell.json", poses, observations)
+    assert str(e.value) == cli_error("check", "--cell", work_dir / "no_cell.json", "--poses",
+                                     poses, "--observations", observations)
