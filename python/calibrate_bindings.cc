@@ -116,17 +116,21 @@ Calibration CalibrateImages(const StereoRig& rig, const std::vector<RobotPose>& 
   if (!py::isinstance<py::sequence>(images) || py::isinstance<py::str>(images))
     throw py::type_error("images: expected a list of (left, right) arrays, one pair per pose");
   const py::sequence pairs = py::reinterpret_borrow<py::sequence>(images);
+  // The Mats wrap the arrays' buffers: the arrays are held here until the call returns, even
+  // when the sequence makes them on the fly.
+  std::vector<py::object> keep_alive;
   std::vector<StereoImages> memory;
   for (size_t i = 0; i < pairs.size(); ++i) {
     const py::object pair = pairs[i];
     const std::string name = "images[" + std::to_string(i) + "]";
-    if (!py::isinstance<py::sequence>(pair) || py::len(pair) != 2)
+    if (!py::isinstance<py::sequence>(pair) || py::isinstance<py::str>(pair) || py::len(pair) != 2)
       throw py::type_error(name + ": expected a (left, right) pair of arrays");
     const py::sequence lr = py::reinterpret_borrow<py::sequence>(pair);
-    memory.push_back(
-        {GreyImageFromArray(lr[0], name + "[0]"), GreyImageFromArray(lr[1], name + "[1]")});
+    keep_alive.push_back(lr[0]);
+    keep_alive.push_back(lr[1]);
+    memory.push_back({GreyImageFromArray(keep_alive[2 * i], name + "[0]"),
+                      GreyImageFromArray(keep_alive[2 * i + 1], name + "[1]")});
   }
-  // The arrays stay referenced by `images` (the caller's list) for the whole call.
   StatusOr<DatasetCalibration> calibration = Status(StatusCode::kNotFound, "not run");
   {
     py::gil_scoped_release release;

@@ -127,3 +127,14 @@ def test_detect_corrects_the_bias_with_a_camera(dataset_dir):
 def test_a_rig_of_the_wrong_type(small_cell):
     with pytest.raises(TypeError, match="rig: expected a tcpcal.StereoRig, got str"):
         tcpcal.calibrate("paper-2015", small_cell.poses, observations=small_cell.observations)
+
+
+def test_images_must_be_one_pair_per_pose():
+    cell = tcpcal.simulate(seed=2, translations=3, orientations=3)
+    with pytest.raises(tcpcal.InputError, match="5 image pairs for 6 poses"):
+        tcpcal.calibrate(cell.rig, cell.poses, images=cell.images[:5])
+    with pytest.raises(TypeError, match=r"images\[1\]: expected a \(left, right\) pair"):
+        tcpcal.calibrate(cell.rig, cell.poses, images=[cell.images[0], cell.images[1][0]])
+    with pytest.raises(TypeError, match=r"images\[0\]\[1\]: expected dtype uint8 or uint16"):
+        tcpcal.calibrate(cell.rig, cell.poses,
+                         images=[(l, r.astype(float)) for l, r in cell.images])
