@@ -115,7 +115,8 @@ ImageDataset LoadImageDataset(const std::filesystem::path& dir,
 // The same measurement of images already in memory (an integrator's own capture): images[i]
 // belongs to poses[i]; targets[0] is the TCP target. A pair of another size than the rig's is
 // skipped as a folder's would be ("<id>: image size differs from the rig's"); without an image
-// size in the rig, the first pair sets it (with a note). Messages name a pose's images by its id.
+// size in the rig, the first pair sets it (with a note). Messages name a pose's images by its id
+// ("left/o03: no target found").
 // Throws InputError when images and poses differ in number, or there are no poses or targets.
 ImageDataset MeasureImageDataset(const StereoRig& rig, const std::vector<ToolTarget>& targets,
                                  const std::vector<RobotPose>& poses,

@@ -156,7 +156,7 @@ TEST(ImageDatasetTest, BadFolderAndRigAreInputErrors) {
 }
 
 // Images held in memory measure exactly as the same images in a folder: the same centres, the
-// same covariances, the same skips (a blank pair), named by the pose id instead of the file.
+// same covariances, the same skips (a blank image), named by the pose id instead of the file.
 TEST(ImageDatasetTest, ImagesInMemoryMeasureAsTheFolderDoes) {
   SimulationOptions options;
   options.seed = 5;
@@ -181,7 +181,8 @@ TEST(ImageDatasetTest, ImagesInMemoryMeasureAsTheFolderDoes) {
     const DatasetPose& b = from_folder.poses[i];
     EXPECT_EQ(a.used(), b.used()) << a.pose.id;
     if (!b.used()) {
-      EXPECT_EQ(a.skip_reason.find(a.pose.id), 0u) << a.skip_reason;
+      EXPECT_NE(a.skip_reason.find("left/" + a.pose.id + ":"), std::string::npos) << a.skip_reason;
+      EXPECT_EQ(a.skip_reason.find(".png"), std::string::npos) << a.skip_reason;
       continue;
     }
     EXPECT_EQ(a.left.center_px, b.left.center_px) << a.pose.id;
