@@ -18,11 +18,17 @@ print(f"simulated {len(cell)} poses, rig {cell.rig.name}")
 result = tcpcal.calibrate(cell.rig, cell.poses, images=cell.images, kinds=cell.kinds)
 print(result.brief_report())
 
+
+
+def numbers(v, decimals=4):
+    return "[" + ", ".join(f"{x:.{decimals}f}" for x in v) + "]"
+
+
 # How far from the truth, in units of the calibration's own sigma.
 error_mm = result.tcp_mm - cell.truth["tcp_mm"]
-print("tcp_mm:      ", np.array2string(result.tcp_mm, precision=4))
-print("tcp_sigma_mm:", np.array2string(result.tcp_sigma_mm, precision=4))
-print("error/sigma: ", np.array2string(error_mm / result.tcp_sigma_mm, precision=2))
+print("tcp_mm (flange frame):", numbers(result.tcp_mm))
+print("tcp_sigma_mm:         ", numbers(result.tcp_sigma_mm))
+print("error / sigma:        ", numbers(error_mm / result.tcp_sigma_mm, 2))
 assert np.all(np.abs(error_mm) < 3 * result.tcp_sigma_mm), "the truth is not within 3 sigma"
 for pose_id, reason in result.rejected_poses + result.skipped_poses:
     print(f"pose {pose_id}: {reason}")
