@@ -1,6 +1,6 @@
 // tcpcal.simulate: the simulated cell (sim/simulation.h Simulate) as arrays, and its dataset
 // folder (dataset/dataset_writer.h WriteDataset, the folder `tcpcal simulate --out` writes).
-// Arguments are the CLI's flags in the library's units of the flag names (mm, deg, px, DN).
+// Arguments are the CLI's flags (sim/simulation_request.h checks both), units in their names.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -10,8 +10,8 @@
 #include "pose_inputs.h"
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/sim/simulation_request.h"
 #include "tcpcal/tool/pose_kind.h"
-#include "tcpcal/util/units.h"
 
 namespace tcpcal::python {
 namespace {
@@ -39,133 +39,43 @@ py::array_t<double> Transforms(const SimulatedDataset& d, bool truth) {
   return a;
 }
 
-void Require(bool ok, const std::string& name, const std::string& what, double value) {
-  if (!ok) RaiseInputError(name + ": " + what + ", got " + std::to_string(value));
-}
-
-struct SimulateArgs {
-  uint64_t seed = 1;
-  std::string preset = "paper-2015";
-  double image_noise_dn = 2.0, blur_px = 0.7;
-  bool shot_noise = false;
-  double robot_noise_mm = 0.02, robot_noise_deg = 0.002;
-  bool kinematic_errors = false;
-  double kinematic_error_mm = 0.1, kinematic_error_deg = 0.01;
-  int translations = 6;
-  double step_mm = 15.0;
-  int orientations = 6;
-  double tilt_deg = 25.0;
-  Eigen::Vector3d nominal_tcp_mm, tcp_mm;
-  std::string tool = "disk", marker = "disk";
-  double marker_diameter_mm = 0.0;
-  double margin_px = 20.0, max_facing_deg = 60.0;
-  bool render_images = true;
-};
-
-// The CLI's checks of its flags (tools/tcpcal/simulate.cc), worded with the argument names, so
-// that no value reaches a library CHECK.
-void CheckArgs(const SimulateArgs& a) {
-  Require(std::isfinite(a.image_noise_dn) && a.image_noise_dn >= 0, "image_noise_dn",
-          "must be >= 0 DN", a.image_noise_dn);
-  Require(std::isfinite(a.blur_px) && a.blur_px >= 0, "blur_px", "must be >= 0 px", a.blur_px);
-  Require(std::isfinite(a.robot_noise_mm) && a.robot_noise_mm >= 0, "robot_noise_mm",
-          "must be >= 0 mm", a.robot_noise_mm);
-  Require(std::isfinite(a.robot_noise_deg) && a.robot_noise_deg >= 0, "robot_noise_deg",
-          "must be >= 0 deg", a.robot_noise_deg);
-  Require(std::isfinite(a.kinematic_error_mm) && a.kinematic_error_mm >= 0, "kinematic_error_mm",
-          "must be >= 0 mm", a.kinematic_error_mm);
-  Require(std::isfinite(a.kinematic_error_deg) && a.kinematic_error_deg >= 0, "kinematic_error_deg",
-          "must be >= 0 deg", a.kinematic_error_deg);
-  Require(a.translations >= 0, "translations", "must be >= 0", a.translations);
-  Require(a.orientations >= 0, "orientations", "must be >= 0", a.orientations);
-  Require(a.translations + a.orientations > 0, "translations/orientations",
-          "need at least one pose in total", 0);
-  Require(std::isfinite(a.step_mm) && a.step_mm > 0, "step_mm", "must be > 0 mm", a.step_mm);
-  Require(std::isfinite(a.tilt_deg) && a.tilt_deg > 0 && a.tilt_deg < 90, "tilt_deg",
-          "must be in (0, 90) deg", a.tilt_deg);
-  Require(std::isfinite(a.margin_px) && a.margin_px >= 0, "margin_px", "must be >= 0 px",
-          a.margin_px);
-  Require(std::isfinite(a.max_facing_deg) && a.max_facing_deg > 0 && a.max_facing_deg <= 90,
-          "max_facing_deg", "must be in (0, 90] deg", a.max_facing_deg);
-  Require(std::isfinite(a.marker_diameter_mm) && a.marker_diameter_mm >= 0, "marker_diameter_mm",
-          "must be > 0 mm", a.marker_diameter_mm);
-}
-
-SimulationOptions ToLibraryOptions(const SimulateArgs& a) {
-  CheckArgs(a);
-  SimulationOptions s;
-  s.seed = a.seed;
-  s.cell.rig_preset = a.preset;
-  s.cell.gt_flange_from_tool = Rigid3::Translation(a.tcp_mm);
-  s.cell.markers = ToolPresetTargets(a.tool);
-  if (s.cell.markers.empty())
-    RaiseInputError("tool: expected one of " + ToolPresetNames() + ", got '" + a.tool + "'");
-  if (a.tool != "disk" && (a.marker != "disk" || a.marker_diameter_mm != 0.0))
-    RaiseInputError("marker/marker_diameter_mm: only with tool='disk' (the default); tool='" +
-                    a.tool + "' brings its own targets");
-  if (a.tool == "disk") {
-    ToolTarget& marker = s.cell.markers.at(0);
-    if (a.marker == "disk") {
-      marker.type = TargetType::kDisk;
-      marker.diameter_mm = a.marker_diameter_mm > 0 ? a.marker_diameter_mm : 6.0;
-    } else if (a.marker == "sphere") {
-      marker.type = TargetType::kSphere;
-      marker.diameter_mm = a.marker_diameter_mm > 0 ? a.marker_diameter_mm : 10.0;
-    } else {
-      RaiseInputError("marker: expected disk or sphere, got '" + a.marker + "'");
-    }
-  }
-  s.trajectory.num_translations = a.translations;
-  s.trajectory.translation_step_mm = a.step_mm;
-  s.trajectory.num_orientations = a.orientations;
-  s.trajectory.tilt_rad = a.tilt_deg * kDegToRad;
-  s.trajectory.nominal_flange_from_tool = Rigid3::Translation(a.nominal_tcp_mm);
-  s.trajectory.image_margin_px = a.margin_px;
-  s.trajectory.max_facing_angle_rad = a.max_facing_deg * kDegToRad;
-  s.kinematic_errors = a.kinematic_errors;
-  s.kinematic_error_sizes.length_sigma_mm = a.kinematic_error_mm;
-  s.kinematic_error_sizes.twist_sigma_rad = a.kinematic_error_deg * kDegToRad;
-  s.kinematic_error_sizes.joint_zero_sigma_rad = a.kinematic_error_deg * kDegToRad;
-  s.repeatability.position_sigma_mm = a.robot_noise_mm;
-  s.repeatability.rotation_sigma_rad = a.robot_noise_deg * kDegToRad;
-  s.render.read_noise_dn = a.image_noise_dn;
-  s.render.blur_sigma_px = a.blur_px;
-  s.render.shot_noise = a.shot_noise;
-  s.render_images = a.render_images;
-  return s;
-}
-
 SimulatedDataset Simulate(uint64_t seed, const std::string& preset, double image_noise_dn,
                           double blur_px, bool shot_noise, double robot_noise_mm,
                           double robot_noise_deg, bool kinematic_errors, double kinematic_error_mm,
                           double kinematic_error_deg, int translations, double step_mm,
                           int orientations, double tilt_deg, const py::object& nominal_tcp_mm,
-                          const py::object& tcp_mm, const std::string& tool,
+                          const py::object& tcp_mm, const py::object& bump_mm, double bump_deg,
+                          const std::string& tool, const py::object& tool_rotation_deg,
                           const std::string& marker, double marker_diameter_mm, double margin_px,
                           double max_facing_deg, bool render_images) {
-  SimulateArgs a{seed,
-                 preset,
-                 image_noise_dn,
-                 blur_px,
-                 shot_noise,
-                 robot_noise_mm,
-                 robot_noise_deg,
-                 kinematic_errors,
-                 kinematic_error_mm,
-                 kinematic_error_deg,
-                 translations,
-                 step_mm,
-                 orientations,
-                 tilt_deg,
-                 Vector3FromArray(nominal_tcp_mm, "nominal_tcp_mm"),
-                 Vector3FromArray(tcp_mm, "tcp_mm"),
-                 tool,
-                 marker,
-                 marker_diameter_mm,
-                 margin_px,
-                 max_facing_deg,
-                 render_images};
-  const SimulationOptions options = ToLibraryOptions(a);
+  SimulationRequest r;
+  r.seed = seed;
+  r.preset = preset;
+  r.image_noise_dn = image_noise_dn;
+  r.blur_px = blur_px;
+  r.shot_noise = shot_noise;
+  r.robot_noise_mm = robot_noise_mm;
+  r.robot_noise_deg = robot_noise_deg;
+  r.kinematic_errors = kinematic_errors;
+  r.kinematic_error_mm = kinematic_error_mm;
+  r.kinematic_error_deg = kinematic_error_deg;
+  r.translations = translations;
+  r.step_mm = step_mm;
+  r.orientations = orientations;
+  r.tilt_deg = tilt_deg;
+  r.nominal_tcp_mm = Vector3FromArray(nominal_tcp_mm, "nominal_tcp_mm");
+  r.tcp_mm = Vector3FromArray(tcp_mm, "tcp_mm");
+  r.bump_mm = Vector3FromArray(bump_mm, "bump_mm");
+  r.bump_deg = bump_deg;
+  r.tool = tool;
+  r.tool_rotation_deg = Vector3FromArray(tool_rotation_deg, "tool_rotation_deg");
+  r.marker = marker;
+  r.marker_diameter_mm = marker_diameter_mm;
+  r.margin_px = margin_px;
+  r.max_facing_deg = max_facing_deg;
+  // The arguments are named as in Python; the library words the checks.
+  SimulationOptions options = ToSimulationOptions(r, [](const std::string& f) { return f; });
+  options.render_images = render_images;
   StatusOr<SimulatedDataset> dataset = Status(StatusCode::kNotFound, "not run");
   {
     py::gil_scoped_release release;
@@ -188,7 +98,9 @@ Keyword arguments (the CLI's flags): seed, preset ('paper-2015'), image_noise_dn
 blur_px (defocus sigma, px), shot_noise, robot_noise_mm / robot_noise_deg (repeatability per
 axis), kinematic_errors (with kinematic_error_mm, kinematic_error_deg), translations, step_mm,
 orientations, tilt_deg, nominal_tcp_mm (the TCP the robot believes, flange frame, mm), tcp_mm
-(the true TCP), tool ('disk', 'sphere', 'three-disks'), marker ('disk' or 'sphere') and
+(the true TCP), bump_mm and bump_deg (a collision after the reference calibration: the TCP moved
+in the flange frame, the tool turned about its x axis), tool ('disk', 'sphere', 'three-disks'),
+tool_rotation_deg (RX, RY, RZ of the true tool frame about the fixed flange axes), marker ('disk' or 'sphere') and
 marker_diameter_mm (0: 6 mm disk, 10 mm sphere), margin_px, max_facing_deg, render_images
 (False: poses and projections only, fast).
 
@@ -289,19 +201,20 @@ void BindSimulate(py::module_& m) {
                d.cell.rig.name + ">";
       });
 
-  m.def("simulate", &Simulate, kSimulateDoc, py::kw_only(), py::arg("seed") = 1,
-        py::arg("preset") = "paper-2015", py::arg("image_noise_dn") = 2.0, py::arg("blur_px") = 0.7,
-        py::arg("shot_noise") = false, py::arg("robot_noise_mm") = 0.02,
-        py::arg("robot_noise_deg") = 0.002, py::arg("kinematic_errors") = false,
-        py::arg("kinematic_error_mm") = 0.1, py::arg("kinematic_error_deg") = 0.01,
-        py::arg("translations") = 6, py::arg("step_mm") = 15.0, py::arg("orientations") = 6,
-        py::arg("tilt_deg") = 25.0,
-        py::arg("nominal_tcp_mm") = std::vector<double>{0.0, 0.0, 165.0},
-        py::arg("tcp_mm") = std::vector<double>{kPaperTcpInFlangeMm.x(), kPaperTcpInFlangeMm.y(),
-                                                kPaperTcpInFlangeMm.z()},
-        py::arg("tool") = "disk", py::arg("marker") = "disk", py::arg("marker_diameter_mm") = 0.0,
-        py::arg("margin_px") = 20.0, py::arg("max_facing_deg") = 60.0,
-        py::arg("render_images") = true);
+  m.def(
+      "simulate", &Simulate, kSimulateDoc, py::kw_only(), py::arg("seed") = 1,
+      py::arg("preset") = "paper-2015", py::arg("image_noise_dn") = 2.0, py::arg("blur_px") = 0.7,
+      py::arg("shot_noise") = false, py::arg("robot_noise_mm") = 0.02,
+      py::arg("robot_noise_deg") = 0.002, py::arg("kinematic_errors") = false,
+      py::arg("kinematic_error_mm") = 0.1, py::arg("kinematic_error_deg") = 0.01,
+      py::arg("translations") = 6, py::arg("step_mm") = 15.0, py::arg("orientations") = 6,
+      py::arg("tilt_deg") = 25.0, py::arg("nominal_tcp_mm") = std::vector<double>{0.0, 0.0, 165.0},
+      py::arg("tcp_mm") = std::vector<double>{kPaperTcpInFlangeMm.x(), kPaperTcpInFlangeMm.y(),
+                                              kPaperTcpInFlangeMm.z()},
+      py::arg("bump_mm") = std::vector<double>{0.0, 0.0, 0.0}, py::arg("bump_deg") = 0.0,
+      py::arg("tool") = "disk", py::arg("tool_rotation_deg") = std::vector<double>{0.0, 0.0, 0.0},
+      py::arg("marker") = "disk", py::arg("marker_diameter_mm") = 0.0, py::arg("margin_px") = 20.0,
+      py::arg("max_facing_deg") = 60.0, py::arg("render_images") = true);
 }
 
 }  // namespace tcpcal::python

@@ -196,8 +196,9 @@ def simulate(*, seed: int = 1, preset: str = "paper-2015", image_noise_dn: float
              kinematic_error_mm: float = 0.1, kinematic_error_deg: float = 0.01,
              translations: int = 6, step_mm: float = 15.0, orientations: int = 6,
              tilt_deg: float = 25.0, nominal_tcp_mm: ArrayLike = (0.0, 0.0, 165.0),
-             tcp_mm: ArrayLike = (0.1245, 0.2543, 165.5307), tool: str = "disk",
-             marker: str = "disk", marker_diameter_mm: float = 0.0, margin_px: float = 20.0,
+             tcp_mm: ArrayLike = (0.1245, 0.2543, 165.5307),
+             bump_mm: ArrayLike = (0.0, 0.0, 0.0), bump_deg: float = 0.0, tool: str = "disk",
+             tool_rotation_deg: ArrayLike = (0.0, 0.0, 0.0), marker: str = "disk", marker_diameter_mm: float = 0.0, margin_px: float = 20.0,
              max_facing_deg: float = 60.0, render_images: bool = True) -> SimulatedCell: ...
 
 def tool_data(tcp_mm: ArrayLike, rotation: Optional[ArrayLike] = None,

@@ -201,10 +201,18 @@ def test_plan_matches_the_cli(work_dir):
                                      "tcpcal_calib.script"}
 
 
-def test_simulate_writes_the_folder_the_cli_writes(work_dir):
-    cli_dir, py_dir = work_dir / "sim_cli_5", work_dir / "sim_py_5"
-    run_cli("simulate", "--out", cli_dir, "--seed", 5, "--translations", 3, "--orientations", 4)
-    tcpcal.simulate(seed=5, translations=3, orientations=4).write(py_dir)
+@pytest.mark.parametrize("name, cli_args, kwargs", [
+    ("plain", [], {}),
+    ("bumped", ["--bump-mm", "0.5,0,0.2", "--bump-deg", "0.3", "--tool-rotation-deg", "10,0,30",
+                "--marker", "sphere"],
+     {"bump_mm": [0.5, 0, 0.2], "bump_deg": 0.3, "tool_rotation_deg": [10, 0, 30],
+      "marker": "sphere"}),
+])
+def test_simulate_writes_the_folder_the_cli_writes(work_dir, name, cli_args, kwargs):
+    cli_dir, py_dir = work_dir / f"sim_cli_{name}", work_dir / f"sim_py_{name}"
+    run_cli("simulate", "--out", cli_dir, "--seed", 5, "--translations", 3, "--orientations", 4,
+            *cli_args)
+    tcpcal.simulate(seed=5, translations=3, orientations=4, **kwargs).write(py_dir)
     cli_files = sorted(p.relative_to(cli_dir) for p in cli_dir.rglob("*") if p.is_file())
     py_files = sorted(p.relative_to(py_dir) for p in py_dir.rglob("*") if p.is_file())
     assert cli_files == py_files and len(cli_files) == 5 + 2 * 7
@@ -233,3 +241,14 @@ def test_check_matches_the_cli(dataset_dir, work_dir):
         tcpcal.check(work_dir / "no_cell.json", poses, observations)
     assert str(e.value) == cli_error("check", "--cell", work_dir / "no_cell.json", "--poses",
                                      poses, "--observations", observations)
+
+
+@pytest.mark.parametrize("flag, value, kwarg", [("--tilt-deg", "95", "tilt_deg"),
+                                                ("--image-noise", "-1", "image_noise_dn"),
+                                                ("--marker", "cube", "marker")])
+def test_simulate_refuses_what_the_cli_refuses_in_the_same_words(work_dir, flag, value, kwarg):
+    expected = cli_error("simulate", "--out", work_dir / "never", flag, value)
+    argument = value if kwarg == "marker" else float(value)
+    with pytest.raises(tcpcal.InputError) as e:
+        tcpcal.simulate(**{kwarg: argument}, render_images=False)
+    assert str(e.value) == expected.replace(flag, kwarg)

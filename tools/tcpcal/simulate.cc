@@ -1,19 +1,18 @@
 // tcpcal simulate: a simulated dataset of the paper's cell (src/tcpcal/sim/simulation.h) written
 // as a dataset folder (docs/formats.md). Flags are in mm, degrees, px and DN; the library works
 // in mm and radians.
-#include <cmath>
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "cli_format.h"
 #include "scene_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/sim/simulation_request.h"
 #include "tcpcal/util/input_error.h"
-#include "tcpcal/util/units.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -49,104 +48,54 @@ struct SimulateOptions {
   bool json = false;
 };
 
-void RequireFinite3(const std::vector<double>& v, const std::string& flag) {
-  for (double x : v) Require(std::isfinite(x), flag, "must be finite", x);
+// A field of SimulationRequest as this command's flag: "tilt_deg" -> "--tilt-deg".
+std::string FlagOf(const std::string& field) {
+  if (field == "image_noise_dn") return "--image-noise";
+  std::string flags;
+  size_t begin = 0;
+  while (begin <= field.size()) {
+    const size_t slash = std::min(field.find('/', begin), field.size());
+    std::string one = field.substr(begin, slash - begin);
+    std::replace(one.begin(), one.end(), '_', '-');
+    flags += (flags.empty() ? "--" : "/--") + one;
+    begin = slash + 1;
+  }
+  return flags;
 }
 
-// Flags to library options; every bad value is an InputError naming its flag (exit 2), so the
-// library's CHECKs never fire on user input.
+Eigen::Vector3d FlagVector(const std::vector<double>& v) {
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+// Flags to library options (sim/simulation_request.h); every bad value is an InputError naming
+// its flag (exit 2), so the library's CHECKs never fire on user input.
 SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
-  Require(std::isfinite(o.image_noise_dn) && o.image_noise_dn >= 0, "--image-noise",
-          "must be >= 0 DN", o.image_noise_dn);
-  Require(std::isfinite(o.blur_px) && o.blur_px >= 0, "--blur-px", "must be >= 0 px", o.blur_px);
-  Require(std::isfinite(o.robot_noise_mm) && o.robot_noise_mm >= 0, "--robot-noise-mm",
-          "must be >= 0 mm", o.robot_noise_mm);
-  Require(std::isfinite(o.robot_noise_deg) && o.robot_noise_deg >= 0, "--robot-noise-deg",
-          "must be >= 0 deg", o.robot_noise_deg);
-  Require(std::isfinite(o.kinematic_error_mm) && o.kinematic_error_mm >= 0, "--kinematic-error-mm",
-          "must be >= 0 mm", o.kinematic_error_mm);
-  Require(std::isfinite(o.kinematic_error_deg) && o.kinematic_error_deg >= 0,
-          "--kinematic-error-deg", "must be >= 0 deg", o.kinematic_error_deg);
-  Require(o.translations >= 0, "--translations", "must be >= 0", o.translations);
-  Require(o.orientations >= 0, "--orientations", "must be >= 0", o.orientations);
-  Require(o.translations + o.orientations > 0, "--translations/--orientations",
-          "need at least one pose in total", 0);
-  Require(std::isfinite(o.step_mm) && o.step_mm > 0, "--step-mm", "must be > 0 mm", o.step_mm);
-  Require(std::isfinite(o.tilt_deg) && o.tilt_deg > 0 && o.tilt_deg < 90, "--tilt-deg",
-          "must be in (0, 90) deg", o.tilt_deg);
-  Require(std::isfinite(o.margin_px) && o.margin_px >= 0, "--margin-px", "must be >= 0 px",
-          o.margin_px);
-  Require(std::isfinite(o.max_facing_deg) && o.max_facing_deg > 0 && o.max_facing_deg <= 90,
-          "--max-facing-deg", "must be in (0, 90] deg", o.max_facing_deg);
-  RequireFinite3(o.nominal_tcp_mm, "--nominal-tcp-mm");
-  RequireFinite3(o.tcp_mm, "--tcp-mm");
-  RequireFinite3(o.bump_mm, "--bump-mm");
-  Require(std::isfinite(o.bump_deg) && std::abs(o.bump_deg) < 180, "--bump-deg",
-          "must be in (-180, 180) deg", o.bump_deg);
-
-  SimulationOptions s;
-  s.seed = o.seed;
-  s.cell.rig_preset = o.preset;
-  RequireFinite3(o.tool_rotation_deg, "--tool-rotation-deg");
-  for (double a : o.tool_rotation_deg) {
-    Require(std::abs(a) <= 180, "--tool-rotation-deg", "each angle must be in [-180, 180] deg", a);
-  }
-  // About the fixed flange axes x, then y, then z: R = Rz(RZ) Ry(RY) Rx(RX).
-  const Eigen::Quaterniond tool_rotation =
-      Eigen::AngleAxisd(o.tool_rotation_deg[2] * kDegToRad, Eigen::Vector3d::UnitZ()) *
-      Eigen::AngleAxisd(o.tool_rotation_deg[1] * kDegToRad, Eigen::Vector3d::UnitY()) *
-      Eigen::AngleAxisd(o.tool_rotation_deg[0] * kDegToRad, Eigen::Vector3d::UnitX());
-  s.cell.gt_flange_from_tool =
-      Rigid3(tool_rotation.normalized(), Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
-  s.bump_translation_mm = Eigen::Vector3d(o.bump_mm[0], o.bump_mm[1], o.bump_mm[2]);
-  s.bump_rotation_x_rad = o.bump_deg * kDegToRad;
-  s.cell.markers = ToolPresetTargets(o.tool);
-  if (s.cell.markers.empty()) {
-    throw InputError("--tool: expected one of " + ToolPresetNames() + ", got '" + o.tool + "'");
-  }
-  if (o.tool != "disk" && o.marker != "disk") {
-    throw InputError("--marker: only with --tool disk (the default); --tool " + o.tool +
-                     " brings its own targets");
-  }
-  if (o.tool != "disk" && o.marker_diameter_mm != 0.0) {
-    throw InputError("--marker-diameter-mm: only with --tool disk (the default); --tool " + o.tool +
-                     " brings its own targets");
-  }
-  Require(std::isfinite(o.marker_diameter_mm) && o.marker_diameter_mm >= 0, "--marker-diameter-mm",
-          "must be > 0 mm", o.marker_diameter_mm);
-  if (o.tool == "disk") {
-    ToolTarget& marker = s.cell.markers.at(0);
-    if (o.marker == "disk") {
-      marker.type = TargetType::kDisk;
-      marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
-    } else if (o.marker == "sphere") {
-      marker.type = TargetType::kSphere;
-      marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
-    } else {
-      throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");
-    }
-  }
-
-  s.trajectory.num_translations = o.translations;
-  s.trajectory.translation_step_mm = o.step_mm;
-  s.trajectory.num_orientations = o.orientations;
-  s.trajectory.tilt_rad = o.tilt_deg * kDegToRad;
-  s.trajectory.nominal_flange_from_tool = Rigid3::Translation(
-      Eigen::Vector3d(o.nominal_tcp_mm[0], o.nominal_tcp_mm[1], o.nominal_tcp_mm[2]));
-  s.trajectory.image_margin_px = o.margin_px;
-  s.trajectory.max_facing_angle_rad = o.max_facing_deg * kDegToRad;
-
-  s.kinematic_errors = o.kinematic_errors;
-  s.kinematic_error_sizes.length_sigma_mm = o.kinematic_error_mm;
-  s.kinematic_error_sizes.twist_sigma_rad = o.kinematic_error_deg * kDegToRad;
-  s.kinematic_error_sizes.joint_zero_sigma_rad = o.kinematic_error_deg * kDegToRad;
-  s.repeatability.position_sigma_mm = o.robot_noise_mm;
-  s.repeatability.rotation_sigma_rad = o.robot_noise_deg * kDegToRad;
-
-  s.render.read_noise_dn = o.image_noise_dn;
-  s.render.blur_sigma_px = o.blur_px;
-  s.render.shot_noise = o.shot_noise;
-
+  SimulationRequest r;
+  r.seed = o.seed;
+  r.preset = o.preset;
+  r.image_noise_dn = o.image_noise_dn;
+  r.blur_px = o.blur_px;
+  r.shot_noise = o.shot_noise;
+  r.robot_noise_mm = o.robot_noise_mm;
+  r.robot_noise_deg = o.robot_noise_deg;
+  r.kinematic_errors = o.kinematic_errors;
+  r.kinematic_error_mm = o.kinematic_error_mm;
+  r.kinematic_error_deg = o.kinematic_error_deg;
+  r.translations = o.translations;
+  r.step_mm = o.step_mm;
+  r.orientations = o.orientations;
+  r.tilt_deg = o.tilt_deg;
+  r.nominal_tcp_mm = FlagVector(o.nominal_tcp_mm);
+  r.tcp_mm = FlagVector(o.tcp_mm);
+  r.bump_mm = FlagVector(o.bump_mm);
+  r.bump_deg = o.bump_deg;
+  r.tool = o.tool;
+  r.tool_rotation_deg = FlagVector(o.tool_rotation_deg);
+  r.marker = o.marker;
+  r.marker_diameter_mm = o.marker_diameter_mm;
+  r.margin_px = o.margin_px;
+  r.max_facing_deg = o.max_facing_deg;
+  SimulationOptions s = ToSimulationOptions(r, FlagOf);
   s.scene = ToSceneOptions(o.scene, s.cell.markers.front().type);
   return s;
 }
