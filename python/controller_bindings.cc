@@ -1,7 +1,6 @@
 // tcpcal.tool_data, tcpcal.contact and tcpcal.plan: `tcpcal tooldata`, `tcpcal contact` and
 // `tcpcal plan` as library calls (controller/tool_data.h FormatToolData, calib/
 // pivot_calibration.h CalibratePivot, pipeline/calibration_program.h).
-#include <cctype>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,8 +11,6 @@
 #include "tcpcal/calib/pivot_calibration.h"
 #include "tcpcal/controller/tool_data.h"
 #include "tcpcal/pipeline/calibration_program.h"
-#include "tcpcal/util/number_format.h"
-#include "tcpcal/util/units.h"
 
 namespace tcpcal::python {
 namespace {
@@ -128,100 +125,42 @@ poses_used, rejected_poses, warnings. Raises DegenerateDesignError / InputError 
 
 // ---- plan -----------------------------------------------------------------------------------
 
-void RequirePlan(bool ok, const std::string& name, const std::string& what) {
-  if (!ok) RaiseInputError(name + ": " + what);
-}
-
-// The CLI's checks of `tcpcal plan`'s flags (tools/tcpcal/plan.cc) with the argument names.
-CalibrationPlanOptions PlanOptions(int translations, double step_mm, int orientations,
-                                   double tilt_deg, const Eigen::Vector3d& tcp,
-                                   const std::string& marker, double marker_diameter_mm,
-                                   double margin_px, double max_facing_deg) {
-  RequirePlan(translations >= 0, "translations", "must be >= 0");
-  RequirePlan(orientations >= 3, "orientations",
-              "must be >= 3: the tilts must turn about at least two different lines (1 or 2 "
-              "tilts leave the TCP along their axis undetermined)");
-  RequirePlan(std::isfinite(step_mm) && step_mm > 0, "step_mm", "must be > 0 mm");
-  RequirePlan(std::isfinite(tilt_deg) && tilt_deg > 0 && tilt_deg < 90, "tilt_deg",
-              "must be in (0, 90) deg");
-  RequirePlan(std::isfinite(margin_px) && margin_px >= 0, "margin_px", "must be >= 0 px");
-  RequirePlan(std::isfinite(max_facing_deg) && max_facing_deg > 0 && max_facing_deg <= 90,
-              "max_facing_deg", "must be in (0, 90] deg");
-  RequirePlan(std::isfinite(marker_diameter_mm) && marker_diameter_mm >= 0, "marker_diameter_mm",
-              "must be > 0 mm");
-  CalibrationPlanOptions p;
-  p.trajectory.num_translations = translations;
-  p.trajectory.translation_step_mm = step_mm;
-  p.trajectory.num_orientations = orientations;
-  p.trajectory.tilt_rad = tilt_deg * kDegToRad;
-  p.trajectory.nominal_flange_from_tool = Rigid3::Translation(tcp);
-  p.trajectory.image_margin_px = margin_px;
-  p.trajectory.max_facing_angle_rad = max_facing_deg * kDegToRad;
-  if (marker == "disk") {
-    p.marker.type = TargetType::kDisk;
-    p.marker.diameter_mm = marker_diameter_mm > 0 ? marker_diameter_mm : 6.0;
-  } else if (marker == "sphere") {
-    p.marker.type = TargetType::kSphere;
-    p.marker.diameter_mm = marker_diameter_mm > 0 ? marker_diameter_mm : 10.0;
-  } else {
-    RaiseInputError("marker: expected disk or sphere, got '" + marker + "'");
-  }
-  return p;
-}
-
-RobotProgramOptions ProgramOptions(const std::string& name, const std::string& capture,
-                                   double speed_mm_s, double settle_s, const std::string& header) {
-  const bool name_ok = !name.empty() && name.size() <= 24 &&
-                       std::isalpha(static_cast<unsigned char>(name[0])) != 0 &&
-                       name.find_first_not_of(
-                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTU"
-                           "VWXYZ0123456789_") == std::string::npos;
-  RequirePlan(name_ok, "name",
-              "'" + name + "' must be a letter, then letters, digits or '_', at most 24");
-  RequirePlan(std::isfinite(speed_mm_s) && speed_mm_s > 0, "speed_mm_s", "must be > 0 mm/s");
-  RequirePlan(std::isfinite(settle_s) && settle_s >= 0, "settle_s", "must be >= 0 s");
-  const std::optional<CaptureSignal> signal = ParseCaptureSignal(capture);
-  RequirePlan(signal.has_value(), "capture",
-              "expected operator, handshake or socket, got '" + capture + "'");
-  RobotProgramOptions p;
-  p.name = name;
-  p.speed_mm_s = speed_mm_s;
-  p.settle_s = settle_s;
-  p.capture = *signal;
-  p.header_comments = {header};
-  return p;
-}
-
 py::dict PlanCall(const StereoRig& rig, const std::string& start, const std::string& pose_format,
                   const py::object& tcp_mm, const py::object& robot, int translations,
                   double step_mm, int orientations, double tilt_deg, const std::string& marker,
                   double marker_diameter_mm, double margin_px, double max_facing_deg,
                   double sigma_px, double robot_sigma_mm, double robot_sigma_deg,
-                  const std::string& name, const std::string& capture, double speed_mm_s,
-                  double settle_s) {
+                  const std::string& name, const std::string& capture, const std::string& server,
+                  double speed_mm_s, double settle_s) {
   const SerialChain* chain = RobotByName(robot);
+  CalibrationProgramRequest r;
+  r.translations = translations;
+  r.step_mm = step_mm;
+  r.orientations = orientations;
+  r.tilt_deg = tilt_deg;
   const Eigen::Vector3d tcp = Vector3FromArray(tcp_mm, "tcp_mm");
-  CalibrationPlanOptions plan_options =
-      PlanOptions(translations, step_mm, orientations, tilt_deg, tcp, marker, marker_diameter_mm,
-                  margin_px, max_facing_deg);
+  r.tcp_mm = {tcp.x(), tcp.y(), tcp.z()};
+  r.marker = marker;
+  r.marker_diameter_mm = marker_diameter_mm;
+  r.margin_px = margin_px;
+  r.max_facing_deg = max_facing_deg;
+  r.sigma_px = sigma_px;
+  r.robot_sigma_mm = robot_sigma_mm;
+  r.robot_sigma_deg = robot_sigma_deg;
+  r.name = name;
+  r.capture = capture;
+  r.server = server;
+  r.speed_mm_s = speed_mm_s;
+  r.settle_s = settle_s;
+  CalibrationPlanOptions plan_options = ToCalibrationPlanOptions(r, FieldAsNamed);
   plan_options.robot = chain;
   const PoseFileFormat format = ParsePoseFileFormat(pose_format, "pose_format");
-  if (format.layout == PoseFileFormat::Layout::kJoints)
-    RequirePlan(chain != nullptr, "start", "joint angles need robot='irb2400'");
+  if (format.layout == PoseFileFormat::Layout::kJoints && chain == nullptr)
+    RaiseInputError("start: joint angles need robot='irb2400'");
   const Rigid3 start_pose = ParsePoseString(start, format, "start", PoseFileOptions{chain});
-  CheckPositiveArg("sigma_px", sigma_px, false);
-  CheckPositiveArg("robot_sigma_mm", robot_sigma_mm, true);
-  CheckPositiveArg("robot_sigma_deg", robot_sigma_deg, true);
-  const DesignSigmaOptions sigma_options{
-      .sigma_px = sigma_px, .robot_sigma_mm = robot_sigma_mm, .robot_sigma_deg = robot_sigma_deg};
-  // The CLI's header line of every program.
-  const std::string header =
-      std::to_string(translations) + " translations of " + FormatFixed(step_mm, 3) + " mm, " +
-      std::to_string(orientations) + " tilts of " + FormatFixed(tilt_deg, 3) +
-      " deg about the nominal TCP [" + FormatFixed(tcp.x(), 3) + "," + FormatFixed(tcp.y(), 3) +
-      "," + FormatFixed(tcp.z(), 3) + "] mm; rig " + rig.name;
+  const DesignSigmaOptions sigma_options = ToDesignSigmaOptions(r, FieldAsNamed);
   const RobotProgramOptions program_options =
-      ProgramOptions(name, capture, speed_mm_s, settle_s, header);
+      ToRobotProgramOptions(r, CalibrationProgramHeader(r, rig.name), FieldAsNamed);
   StatusOr<CalibrationProgram> program = Status(StatusCode::kNotFound, "not run");
   std::vector<std::pair<std::string, std::string>> files;
   {
@@ -267,7 +206,9 @@ Keyword arguments: pose_format, tcp_mm (the nominal TCP in the flange frame, mm;
 robot ('irb2400': reachability checked), translations, step_mm, orientations (>= 3), tilt_deg,
 marker, marker_diameter_mm, margin_px, max_facing_deg, sigma_px, robot_sigma_mm,
 robot_sigma_deg (the predicted sigma's noise model), name, capture ('operator', 'handshake',
-'socket'), speed_mm_s, settle_s (the programs).
+'socket'), server (HOST:PORT of tcpcal serve, with capture='socket'), speed_mm_s, settle_s (the
+programs). The checks and their messages are the CLI's (pipeline/calibration_program.h), with
+the argument names.
 
 Returns a dict: poses ((N, 4, 4) base_from_flange, mm), ids, kinds, tcp_sigma_mm and
 tcp_95_radius_mm (the Cramer-Rao bound of the design), programs ({file name: text}: poses.csv,
@@ -292,7 +233,7 @@ void BindController(py::module_& m) {
         py::arg("tilt_deg") = 25.0, py::arg("marker") = "disk", py::arg("marker_diameter_mm") = 0.0,
         py::arg("margin_px") = 20.0, py::arg("max_facing_deg") = 60.0, py::arg("sigma_px") = 0.1,
         py::arg("robot_sigma_mm") = 0.02, py::arg("robot_sigma_deg") = 0.0,
-        py::arg("name") = "tcpcal_calib", py::arg("capture") = "operator",
+        py::arg("name") = "tcpcal_calib", py::arg("capture") = "operator", py::arg("server") = "",
         py::arg("speed_mm_s") = 100.0, py::arg("settle_s") = 0.5);
 }
 

@@ -74,7 +74,7 @@ SimulatedDataset Simulate(uint64_t seed, const std::string& preset, double image
   r.margin_px = margin_px;
   r.max_facing_deg = max_facing_deg;
   // The arguments are named as in Python; the library words the checks.
-  SimulationOptions options = ToSimulationOptions(r, [](const std::string& f) { return f; });
+  SimulationOptions options = ToSimulationOptions(r, FieldAsNamed);
   options.render_images = render_images;
   StatusOr<SimulatedDataset> dataset = Status(StatusCode::kNotFound, "not run");
   {

@@ -252,3 +252,20 @@ def test_simulate_refuses_what_the_cli_refuses_in_the_same_words(work_dir, flag,
     with pytest.raises(tcpcal.InputError) as e:
         tcpcal.simulate(**{kwarg: argument}, render_images=False)
     assert str(e.value) == expected.replace(flag, kwarg)
+
+
+@pytest.mark.parametrize("flag, value, kwarg", [("--orientations", "2", "orientations"),
+                                                ("--speed-mm-s", "0", "speed_mm_s"),
+                                                ("--name", "1abc", "name"),
+                                                ("--server", "10.0.0.1:80", "server")])
+def test_plan_refuses_what_the_cli_refuses_in_the_same_words(flag, value, kwarg):
+    start = "[[1037.526042,0,1384.185389],[0.382683,0,0.923880,0]]"
+    expected = cli_error("plan", "--preset", "paper-2015", "--start", start, "--tcp-mm", "0,0,165",
+                         flag, value)
+    argument = value if kwarg in ("name", "server") else float(value)
+    if kwarg == "orientations":
+        argument = int(value)
+    with pytest.raises(tcpcal.InputError) as e:
+        tcpcal.plan(tcpcal.StereoRig.preset("paper-2015"), start, tcp_mm=[0, 0, 165],
+                    **{kwarg: argument})
+    assert str(e.value) == expected.replace("--capture", "capture").replace(flag, kwarg)

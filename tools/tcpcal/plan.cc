@@ -1,7 +1,7 @@
 // tcpcal plan: the calibration trajectory for a real cell (src/tcpcal/plan/), its predicted TCP
 // sigma, and the robot programs that run it. Flags are in mm, degrees and px; the library works
 // in mm and radians.
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -23,7 +23,6 @@
 #include "tcpcal/robot/irb2400.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
-#include "tcpcal/util/units.h"
 
 namespace tcpcal::cli {
 namespace {
@@ -66,81 +65,34 @@ Rigid3 ParseStart(const PlanCliOptions& o, const SerialChain* robot) {
   return ParsePoseString(o.start, format, "--start", PoseFileOptions{robot});
 }
 
-CalibrationPlanOptions ToPlanOptions(const PlanCliOptions& o) {
-  Require(o.translations >= 0, "--translations", "must be >= 0");
-  Require(o.orientations >= 3, "--orientations",
-          "must be >= 3: the tilts must turn about at least two different lines (1 or 2 tilts "
-          "leave the TCP along their axis undetermined)");
-  Require(std::isfinite(o.step_mm) && o.step_mm > 0, "--step-mm", "must be > 0 mm");
-  Require(std::isfinite(o.tilt_deg) && o.tilt_deg > 0 && o.tilt_deg < 90, "--tilt-deg",
-          "must be in (0, 90) deg");
-  Require(std::isfinite(o.margin_px) && o.margin_px >= 0, "--margin-px", "must be >= 0 px");
-  Require(std::isfinite(o.max_facing_deg) && o.max_facing_deg > 0 && o.max_facing_deg <= 90,
-          "--max-facing-deg", "must be in (0, 90] deg");
-  Require(o.tcp_mm.size() == 3 && std::isfinite(o.tcp_mm[0]) && std::isfinite(o.tcp_mm[1]) &&
-              std::isfinite(o.tcp_mm[2]),
-          "--tcp-mm", "expected X,Y,Z in mm (the nominal TCP in the flange frame)");
-  Require(std::isfinite(o.marker_diameter_mm) && o.marker_diameter_mm >= 0, "--marker-diameter-mm",
-          "must be > 0 mm");
-
-  CalibrationPlanOptions p;
-  p.trajectory.num_translations = o.translations;
-  p.trajectory.translation_step_mm = o.step_mm;
-  p.trajectory.num_orientations = o.orientations;
-  p.trajectory.tilt_rad = o.tilt_deg * kDegToRad;
-  p.trajectory.nominal_flange_from_tool =
-      Rigid3::Translation(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
-  p.trajectory.image_margin_px = o.margin_px;
-  p.trajectory.max_facing_angle_rad = o.max_facing_deg * kDegToRad;
-  if (o.marker == "disk") {
-    p.marker.type = TargetType::kDisk;
-    p.marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 6.0;
-  } else if (o.marker == "sphere") {
-    p.marker.type = TargetType::kSphere;
-    p.marker.diameter_mm = o.marker_diameter_mm > 0 ? o.marker_diameter_mm : 10.0;
-  } else {
-    throw InputError("--marker: expected disk or sphere, got '" + o.marker + "'");
-  }
-  return p;
+// A field of CalibrationProgramRequest as this command's flag: "speed_mm_s" -> "--speed-mm-s".
+std::string PlanFlagOf(const std::string& field) {
+  std::string flag = "--" + field;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
 }
 
-RobotProgramOptions ToProgramOptions(const PlanCliOptions& o, const std::string& header) {
-  RobotProgramOptions p;
-  const bool name_ok = !o.name.empty() && o.name.size() <= 24 &&
-                       std::isalpha(static_cast<unsigned char>(o.name[0])) != 0 &&
-                       o.name.find_first_not_of(
-                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTU"
-                           "VWXYZ0123456789_") == std::string::npos;
-  Require(name_ok, "--name",
-          "'" + o.name + "' must be a letter, then letters, digits or '_', at most 24");
-  Require(std::isfinite(o.speed_mm_s) && o.speed_mm_s > 0, "--speed-mm-s", "must be > 0 mm/s");
-  Require(std::isfinite(o.settle_s) && o.settle_s >= 0, "--settle-s", "must be >= 0 s");
-  const std::optional<CaptureSignal> capture = ParseCaptureSignal(o.capture);
-  Require(capture.has_value(), "--capture",
-          "expected operator, handshake or socket, got '" + o.capture + "'");
-  if (!o.server.empty()) {
-    const size_t colon = o.server.rfind(':');
-    Require(colon != std::string::npos && colon > 0, "--server",
-            "expected HOST:PORT (the address and port of tcpcal serve), got '" + o.server + "'");
-    p.server_host = o.server.substr(0, colon);
-    Require(p.server_host.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                            "0123456789.-") == std::string::npos,
-            "--server", "host '" + p.server_host + "': letters, digits, '.', '-' only");
-    const std::string port = o.server.substr(colon + 1);
-    Require(!port.empty() && port.size() <= 5 &&
-                port.find_first_not_of("0123456789") == std::string::npos && std::stoi(port) >= 1 &&
-                std::stoi(port) <= 65535,
-            "--server", "port '" + port + "': expected 1..65535");
-    p.server_port = std::stoi(port);
-  }
-  Require(o.server.empty() || *capture == CaptureSignal::kSocket, "--server",
-          "needs --capture socket");
-  p.name = o.name;
-  p.speed_mm_s = o.speed_mm_s;
-  p.settle_s = o.settle_s;
-  p.capture = *capture;
-  p.header_comments = {header};
-  return p;
+// The flags as the library's request (pipeline/calibration_program.h), which checks them.
+CalibrationProgramRequest PlanRequest(const PlanCliOptions& o) {
+  CalibrationProgramRequest r;
+  r.translations = o.translations;
+  r.step_mm = o.step_mm;
+  r.orientations = o.orientations;
+  r.tilt_deg = o.tilt_deg;
+  r.tcp_mm = o.tcp_mm;
+  r.marker = o.marker;
+  r.marker_diameter_mm = o.marker_diameter_mm;
+  r.margin_px = o.margin_px;
+  r.max_facing_deg = o.max_facing_deg;
+  r.sigma_px = o.sigma_px;
+  r.robot_sigma_mm = o.robot_sigma_mm;
+  r.robot_sigma_deg = o.robot_sigma_deg;
+  r.name = o.name;
+  r.capture = o.capture;
+  r.server = o.server;
+  r.speed_mm_s = o.speed_mm_s;
+  r.settle_s = o.settle_s;
+  return r;
 }
 
 int RunPlan(const PlanCliOptions& o) {
@@ -151,30 +103,19 @@ int RunPlan(const PlanCliOptions& o) {
   }
   const SerialChain* robot_ptr = robot ? &*robot : nullptr;
   const StereoRig rig = SelectStereoRig(o.preset, o.rig_path, o.extrinsics_path);
-  CalibrationPlanOptions plan_options = ToPlanOptions(o);
+  const CalibrationProgramRequest request = PlanRequest(o);
+  CalibrationPlanOptions plan_options = ToCalibrationPlanOptions(request, PlanFlagOf);
   plan_options.robot = robot_ptr;
   const Rigid3 start = ParseStart(o, robot_ptr);
-
-  Require(std::isfinite(o.sigma_px) && o.sigma_px > 0, "--sigma-px", "must be > 0 px");
-  Require(std::isfinite(o.robot_sigma_mm) && o.robot_sigma_mm >= 0, "--robot-sigma-mm",
-          "must be >= 0 mm");
-  Require(std::isfinite(o.robot_sigma_deg) && o.robot_sigma_deg >= 0, "--robot-sigma-deg",
-          "must be >= 0 deg");
-  const DesignSigmaOptions sigma_options{.sigma_px = o.sigma_px,
-                                         .robot_sigma_mm = o.robot_sigma_mm,
-                                         .robot_sigma_deg = o.robot_sigma_deg};
+  const DesignSigmaOptions sigma_options = ToDesignSigmaOptions(request, PlanFlagOf);
   // Every failure comes from the user's start pose, rig or design: bad input, exit 2.
   const StatusOr<CalibrationProgram> program =
       PlanCalibrationProgram(rig, start, plan_options, sigma_options);
   if (!program.ok()) throw InputError("plan: " + program.status().message());
   const CalibrationPlan* plan = &program->plan;
   const DesignSigma* sigma = &program->sigma;
-  const std::string header =
-      std::to_string(o.translations) + " translations of " + FormatFixed(o.step_mm, 3) + " mm, " +
-      std::to_string(o.orientations) + " tilts of " + FormatFixed(o.tilt_deg, 3) +
-      " deg about the nominal TCP [" + FormatFixed(o.tcp_mm[0], 3) + "," +
-      FormatFixed(o.tcp_mm[1], 3) + "," + FormatFixed(o.tcp_mm[2], 3) + "] mm; rig " + rig.name;
-  const RobotProgramOptions program_options = ToProgramOptions(o, header);
+  const RobotProgramOptions program_options =
+      ToRobotProgramOptions(request, CalibrationProgramHeader(request, rig.name), PlanFlagOf);
 
   std::vector<std::pair<std::string, std::string>> files;
   if (!o.out_dir.empty()) {

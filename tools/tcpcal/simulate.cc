@@ -49,7 +49,7 @@ struct SimulateOptions {
 };
 
 // A field of SimulationRequest as this command's flag: "tilt_deg" -> "--tilt-deg".
-std::string FlagOf(const std::string& field) {
+std::string SimulateFlagOf(const std::string& field) {
   if (field == "image_noise_dn") return "--image-noise";
   std::string flags;
   size_t begin = 0;
@@ -95,7 +95,7 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   r.marker_diameter_mm = o.marker_diameter_mm;
   r.margin_px = o.margin_px;
   r.max_facing_deg = o.max_facing_deg;
-  SimulationOptions s = ToSimulationOptions(r, FlagOf);
+  SimulationOptions s = ToSimulationOptions(r, SimulateFlagOf);
   s.scene = ToSceneOptions(o.scene, s.cell.markers.front().type);
   return s;
 }

@@ -1,6 +1,125 @@
 #include "tcpcal/pipeline/calibration_program.h"
 
+#include <cctype>
+#include <cmath>
+#include <optional>
+
+#include "tcpcal/util/check.h"
+#include "tcpcal/util/input_error.h"
+#include "tcpcal/util/number_format.h"
+#include "tcpcal/util/units.h"
+
 namespace tcpcal {
+namespace {
+
+bool IsProgramName(const std::string& name) {
+  return !name.empty() && name.size() <= 24 &&
+         std::isalpha(static_cast<unsigned char>(name[0])) != 0 &&
+         name.find_first_not_of(
+             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTU"
+             "VWXYZ0123456789_") == std::string::npos;
+}
+
+// HOST:PORT of tcpcal serve into the options.
+void SetServer(const std::string& server, const FieldName& name, RobotProgramOptions* p) {
+  const size_t colon = server.rfind(':');
+  RequireField(colon != std::string::npos && colon > 0, name, "server",
+               "expected HOST:PORT (the address and port of tcpcal serve), got '" + server + "'");
+  p->server_host = server.substr(0, colon);
+  RequireField(
+      p->server_host.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                       "0123456789.-") == std::string::npos,
+      name, "server", "host '" + p->server_host + "': letters, digits, '.', '-' only");
+  const std::string port = server.substr(colon + 1);
+  RequireField(!port.empty() && port.size() <= 5 &&
+                   port.find_first_not_of("0123456789") == std::string::npos &&
+                   std::stoi(port) >= 1 && std::stoi(port) <= 65535,
+               name, "server", "port '" + port + "': expected 1..65535");
+  p->server_port = std::stoi(port);
+}
+
+}  // namespace
+
+CalibrationPlanOptions ToCalibrationPlanOptions(const CalibrationProgramRequest& r,
+                                                const FieldName& name) {
+  RequireField(r.translations >= 0, name, "translations", "must be >= 0");
+  RequireField(r.orientations >= 3, name, "orientations",
+               "must be >= 3: the tilts must turn about at least two different lines (1 or 2 "
+               "tilts leave the TCP along their axis undetermined)");
+  RequireField(std::isfinite(r.step_mm) && r.step_mm > 0, name, "step_mm", "must be > 0 mm");
+  RequireField(std::isfinite(r.tilt_deg) && r.tilt_deg > 0 && r.tilt_deg < 90, name, "tilt_deg",
+               "must be in (0, 90) deg");
+  RequireField(std::isfinite(r.margin_px) && r.margin_px >= 0, name, "margin_px",
+               "must be >= 0 px");
+  RequireField(std::isfinite(r.max_facing_deg) && r.max_facing_deg > 0 && r.max_facing_deg <= 90,
+               name, "max_facing_deg", "must be in (0, 90] deg");
+  RequireField(r.tcp_mm.size() == 3 && std::isfinite(r.tcp_mm[0]) && std::isfinite(r.tcp_mm[1]) &&
+                   std::isfinite(r.tcp_mm[2]),
+               name, "tcp_mm", "expected X,Y,Z in mm (the nominal TCP in the flange frame)");
+  RequireField(std::isfinite(r.marker_diameter_mm) && r.marker_diameter_mm >= 0, name,
+               "marker_diameter_mm", "must be > 0 mm");
+  CalibrationPlanOptions p;
+  p.trajectory.num_translations = r.translations;
+  p.trajectory.translation_step_mm = r.step_mm;
+  p.trajectory.num_orientations = r.orientations;
+  p.trajectory.tilt_rad = r.tilt_deg * kDegToRad;
+  p.trajectory.nominal_flange_from_tool =
+      Rigid3::Translation(Eigen::Vector3d(r.tcp_mm[0], r.tcp_mm[1], r.tcp_mm[2]));
+  p.trajectory.image_margin_px = r.margin_px;
+  p.trajectory.max_facing_angle_rad = r.max_facing_deg * kDegToRad;
+  if (r.marker == "disk") {
+    p.marker.type = TargetType::kDisk;
+    p.marker.diameter_mm = r.marker_diameter_mm > 0 ? r.marker_diameter_mm : 6.0;
+  } else if (r.marker == "sphere") {
+    p.marker.type = TargetType::kSphere;
+    p.marker.diameter_mm = r.marker_diameter_mm > 0 ? r.marker_diameter_mm : 10.0;
+  } else {
+    throw InputError(name("marker") + ": expected disk or sphere, got '" + r.marker + "'");
+  }
+  return p;
+}
+
+DesignSigmaOptions ToDesignSigmaOptions(const CalibrationProgramRequest& r, const FieldName& name) {
+  RequireField(std::isfinite(r.sigma_px) && r.sigma_px > 0, name, "sigma_px", "must be > 0 px");
+  RequireField(std::isfinite(r.robot_sigma_mm) && r.robot_sigma_mm >= 0, name, "robot_sigma_mm",
+               "must be >= 0 mm");
+  RequireField(std::isfinite(r.robot_sigma_deg) && r.robot_sigma_deg >= 0, name, "robot_sigma_deg",
+               "must be >= 0 deg");
+  return {.sigma_px = r.sigma_px,
+          .robot_sigma_mm = r.robot_sigma_mm,
+          .robot_sigma_deg = r.robot_sigma_deg};
+}
+
+RobotProgramOptions ToRobotProgramOptions(const CalibrationProgramRequest& r,
+                                          const std::string& header, const FieldName& name) {
+  RobotProgramOptions p;
+  RequireField(IsProgramName(r.name), name, "name",
+               "'" + r.name + "' must be a letter, then letters, digits or '_', at most 24");
+  RequireField(std::isfinite(r.speed_mm_s) && r.speed_mm_s > 0, name, "speed_mm_s",
+               "must be > 0 mm/s");
+  RequireField(std::isfinite(r.settle_s) && r.settle_s >= 0, name, "settle_s", "must be >= 0 s");
+  const std::optional<CaptureSignal> capture = ParseCaptureSignal(r.capture);
+  RequireField(capture.has_value(), name, "capture",
+               "expected operator, handshake or socket, got '" + r.capture + "'");
+  if (!r.server.empty()) SetServer(r.server, name, &p);
+  RequireField(r.server.empty() || *capture == CaptureSignal::kSocket, name, "server",
+               "needs " + name("capture") + " socket");
+  p.name = r.name;
+  p.speed_mm_s = r.speed_mm_s;
+  p.settle_s = r.settle_s;
+  p.capture = *capture;
+  p.header_comments = {header};
+  return p;
+}
+
+std::string CalibrationProgramHeader(const CalibrationProgramRequest& r,
+                                     const std::string& rig_name) {
+  TCPCAL_CHECK(r.tcp_mm.size() == 3);
+  return std::to_string(r.translations) + " translations of " + FormatFixed(r.step_mm, 3) +
+         " mm, " + std::to_string(r.orientations) + " tilts of " + FormatFixed(r.tilt_deg, 3) +
+         " deg about the nominal TCP [" + FormatFixed(r.tcp_mm[0], 3) + "," +
+         FormatFixed(r.tcp_mm[1], 3) + "," + FormatFixed(r.tcp_mm[2], 3) + "] mm; rig " + rig_name;
+}
 
 StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const Rigid3& start,
                                                     const CalibrationPlanOptions& plan_options,

@@ -12,6 +12,7 @@
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/plan/calibration_plan.h"
 #include "tcpcal/plan/design_sigma.h"
+#include "tcpcal/util/field_name.h"
 #include "tcpcal/util/status.h"
 
 namespace tcpcal {
@@ -29,6 +30,52 @@ struct CalibrationProgram {
 StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const Rigid3& start,
                                                     const CalibrationPlanOptions& plan_options,
                                                     const DesignSigmaOptions& sigma_options);
+
+// `tcpcal plan`'s settings as a user gives them (mm, degrees, counts, names; the flags of the CLI
+// and the keyword arguments of tcpcal.plan), checked and turned into the options above by the
+// To* functions below: every bad value is an InputError naming its field as the caller calls it
+// (util/field_name.h), so the library's CHECKs never fire on user input.
+struct CalibrationProgramRequest {
+  int translations = 6;         // pure translations, >= 0
+  double step_mm = 15.0;        // their step, > 0
+  int orientations = 6;         // tilts, >= 3 (1 or 2 leave the TCP along their axis undetermined)
+  double tilt_deg = 25.0;       // in (0, 90)
+  std::vector<double> tcp_mm;   // the nominal TCP in the flange frame, X, Y, Z mm, finite
+  std::string marker = "disk";  // disk or sphere
+  double marker_diameter_mm = 0.0;  // >= 0; 0: 6 mm for a disk, 10 mm for a sphere
+  double margin_px = 20.0;          // >= 0
+  double max_facing_deg = 60.0;     // in (0, 90]
+  double sigma_px = 0.1;            // > 0, the predicted sigma's noise model
+  double robot_sigma_mm = 0.02;     // >= 0
+  double robot_sigma_deg = 0.0;     // >= 0
+  // The programs: NAME (a letter, then letters, digits or '_', at most 24), how each pose's
+  // capture is signalled (operator, handshake or socket), with socket the server HOST:PORT
+  // (empty: the default), the speed (> 0 mm/s) and settling time (>= 0 s).
+  std::string name = "tcpcal_calib";
+  std::string capture = "operator";
+  std::string server;
+  double speed_mm_s = 100.0;
+  double settle_s = 0.5;
+};
+
+// The planner's options (robot and up direction at their defaults). Throws InputError for a
+// count, length or angle out of range, a tcp_mm that is not three finite numbers, an unknown
+// marker.
+CalibrationPlanOptions ToCalibrationPlanOptions(const CalibrationProgramRequest& request,
+                                                const FieldName& name);
+// The predicted sigma's noise model. Throws InputError for a sigma out of range.
+DesignSigmaOptions ToDesignSigmaOptions(const CalibrationProgramRequest& request,
+                                        const FieldName& name);
+// The programs' options, with `header` as their comment line. Throws InputError for a bad
+// name, speed, settling time, capture signal, or server (not HOST:PORT, a host of other
+// characters than letters, digits, '.' and '-', a port outside 1..65535, or given without
+// capture socket).
+RobotProgramOptions ToRobotProgramOptions(const CalibrationProgramRequest& request,
+                                          const std::string& header, const FieldName& name);
+// The comment line every program starts with: "6 translations of 15.000 mm, 6 tilts of 25.000
+// deg about the nominal TCP [0.000,0.000,165.000] mm; rig NAME". CHECKs three tcp_mm.
+std::string CalibrationProgramHeader(const CalibrationProgramRequest& request,
+                                     const std::string& rig_name);
 
 // (file name, contents) of poses.csv (ABB convention), NAME.mod, NAME.src and NAME.script,
 // NAME = options.name; all generated before any is written.

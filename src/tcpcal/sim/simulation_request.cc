@@ -11,13 +11,7 @@
 namespace tcpcal {
 namespace {
 
-// InputError "NAME: WHAT, got VALUE" unless `ok` (the CLI's wording of a flag's range).
-void RequireField(bool ok, const RequestFieldName& name, const std::string& field,
-                  const std::string& what, double value) {
-  if (!ok) throw InputError(name(field) + ": " + what + ", got " + std::to_string(value));
-}
-
-void RequireFiniteVector(const Eigen::Vector3d& v, const RequestFieldName& name,
+void RequireFiniteVector(const Eigen::Vector3d& v, const FieldName& name,
                          const std::string& field) {
   for (int i = 0; i < 3; ++i)
     RequireField(std::isfinite(v[i]), name, field, "must be finite", v[i]);
@@ -26,7 +20,7 @@ void RequireFiniteVector(const Eigen::Vector3d& v, const RequestFieldName& name,
 bool AtLeast(double x, double lo) { return std::isfinite(x) && x >= lo; }
 
 // Every range of the request, in the order the CLI has always checked its flags.
-void CheckRequest(const SimulationRequest& r, const RequestFieldName& name) {
+void CheckRequest(const SimulationRequest& r, const FieldName& name) {
   RequireField(AtLeast(r.image_noise_dn, 0), name, "image_noise_dn", "must be >= 0 DN",
                r.image_noise_dn);
   RequireField(AtLeast(r.blur_px, 0), name, "blur_px", "must be >= 0 px", r.blur_px);
@@ -62,7 +56,7 @@ void CheckRequest(const SimulationRequest& r, const RequestFieldName& name) {
 }
 
 // The tool's targets: the preset, with the disk tool's target as the request makes it.
-std::vector<ToolTarget> RequestTargets(const SimulationRequest& r, const RequestFieldName& name) {
+std::vector<ToolTarget> RequestTargets(const SimulationRequest& r, const FieldName& name) {
   std::vector<ToolTarget> markers = ToolPresetTargets(r.tool);
   if (markers.empty())
     throw InputError(name("tool") + ": expected one of " + ToolPresetNames() + ", got '" + r.tool +
@@ -90,7 +84,7 @@ std::vector<ToolTarget> RequestTargets(const SimulationRequest& r, const Request
 
 }  // namespace
 
-SimulationOptions ToSimulationOptions(const SimulationRequest& r, const RequestFieldName& name) {
+SimulationOptions ToSimulationOptions(const SimulationRequest& r, const FieldName& name) {
   CheckRequest(r, name);
   SimulationOptions s;
   s.seed = r.seed;

@@ -7,11 +7,11 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <functional>
 #include <string>
 
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/field_name.h"
 
 namespace tcpcal {
 
@@ -51,15 +51,9 @@ struct SimulationRequest {
   double max_facing_deg = 60.0;  // largest disk normal to camera angle, in (0, 90]
 };
 
-// How a caller names a field of SimulationRequest in a message: given the field's name
-// ("tilt_deg"; two fields as "translations/orientations"), the caller's word for it
-// ("--tilt-deg" for the CLI).
-using RequestFieldName = std::function<std::string(const std::string& field)>;
-
 // The library options (render, scene and the rest at their defaults). Throws InputError
-// "NAME: WHAT, got VALUE" (NAME = name(field)) for a value out of its range above, an unknown
-// tool or marker, and a marker or marker diameter with a tool other than "disk".
-SimulationOptions ToSimulationOptions(const SimulationRequest& request,
-                                      const RequestFieldName& name);
+// "NAME: WHAT, got VALUE" (NAME = name(field), util/field_name.h) for a value out of its range
+// above, an unknown tool or marker, and a marker or marker diameter with a tool other than "disk".
+SimulationOptions ToSimulationOptions(const SimulationRequest& request, const FieldName& name);
 
 }  // namespace tcpcal
