@@ -269,3 +269,23 @@ def test_plan_refuses_what_the_cli_refuses_in_the_same_words(flag, value, kwarg)
         tcpcal.plan(tcpcal.StereoRig.preset("paper-2015"), start, tcp_mm=[0, 0, 165],
                     **{kwarg: argument})
     assert str(e.value) == expected.replace("--capture", "capture").replace(flag, kwarg)
+
+
+def test_the_tool_frame_of_three_targets_matches_the_cli(work_dir):
+    folder = work_dir / "three_disks"
+    run_cli("simulate", "--out", folder, "--seed", 9, "--tool", "three-disks",
+            "--tool-rotation-deg", "0,0,30")
+    _, out, _ = run_cli("calibrate", folder, "--json")
+    expected = json.loads(out)
+    result = tcpcal.calibrate_dataset(folder)
+    frame = result.tool_frame
+    assert frame is not None and frame["observability"] == expected["tool_frame"]["frame"]
+    declared = expected["tool_frame"]["declared_flange_from_tool"]
+    np.testing.assert_allclose(frame["flange_from_tool"][:3, 3], declared["translation_mm"],
+                               rtol=0, atol=TOL_MM)
+    w, x, y, z = declared["rotation_wxyz"]
+    r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    np.testing.assert_allclose(frame["flange_from_tool"][:3, :3], r, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(result.tcp_mm, expected["tcp_mm"], rtol=0, atol=TOL_MM)
