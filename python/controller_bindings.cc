@@ -24,19 +24,16 @@ py::object ToolDataCall(const py::object& tcp_mm, const py::object& rotation,
   const Eigen::Vector3d t = Vector3FromArray(tcp_mm, "tcp_mm");
   const Eigen::Quaterniond q =
       rotation.is_none() ? Eigen::Quaterniond::Identity() : RotationFromArray(rotation, "rotation");
-  if (kuka_tool < 1 || kuka_tool > 16) RaiseInputError("kuka_tool: must be in 1..16");
-  if (fanuc_utool < 1 || fanuc_utool > 10) RaiseInputError("fanuc_utool: must be in 1..10");
-  if (yaskawa_tool < 0 || yaskawa_tool > 63) RaiseInputError("yaskawa_tool: must be in 0..63");
-  if (!std::isfinite(mass_kg)) RaiseInputError("mass_kg: must be finite");
-  ToolDataOptions options;
-  options.abb_name = abb_name;
-  options.abb_existing_tooldata = abb_tooldata;
-  options.abb_mass_kg = mass_kg;
-  options.abb_cog_mm = Vector3FromArray(cog_mm, "cog_mm");
-  options.kuka_tool_number = kuka_tool;
-  options.kuka_tool_along_x = kuka_x_forward;
-  options.fanuc_utool_number = fanuc_utool;
-  options.yaskawa_tool_number = yaskawa_tool;
+  ToolDataRequest r;
+  r.abb_name = abb_name;
+  r.abb_tooldata = abb_tooldata;
+  r.mass_kg = mass_kg;
+  r.cog_mm = Vector3FromArray(cog_mm, "cog_mm");
+  r.kuka_tool = kuka_tool;
+  r.kuka_x_forward = kuka_x_forward;
+  r.fanuc_utool = fanuc_utool;
+  r.yaskawa_tool = yaskawa_tool;
+  const ToolDataOptions options = ToToolDataOptions(r, FieldAsNamed);
   const ToolData d = FormatToolData(Rigid3(q, t), options);
   if (vendor.is_none()) {
     py::dict all;

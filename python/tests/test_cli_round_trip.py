@@ -289,3 +289,14 @@ def test_the_tool_frame_of_three_targets_matches_the_cli(work_dir):
                   [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
     np.testing.assert_allclose(frame["flange_from_tool"][:3, :3], r, rtol=0, atol=1e-12)
     np.testing.assert_allclose(result.tcp_mm, expected["tcp_mm"], rtol=0, atol=TOL_MM)
+
+
+@pytest.mark.parametrize("flag, value, kwarg", [("--kuka-tool", "17", "kuka_tool"),
+                                                ("--yaskawa-tool", "-1", "yaskawa_tool"),
+                                                ("--mass-kg", "0", "mass_kg")])
+def test_tool_data_refuses_what_the_cli_refuses_in_the_same_words(flag, value, kwarg):
+    expected = cli_error("tooldata", "--tcp-mm", "0,0,100", flag, value)
+    argument = float(value) if kwarg == "mass_kg" else int(value)
+    with pytest.raises(tcpcal.InputError) as e:
+        tcpcal.tool_data([0, 0, 100], **{kwarg: argument})
+    assert str(e.value) == expected.replace(flag, kwarg)

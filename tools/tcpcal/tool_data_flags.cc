@@ -1,8 +1,6 @@
 #include "tool_data_flags.h"
 
-#include <cmath>
-
-#include "tcpcal/util/input_error.h"
+#include <algorithm>
 
 namespace tcpcal::cli {
 
@@ -27,25 +25,28 @@ void AddToolDataFlags(CLI::App* cmd, ToolDataFlags& f) {
       ->capture_default_str();
 }
 
+namespace {
+
+// A field of ToolDataRequest as its flag: "kuka_tool" -> "--kuka-tool".
+std::string ToolDataFlagOf(const std::string& field) {
+  std::string flag = "--" + field;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
+}  // namespace
+
 ToolDataOptions ToToolDataOptions(const ToolDataFlags& f) {
-  if (f.kuka_tool < 1 || f.kuka_tool > 16) throw InputError("--kuka-tool: must be in 1..16");
-  if (f.fanuc_utool < 1 || f.fanuc_utool > 10) throw InputError("--fanuc-utool: must be in 1..10");
-  if (f.yaskawa_tool < 0 || f.yaskawa_tool > 63)
-    throw InputError("--yaskawa-tool: must be in 0..63");
-  if (!std::isfinite(f.mass_kg)) throw InputError("--mass-kg: must be finite");
-  for (double v : f.cog_mm) {
-    if (!std::isfinite(v)) throw InputError("--cog-mm: must be finite");
-  }
-  ToolDataOptions options;
-  options.abb_name = f.abb_name;
-  options.abb_existing_tooldata = f.abb_tooldata;
-  options.abb_mass_kg = f.mass_kg;
-  options.abb_cog_mm = Eigen::Vector3d(f.cog_mm[0], f.cog_mm[1], f.cog_mm[2]);
-  options.kuka_tool_number = f.kuka_tool;
-  options.kuka_tool_along_x = f.kuka_x_forward;
-  options.fanuc_utool_number = f.fanuc_utool;
-  options.yaskawa_tool_number = f.yaskawa_tool;
-  return options;
+  ToolDataRequest r;
+  r.abb_tooldata = f.abb_tooldata;
+  r.abb_name = f.abb_name;
+  r.mass_kg = f.mass_kg;
+  r.cog_mm = Eigen::Vector3d(f.cog_mm[0], f.cog_mm[1], f.cog_mm[2]);
+  r.kuka_tool = f.kuka_tool;
+  r.kuka_x_forward = f.kuka_x_forward;
+  r.fanuc_utool = f.fanuc_utool;
+  r.yaskawa_tool = f.yaskawa_tool;
+  return tcpcal::ToToolDataOptions(r, ToolDataFlagOf);
 }
 
 std::vector<std::pair<std::string, std::string>> ToolDataSnippets(const ToolData& d) {

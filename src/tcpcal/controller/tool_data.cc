@@ -215,4 +215,23 @@ std::string ToolDataText(const ToolData& tool_data) {
          tool_data.yaskawa + "\n" + "UR       " + tool_data.ur + "\n";
 }
 
+ToolDataOptions ToToolDataOptions(const ToolDataRequest& r, const FieldName& name) {
+  RequireField(r.kuka_tool >= 1 && r.kuka_tool <= 16, name, "kuka_tool", "must be in 1..16");
+  RequireField(r.fanuc_utool >= 1 && r.fanuc_utool <= 10, name, "fanuc_utool", "must be in 1..10");
+  RequireField(r.yaskawa_tool >= 0 && r.yaskawa_tool <= 63, name, "yaskawa_tool",
+               "must be in 0..63");
+  RequireField(std::isfinite(r.mass_kg), name, "mass_kg", "must be finite");
+  RequireField(r.cog_mm.allFinite(), name, "cog_mm", "must be finite");
+  ToolDataOptions options;
+  options.abb_name = r.abb_name;
+  options.abb_existing_tooldata = r.abb_tooldata;
+  options.abb_mass_kg = r.mass_kg;
+  options.abb_cog_mm = r.cog_mm;
+  options.kuka_tool_number = r.kuka_tool;
+  options.kuka_tool_along_x = r.kuka_x_forward;
+  options.fanuc_utool_number = r.fanuc_utool;
+  options.yaskawa_tool_number = r.yaskawa_tool;
+  return options;
+}
+
 }  // namespace tcpcal

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "tcpcal/geometry/rigid3.h"
+#include "tcpcal/util/field_name.h"
 
 namespace tcpcal {
 
@@ -53,6 +54,24 @@ struct ToolDataOptions {
   // first; mass <= 0 and bad existing tooldata are InputErrors of FormatToolData).
   void Check() const;
 };
+
+// The tool-data settings as a user gives them (the flags of `tcpcal tooldata` and `calibrate`,
+// the keyword arguments of tcpcal.tool_data), checked by ToToolDataOptions below.
+struct ToolDataRequest {
+  std::string abb_tooldata;  // existing tooldata: only its tframe is replaced
+  std::string abb_name = ToolDataOptions{}.abb_name;
+  double mass_kg = ToolDataOptions{}.abb_mass_kg;
+  Eigen::Vector3d cog_mm = Eigen::Vector3d::Zero();
+  int kuka_tool = 1;  // 1..16
+  bool kuka_x_forward = false;
+  int fanuc_utool = 1;   // 1..10
+  int yaskawa_tool = 0;  // 0..63
+};
+
+// The options. Throws InputError "NAME: ..." (NAME = name(field), util/field_name.h) for an
+// out-of-range tool number or a non-finite load (mass <= 0 and a malformed existing tooldata
+// are FormatToolData's InputErrors).
+ToolDataOptions ToToolDataOptions(const ToolDataRequest& request, const FieldName& name);
 
 struct ToolData {
   std::string abb;      // the RAPID declaration, ending in ';'

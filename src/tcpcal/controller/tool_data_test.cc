@@ -143,5 +143,36 @@ TEST(ToolData, RefusesWhatTheControllerRefuses) {
   EXPECT_THAT(error("", 1.0, "1tool"), HasSubstr("name '1tool' is no RAPID identifier"));
 }
 
+// The user's settings: converted as given, a bad one named as the caller names its field.
+TEST(ToolDataRequestTest, ConvertsAndNamesBadFieldsAsTheCaller) {
+  ToolDataRequest r;
+  r.kuka_tool = 3;
+  r.kuka_x_forward = true;
+  r.mass_kg = 2.5;
+  r.cog_mm = Eigen::Vector3d(1, 2, 3);
+  const auto bracketed = [](const std::string& field) { return "<" + field + ">"; };
+  const ToolDataOptions o = ToToolDataOptions(r, bracketed);
+  EXPECT_EQ(o.kuka_tool_number, 3);
+  EXPECT_TRUE(o.kuka_tool_along_x);
+  EXPECT_EQ(o.abb_mass_kg, 2.5);
+  EXPECT_EQ(o.abb_cog_mm, Eigen::Vector3d(1, 2, 3));
+  const auto message = [&](const ToolDataRequest& bad) {
+    try {
+      ToToolDataOptions(bad, bracketed);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  r.kuka_tool = 17;
+  EXPECT_EQ(message(r), "<kuka_tool>: must be in 1..16");
+  r.kuka_tool = 1;
+  r.yaskawa_tool = 64;
+  EXPECT_EQ(message(r), "<yaskawa_tool>: must be in 0..63");
+  r.yaskawa_tool = 0;
+  r.cog_mm.y() = std::nan("");
+  EXPECT_EQ(message(r), "<cog_mm>: must be finite");
+}
+
 }  // namespace
 }  // namespace tcpcal
