@@ -13,6 +13,7 @@
 #include "tcpcal/pipeline/dataset_calibration.h"
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/sim/testing/simulate_or_die.h"
+#include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/testing/fresh_dir.h"
 #include "tcpcal/util/units.h"
 
@@ -103,6 +104,48 @@ TEST(PredictTcpTargetTest, CovarianceMatchesTheScatterOfTheTrueImages) {
   EXPECT_NEAR(sum_right / kTrials, 2.0, 0.15);
 }
 
+// A target off the TCP is placed by the tool frame: exact frame, exact projections; the
+// frame's rotation uncertainty widens the prediction by its lever arm.
+TEST(PredictToolTargetTest, ExactFramePredictsTheTrueProjectionsAndRotationWidensIt) {
+  const StartPose s = PaperStartPose();
+  const std::vector<ToolTarget> targets = ThreeDiskToolTargets();
+  ToolFrameEstimate frame;
+  frame.flange_from_tool =
+      Rigid3::FromRotationVector(Eigen::Vector3d(0.0, 0.0, 0.4), s.tcp_in_flange);
+  frame.sensor_from_base = s.sensor_from_base;
+  TcpEstimate tcp;
+  tcp.tcp_in_flange = s.tcp_in_flange;
+  tcp.sensor_from_base = s.sensor_from_base;
+  const std::vector<TargetPrediction> p =
+      PredictTargets(PaperRig(), tcp, frame, targets, s.base_from_flange, NoiseModel{}, 0.5);
+  ASSERT_EQ(p.size(), targets.size());
+  for (size_t k = 0; k < targets.size(); ++k) {
+    SCOPED_TRACE(targets[k].id);
+    EXPECT_EQ(p[k].target_id, targets[k].id);
+    const Eigen::Vector3d in_sensor =
+        s.sensor_from_base * (s.base_from_flange * (frame.flange_from_tool * targets[k].p_in_tool));
+    ASSERT_TRUE(p[k].left);
+    EXPECT_LT((p[k].left->center_px - *PaperRig().left.Project(in_sensor)).norm(), 1e-9);
+  }
+  // Without a frame, the TCP target alone.
+  EXPECT_EQ(
+      PredictTargets(PaperRig(), tcp, std::nullopt, targets, s.base_from_flange, NoiseModel{}, 0.5)
+          .size(),
+      1u);
+  // 1 deg of rotation sigma about every axis: a target 20 mm off the TCP moves ~0.35 mm, some
+  // pixels at the paper's scale; the TCP target itself does not.
+  const double sigma_rad = 1.0 * kDegToRad;
+  frame.flange_from_tool_covariance.topLeftCorner<3, 3>() =
+      sigma_rad * sigma_rad * Eigen::Matrix3d::Identity();
+  const TargetPrediction wide =
+      PredictToolTarget(PaperRig(), frame, targets[1], s.base_from_flange, NoiseModel{}, 0.5);
+  const TargetPrediction at_tcp =
+      PredictToolTarget(PaperRig(), frame, targets[0], s.base_from_flange, NoiseModel{}, 0.5);
+  EXPECT_GT(wide.left->covariance_px2.trace(), 2.0 * 0.25 + 1.0);
+  ASSERT_EQ(targets[0].p_in_tool, Eigen::Vector3d::Zero());
+  EXPECT_NEAR(at_tcp.left->covariance_px2.trace(), 2.0 * 0.25, 1e-9);
+}
+
 TEST(RobotPredictionOptionsTest, DefaultsAreValid) {
   RobotPredictionOptions options;
   options.Check();
@@ -156,6 +199,53 @@ TEST(ApplyRobotPredictionTest, ATwinPickedWhileTheTargetIsHiddenIsRefused) {
   bool noted = false;
   for (const std::string& n : with->dataset.notes)
     noted = noted || n.rfind("robot prediction", 0) == 0;
+  EXPECT_TRUE(noted);
+  const Eigen::Vector3d error =
+      with->Result().tcp_in_flange - sim.cell.gt_flange_from_tool.translation;
+  EXPECT_LT(error.norm(), 0.2) << error.transpose();
+  std::filesystem::remove_all(dir);
+}
+
+// Seed 16 of the cluttered cell (bench/cluttered_scenes): a round part on the tool of the
+// target's size and facing makes 8 of the 12 poses ambiguous; the 4 left are too few for a
+// first solve. The robot's consistency across poses tells the target from the twin at every
+// one of them, so all 12 are used and none is off the target.
+TEST(ApplyRobotPredictionTest, TwinsAtMostPosesAreResolvedByTheRobotsConsistency) {
+  SimulationOptions o;
+  o.seed = 16;
+  o.scene.kind = SceneKind::kCluttered;
+  o.scene.occlusion_fraction = 0.0;
+  const SimulatedDataset sim = SimulateOrDie(o);
+  const std::filesystem::path dir = FreshTestDir("robot_prediction_consistency");
+  WriteDataset(sim, dir);
+  DatasetCalibrationOptions options;
+  options.noise.robot_sigma_mm = 0.02;
+  options.noise.robot_sigma_deg = 0.002;
+
+  options.robot_prediction.resolve_by_consistency = false;
+  const StatusOr<DatasetCalibration> without = CalibrateDataset(dir, options);
+  ASSERT_FALSE(without.ok()) << "the scene no longer has the twins this test is about";
+  EXPECT_EQ(without.status().code(), StatusCode::kDegenerate) << without.status().ToString();
+
+  options.robot_prediction.resolve_by_consistency = true;
+  const StatusOr<DatasetCalibration> with = CalibrateDataset(dir, options);
+  ASSERT_TRUE(with.ok()) << with.status().ToString();
+  const RobotPredictionSummary& summary = with->robot_prediction;
+  EXPECT_TRUE(summary.consistency_ran);
+  EXPECT_EQ(summary.resolved.size(), 8u) << summary.consistency_note;
+  EXPECT_TRUE(summary.consistency_note.empty()) << summary.consistency_note;
+  EXPECT_EQ(with->dataset.Samples().size(), 12u);
+  EXPECT_LT(WorstUsedCentreErrorPx(with->dataset, sim), 1.0);
+  // A resolved pose was measured again at its consistent pair: chosen by that prediction.
+  for (const DatasetPose& pose : with->dataset.poses) {
+    if (std::find(summary.resolved.begin(), summary.resolved.end(), pose.pose.id) ==
+        summary.resolved.end())
+      continue;
+    EXPECT_EQ(pose.targets.front().evidence, IdentificationEvidence::kPrediction) << pose.pose.id;
+  }
+  bool noted = false;
+  for (const std::string& n : with->dataset.notes)
+    noted = noted || n.rfind("robot consistency: 8 ambiguous poses, 8 resolved", 0) == 0;
   EXPECT_TRUE(noted);
   const Eigen::Vector3d error =
       with->Result().tcp_in_flange - sim.cell.gt_flange_from_tool.translation;
