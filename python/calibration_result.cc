@@ -212,6 +212,9 @@ void BindCalibrationResult(py::module_& m) {
             d["remeasured"] = s.remeasured;
             d["recovered"] = s.recovered;
             d["contradicted"] = s.contradicted;
+            d["targets_recovered"] = s.targets_recovered;
+            d["consistency_ran"] = s.consistency_ran;
+            d["resolved"] = s.resolved;
             return d;
           },
           "images: what the second pass at the robot's predicted target did, else None")
