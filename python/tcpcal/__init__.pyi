@@ -1,0 +1,209 @@
+# Type stubs of the tcpcal module (docs/python.md): what editors complete. Units: mm, px, deg
+# where a name says _deg; transforms are 4x4 float arrays named target_from_source.
+import os
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+PathLike = Union[str, os.PathLike]
+FloatArray = npt.NDArray[np.float64]
+ArrayLike = npt.ArrayLike
+Image = Union[npt.NDArray[np.uint8], npt.NDArray[np.uint16]]
+Poses = Union[ArrayLike, Sequence[str], PathLike]
+
+class InputError(Exception):
+    """Bad input; the message is the CLI's (naming file, line and field)."""
+
+class DegenerateDesignError(Exception):
+    """The poses cannot determine the answer; the message names the fix."""
+
+class CalibrationError(RuntimeError):
+    """A calibration, triangulation or detection that failed on valid input."""
+
+class Camera:
+    """A pinhole + Brown-Conrady camera (OpenCV's model)."""
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def K(self) -> FloatArray: ...
+    @property
+    def distortion(self) -> FloatArray: ...
+
+class StereoRig:
+    """A calibrated stereo pair; the left camera is the sensor frame."""
+    @staticmethod
+    def load(path: PathLike, extrinsics: Optional[PathLike] = None) -> "StereoRig": ...
+    @staticmethod
+    def preset(name: str) -> "StereoRig": ...
+    @staticmethod
+    def preset_names() -> list[str]: ...
+    def save(self, path: PathLike) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def left(self) -> Camera: ...
+    @property
+    def right(self) -> Camera: ...
+    @property
+    def right_from_left(self) -> FloatArray: ...
+    @property
+    def notes(self) -> list[str]: ...
+    def triangulate(self, uv_left: ArrayLike, uv_right: ArrayLike, sigma_px: float = 0.5,
+                    method: str = "optimal") -> tuple[FloatArray, FloatArray]:
+        """(N, 2) px each -> (N, 3) points in the sensor frame (mm), (N, 3, 3) covariances."""
+
+class PoseResidual:
+    @property
+    def id(self) -> str: ...
+    @property
+    def rms(self) -> float: ...
+    @property
+    def chi2(self) -> float: ...
+    @property
+    def rejected(self) -> bool: ...
+
+class Calibration:
+    """The result of calibrate() / calibrate_dataset()."""
+    @property
+    def method(self) -> str: ...
+    @property
+    def tcp_mm(self) -> FloatArray: ...
+    @property
+    def tcp_covariance_mm2(self) -> FloatArray: ...
+    @property
+    def tcp_sigma_mm(self) -> FloatArray: ...
+    @property
+    def tcp_95_radius_mm(self) -> float: ...
+    @property
+    def sensor_from_base(self) -> FloatArray: ...
+    @property
+    def sensor_from_base_fixed(self) -> bool: ...
+    @property
+    def covariance(self) -> FloatArray: ...
+    @property
+    def residual_unit(self) -> str: ...
+    @property
+    def rms(self) -> float: ...
+    @property
+    def chi2(self) -> float: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def misfit_factor(self) -> float: ...
+    @property
+    def residuals(self) -> list[PoseResidual]: ...
+    @property
+    def residual_ids(self) -> list[str]: ...
+    @property
+    def residual_rms(self) -> FloatArray: ...
+    @property
+    def residual_chi2(self) -> FloatArray: ...
+    @property
+    def poses_used(self) -> list[str]: ...
+    @property
+    def rejected_poses(self) -> list[tuple[str, str]]: ...
+    @property
+    def skipped_poses(self) -> list[tuple[str, str]]: ...
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def tool_frame(self) -> Optional[dict[str, Any]]: ...
+    @property
+    def disk_axis(self) -> Optional[dict[str, Any]]: ...
+    @property
+    def robot_prediction(self) -> Optional[dict[str, Any]]: ...
+    @property
+    def quality_gate(self) -> Optional[dict[str, Any]]: ...
+    @property
+    def compare(self) -> dict[str, "Calibration"]: ...
+    @property
+    def source(self) -> str: ...
+    def brief_report(self) -> str: ...
+
+class SimulatedCell:
+    """A simulated dataset with its ground truth."""
+    @property
+    def rig(self) -> StereoRig: ...
+    @property
+    def ids(self) -> list[str]: ...
+    @property
+    def kinds(self) -> list[str]: ...
+    @property
+    def poses(self) -> FloatArray: ...
+    @property
+    def images(self) -> list[tuple[npt.NDArray[np.uint8], npt.NDArray[np.uint8]]]: ...
+    @property
+    def observations(self) -> FloatArray: ...
+    @property
+    def truth(self) -> dict[str, Any]: ...
+    def write(self, path: PathLike) -> None: ...
+    def __len__(self) -> int: ...
+
+def calibrate(rig: Optional[StereoRig], poses: Poses, observations: Optional[Union[ArrayLike, PathLike]] = None,
+              images: Optional[Sequence[tuple[Image, Image]]] = None,
+              points: Optional[Union[ArrayLike, PathLike]] = None, method: str = "ml", *,
+              pose_format: str = "abb", ids: Optional[Sequence[str]] = None,
+              kinds: Optional[Sequence[Optional[str]]] = None, robot: Optional[str] = None,
+              compare: bool = False, sigma_px: float = 0.1, point_sigma_mm: float = 0.01,
+              robot_sigma_mm: float = 0.02, robot_sigma_deg: float = 0.002,
+              max_sigma_mm: float = 0.0, tool: Optional[str] = None, marker: Optional[str] = None,
+              marker_diameter_mm: Optional[float] = None, bias_correction: bool = True,
+              threads: int = 0) -> Calibration: ...
+
+def calibrate_dataset(path: PathLike, *, method: str = "ml", compare: bool = False,
+                      pose_format: Optional[str] = None, robot: Optional[str] = None,
+                      sigma_px: float = 0.1, robot_sigma_mm: float = 0.02,
+                      robot_sigma_deg: float = 0.002, max_sigma_mm: float = 0.0,
+                      marker: Optional[str] = None, marker_diameter_mm: Optional[float] = None,
+                      bias_correction: bool = True, threads: int = 0) -> Calibration: ...
+
+def check(cell: PathLike, poses: Optional[Poses] = None,
+          observations: Optional[Union[ArrayLike, PathLike]] = None,
+          points: Optional[Union[ArrayLike, PathLike]] = None, *,
+          dataset: Optional[PathLike] = None, pose_format: str = "abb",
+          tolerance_mm: float = ..., tolerance_deg: float = ..., significance: float = ...,
+          sigma_px: float = 0.1, point_sigma_mm: float = 0.01, robot_sigma_mm: float = 0.02,
+          robot_sigma_deg: float = 0.002) -> dict[str, Any]: ...
+
+def contact(poses: Poses, *, pose_format: str = "abb", ids: Optional[Sequence[str]] = None,
+            inlier_threshold_mm: float = 0.0, seed: int = ..., ransac: bool = True
+            ) -> dict[str, Any]: ...
+
+def detect(image: Image, camera: Optional[Camera] = None,
+           marker_diameter_mm: Optional[float] = None, *, sphere: bool = False,
+           dark: bool = False, adaptive: bool = False, roi: Optional[ArrayLike] = None,
+           normal_in_camera: Optional[ArrayLike] = None, min_diameter_px: float = 8.0,
+           max_diameter_px: float = 0.0) -> dict[str, Any]: ...
+
+def plan(rig: StereoRig, start: str, *, pose_format: str = "abb", tcp_mm: ArrayLike,
+         robot: Optional[str] = None, translations: int = 6, step_mm: float = 15.0,
+         orientations: int = 6, tilt_deg: float = 25.0, marker: str = "disk",
+         marker_diameter_mm: float = 0.0, margin_px: float = 20.0, max_facing_deg: float = 60.0,
+         sigma_px: float = 0.1, robot_sigma_mm: float = 0.02, robot_sigma_deg: float = 0.0,
+         name: str = "tcpcal_calib", capture: str = "operator", server: str = "",
+         speed_mm_s: float = 100.0,
+         settle_s: float = 0.5) -> dict[str, Any]: ...
+
+def read_image(path: PathLike, eight_bit: bool = True) -> Image: ...
+
+def simulate(*, seed: int = 1, preset: str = "paper-2015", image_noise_dn: float = 2.0,
+             blur_px: float = 0.7, shot_noise: bool = False, robot_noise_mm: float = 0.02,
+             robot_noise_deg: float = 0.002, kinematic_errors: bool = False,
+             kinematic_error_mm: float = 0.1, kinematic_error_deg: float = 0.01,
+             translations: int = 6, step_mm: float = 15.0, orientations: int = 6,
+             tilt_deg: float = 25.0, nominal_tcp_mm: ArrayLike = (0.0, 0.0, 165.0),
+             tcp_mm: ArrayLike = (0.1245, 0.2543, 165.5307),
+             bump_mm: ArrayLike = (0.0, 0.0, 0.0), bump_deg: float = 0.0, tool: str = "disk",
+             tool_rotation_deg: ArrayLike = (0.0, 0.0, 0.0), marker: str = "disk", marker_diameter_mm: float = 0.0, margin_px: float = 20.0,
+             max_facing_deg: float = 60.0, render_images: bool = True) -> SimulatedCell: ...
+
+def tool_data(tcp_mm: ArrayLike, rotation: Optional[ArrayLike] = None,
+              vendor: Optional[str] = "abb", *, abb_name: str = "tcpcal_tool",
+              abb_tooldata: str = "", mass_kg: float = 1.0, cog_mm: ArrayLike = (0.0, 0.0, 0.0),
+              kuka_tool: int = 1, kuka_x_forward: bool = False, fanuc_utool: int = 1,
+              yaskawa_tool: int = 0) -> Union[str, dict[str, str]]: ...
