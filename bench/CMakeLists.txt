@@ -3,9 +3,8 @@
 #  - every <name>_bench.cc is one Google Benchmark executable <name>_bench (speed);
 #  - calibrate_call times the C++ call behind tcpcal.calibrate (bench/python_overhead.py);
 #  - accuracy, centre_accuracy, cluttered_scenes, gross_outliers and tool_frame are plain
-#    programs printing
-#    markdown tables (accuracy against ground truth and the Cramer-Rao bound, target picks among
-#    clutter; they measure errors, not time).
+#    programs printing markdown tables (accuracy against ground truth and the Cramer-Rao bound,
+#    target picks among clutter, gross outliers named; they measure errors, not time).
 # All link every layer.
 find_package(benchmark REQUIRED)
 get_property(layer_targets GLOBAL PROPERTY TCPCAL_LAYER_TARGETS)
