@@ -301,6 +301,25 @@ StatusOr<PoseConsensus> FindPoseConsensus(const std::vector<CandidatePose>& pose
     }
   }
   if (ambiguous.empty()) return out;
+  // The unambiguous poses are the only evidence of which rigid point is the target: they must
+  // agree with the choice. Some can be a twin picked while the target was hidden; when as many
+  // of them disagree as agree (within the margin), the choice is not made.
+  int anchors_in = 0, anchors_out = 0;
+  for (int i = 0; i < n; ++i) {
+    if (poses[i].candidates_in_sensor.size() != 1) continue;
+    (out.choice[i] >= 0 ? anchors_in : anchors_out) += 1;
+  }
+  if (anchors_in < anchors_out + options.min_support_margin) {
+    std::ostringstream os;
+    os << "the unambiguous poses disagree about the choice at the poses with several candidates ("
+       << Joined(poses, ambiguous) << "): " << anchors_in << " fit it, " << anchors_out
+       << " do not";
+    out.tie = os.str();
+    for (int i : ambiguous) out.choice[i] = PoseConsensus::kUnresolved;
+    out.support = static_cast<int>(
+        std::count_if(out.choice.begin(), out.choice.end(), [](int c) { return c >= 0; }));
+    return out;
+  }
   // The tie check (file comment): the best labelling without the winner's ambiguous choices,
   // counted at the winner's scale.
   const SearchResult other = Search(poses, alternative, options, winner.scale_mm);

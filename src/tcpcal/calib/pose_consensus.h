@@ -21,7 +21,9 @@
 // the poses that are unambiguous tell them apart. The search is therefore run again with the
 // chosen candidates of the ambiguous poses taken away; when that alternative is supported by
 // nearly as many poses (within min_support_margin) as the winner, the ambiguous poses are left
-// unresolved. A pose with two candidates inside the winner's gate is unresolved too.
+// unresolved. So are they when the unambiguous poses themselves disagree (a twin picked while the
+// target was hidden is unambiguous too): fewer of them fit the winner than do not, plus the
+// margin. A pose with two candidates inside the winner's gate is unresolved too.
 #pragma once
 
 #include <Eigen/Core>

@@ -109,6 +109,22 @@ TEST(PoseConsensusTest, TwoAnchorsAreEnoughMarginAgainstTheTwinLabelling) {
   for (int i = 0; i < 12; ++i) EXPECT_EQ(c->choice[i], TargetIndex(s, i)) << s.poses[i].id;
 }
 
+// Two of the unambiguous poses are the twin (the target hidden there), three the target: the
+// unambiguous poses disagree, so the ambiguous ones are left unresolved whichever side the
+// search prefers.
+TEST(PoseConsensusTest, UnambiguousPosesThatDisagreeLeaveTheChoiceUnmade) {
+  Scene s = PaperScene(0.02, 0.02, 12);
+  const Eigen::Vector3d offset(28, -6, 2);
+  for (int i : {1, 2, 4, 11}) AddTwin(&s, i, offset, i % 2 == 0);
+  for (int i : {6, 10})
+    s.poses[i].candidates_in_sensor = {Seen(s, i, s.truth.gt_tcp_in_flange + offset)};
+  for (int i : {7, 8, 9}) s.poses[i].candidates_in_sensor.clear();  // hidden
+  const StatusOr<PoseConsensus> c = FindPoseConsensus(s.poses, Options());
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_FALSE(c->tie.empty());
+  for (int i : {1, 2, 4, 11}) EXPECT_EQ(c->choice[i], PoseConsensus::kUnresolved) << s.poses[i].id;
+}
+
 TEST(PoseConsensusTest, TwoCandidatesInsideTheGateAreUnresolved) {
   Scene s = PaperScene(0.02, 0.02, 7);
   AddTwin(&s, 3, Eigen::Vector3d(0.01, 0.0, 0.0), false);
