@@ -71,12 +71,11 @@ RobustStart FindRobustStart(const std::vector<std::string>& sample_ids,
   const double small_sample = n > 5.0 ? 1.0 + 5.0 / (n - 5.0) : 2.0;
   const double ratio = found->data_scale_mm / small_sample / consensus.min_scale_mm;
   out.scale2 = std::max(1.0, ratio * ratio);
-  const bool inflated = out.scale2 > options.max_scale2_for_fine_gate;
   std::map<std::string, size_t> index;
   for (size_t i = 0; i < sample_ids.size(); ++i) index.emplace(sample_ids[i], i);
   for (size_t k = 0; k < poses.size(); ++k) {
     if (found->choice[k] != PoseConsensus::kOutside) continue;
-    if (inflated && !(found->distance_mm[k] > options.min_outlier_distance_mm)) continue;
+    if (!(found->distance_mm[k] > options.min_outlier_distance_mm)) continue;
     const auto it = index.find(poses[k].id);
     if (it == index.end()) continue;
     out.excluded[it->second] = true;

@@ -22,16 +22,14 @@ struct RobustStartOptions {
   // The search needs some poses beyond its random sets of PoseConsensusOptions::sample_size to
   // tell an outlier from a pose that merely fails to fit: with fewer poses the start is skipped.
   int min_poses = 8;
-  // When the consensus' scale exceeds the declared noise (its square ratio, RobustStart::scale2,
-  // above max_scale2_for_fine_gate: the residuals 1.4 x the model, as the solver's outlier test
-  // judges it), a pose is a gross outlier only this far (mm) from where the others put its TCP:
-  // the consensus' median is then a translation's in the paper's design, and a robot's
-  // kinematic error grows with the tilt: with 0.3 mm / 0.03 deg errors the tilts sit 0.3-0.5 mm
-  // from a consensus of 0.04 mm (simulated cell, seed 7), poses the solver's test, at the data's
-  // scale, keeps. 2 mm is four times the fit residual of an uncalibrated arm (docs/solvers.md).
-  // Data that fit the noise model keep the consensus' own gate.
+  // A pose is a gross outlier only this far (mm) from where the others put its TCP, whatever
+  // the scale: the start is against errors that would pull the first estimate off, and the
+  // solver's outlier test, at the data's scale and whitened, judges what is closer. The
+  // consensus' scale is not enough: its median is a translation's in the paper's design, and a
+  // robot's kinematic error grows with the tilt (with 0.3 mm / 0.03 deg errors the tilts sit
+  // 0.3-0.5 mm from a consensus of 0.04 mm, simulated cell seed 7). 2 mm is four times the fit
+  // residual of an uncalibrated arm (docs/solvers.md).
   double min_outlier_distance_mm = 2.0;
-  double max_scale2_for_fine_gate = 2.0;
   // The search's settings (its gate at 4.6 sigma: wider gates were measured to keep gross
   // outliers of small designs in, bench/gross_outliers). min_scale_mm is raised to the declared
   // noise.
