@@ -168,20 +168,34 @@ double WorstUsedCentreErrorPx(const ImageDataset& ds, const SimulatedDataset& si
   return worst;
 }
 
+// A cluttered cell of the given seed written to a fresh folder, and the calibration options of
+// bench/cluttered_scenes (its robot noise).
+struct ClutteredCell {
+  SimulatedDataset sim;
+  std::filesystem::path dir;
+  DatasetCalibrationOptions options;
+};
+
+ClutteredCell WriteClutteredCell(uint64_t seed, double occlusion_fraction, const char* name) {
+  SimulationOptions o;
+  o.seed = seed;
+  o.scene.kind = SceneKind::kCluttered;
+  o.scene.occlusion_fraction = occlusion_fraction;
+  ClutteredCell cell{SimulateOrDie(o), FreshTestDir(name), {}};
+  WriteDataset(cell.sim, cell.dir);
+  cell.options.noise.robot_sigma_mm = 0.02;
+  cell.options.noise.robot_sigma_deg = 0.002;
+  return cell;
+}
+
 // Seed 36 of the cluttered cell (bench/cluttered_scenes found it): at o04 the target is hidden
 // and a bolt head of the same size and facing passes every image check. Without the robot the
 // bolt head is used; with it the pick is refused, and no used centre is off the target.
 TEST(ApplyRobotPredictionTest, ATwinPickedWhileTheTargetIsHiddenIsRefused) {
-  SimulationOptions o;
-  o.seed = 36;
-  o.scene.kind = SceneKind::kCluttered;
-  o.scene.occlusion_fraction = 0.1;
-  const SimulatedDataset sim = SimulateOrDie(o);
-  const std::filesystem::path dir = FreshTestDir("robot_prediction_twin");
-  WriteDataset(sim, dir);
-  DatasetCalibrationOptions options;
-  options.noise.robot_sigma_mm = 0.02;
-  options.noise.robot_sigma_deg = 0.002;
+  ClutteredCell cell = WriteClutteredCell(36, 0.1, "robot_prediction_twin");
+  const SimulatedDataset& sim = cell.sim;
+  const std::filesystem::path& dir = cell.dir;
+  DatasetCalibrationOptions& options = cell.options;
 
   options.robot_prediction.enabled = false;
   const StatusOr<DatasetCalibration> without = CalibrateDataset(dir, options);
@@ -211,16 +225,10 @@ TEST(ApplyRobotPredictionTest, ATwinPickedWhileTheTargetIsHiddenIsRefused) {
 // first solve. The robot's consistency across poses tells the target from the twin at every
 // one of them, so all 12 are used and none is off the target.
 TEST(ApplyRobotPredictionTest, TwinsAtMostPosesAreResolvedByTheRobotsConsistency) {
-  SimulationOptions o;
-  o.seed = 16;
-  o.scene.kind = SceneKind::kCluttered;
-  o.scene.occlusion_fraction = 0.0;
-  const SimulatedDataset sim = SimulateOrDie(o);
-  const std::filesystem::path dir = FreshTestDir("robot_prediction_consistency");
-  WriteDataset(sim, dir);
-  DatasetCalibrationOptions options;
-  options.noise.robot_sigma_mm = 0.02;
-  options.noise.robot_sigma_deg = 0.002;
+  ClutteredCell cell = WriteClutteredCell(16, 0.0, "robot_prediction_consistency");
+  const SimulatedDataset& sim = cell.sim;
+  const std::filesystem::path& dir = cell.dir;
+  DatasetCalibrationOptions& options = cell.options;
 
   options.robot_prediction.resolve_by_consistency = false;
   const StatusOr<DatasetCalibration> without = CalibrateDataset(dir, options);
