@@ -17,6 +17,7 @@
 #include "tcpcal/report/dataset_report.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/message_list.h"
 #include "tool_frame_output.h"
 
 namespace tcpcal::cli {
@@ -118,7 +119,8 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
     for (const ReportKeyValue& row : ToolFrameRows(*frame))
       std::printf("  %-34s %s\n", (row.key + ":").c_str(), row.value.c_str());
   }
-  for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
+  // Many skipped or rejected poses in a few lines; --json and the report list every one.
+  for (const std::string& w : CompactPoseMessages(warnings)) std::cout << "warning: " << w << "\n";
   std::cout << "\ntool data:\n" << ToolDataText(tool_data);
   if (gate) {
     std::cout << "\nquality gate " << (gate->passed ? "PASSED" : "FAILED") << ": "

@@ -26,6 +26,7 @@
 #include "tcpcal/pipeline/history_record.h"
 #include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/message_list.h"
 #include "tool_data_flags.h"
 
 namespace tcpcal::cli {
@@ -116,6 +117,7 @@ nlohmann::ordered_json CheckJson(const ToolCheck& c, const CheckOptionsCli& cli,
                         {"p_value", p.p_value}});
   }
   j["poses"] = per_pose;
+  j["excluded_poses"] = c.excluded_poses;
   if (c.axis) {
     const ToolAxisDeviation& a = c.axis->deviation;
     j["axis"] = {{"passed", a.passed},
@@ -168,7 +170,7 @@ void PrintCheck(const ToolCheck& c, const CheckOptionsCli& cli, const CellFile& 
               << " deg; FAIL needs turn > tolerance and p < " << Sci(c.significance_per_test)
               << "\n";
   }
-  for (const std::string& n : c.notes) std::cout << "warning: " << n << "\n";
+  for (const std::string& n : CompactPoseMessages(c.notes)) std::cout << "warning: " << n << "\n";
 }
 
 int RunCheck(const CheckOptionsCli& cli) {

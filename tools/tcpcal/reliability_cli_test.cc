@@ -44,6 +44,78 @@ void Edit(const fs::path& file, const std::string& from, const std::string& to) 
   WriteAll(file, text);
 }
 
+TEST(CliReliability, ATypoOf200MmInAPoseRowIsNamedAndExcludedByEveryMethod) {
+  const fs::path dir = Dataset("typo_200mm");
+  const fs::path clean_dir = Dataset("typo_200mm_clean");
+  // The third pose row's x, 1052.5 written as 1252.5.
+  std::string poses = ReadAll(dir / "poses.csv");
+  size_t row = 0;
+  for (int line = 0; line < 3; ++line) row = poses.find('\n', row) + 1;
+  const std::string id = poses.substr(row, poses.find(',', row) - row);
+  const size_t x_at = poses.find(',', row) + 1;
+  const size_t x_end = poses.find(',', x_at);
+  const double x = std::stod(poses.substr(x_at, x_end - x_at));
+  poses.replace(x_at, x_end - x_at, std::to_string(x + 200.0));
+  WriteAll(dir / "poses.csv", poses);
+  for (const char* method : {"ml", "linear", "paper"}) {
+    SCOPED_TRACE(method);
+    const Result r = Tcpcal("calibrate " + dir.string() + " --json --method " + method);
+    ASSERT_EQ(r.exit_code, 0) << Describe(r);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j.at("rejected_poses").size(), 1u) << r.out;
+    EXPECT_EQ(j.at("rejected_poses")[0], id);
+    bool named = false;
+    for (const auto& w : j.at("warnings"))
+      named = named || w.get<std::string>().find("rejected pose " + id + " as a gross outlier") !=
+                           std::string::npos;
+    EXPECT_TRUE(named) << r.out;
+    // The clean result of the other 11 poses is the same result within its sigma: compare with
+    // the clean dataset's (12 poses), whose sigma is a little smaller.
+    const Result c = Tcpcal("calibrate " + clean_dir.string() + " --json --method " + method);
+    ASSERT_EQ(c.exit_code, 0) << Describe(c);
+    const nlohmann::json k = nlohmann::json::parse(c.out);
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_NEAR(j.at("tcp_mm")[axis].get<double>(), k.at("tcp_mm")[axis].get<double>(),
+                  j.at("tcp_sigma_mm")[axis].get<double>())
+          << "axis " << axis;
+    }
+  }
+}
+
+TEST(CliReliability, TwentySkippedPosesAreAFewLinesAndEveryOneIsInTheJson) {
+  const fs::path dir = ScratchDir("twenty_skipped");
+  fs::remove_all(dir);
+  const Result sim =
+      Tcpcal("simulate --seed 3 --translations 12 --orientations 24 --out " + dir.string());
+  ASSERT_EQ(sim.exit_code, 0) << Describe(sim);
+  // 8 translations lose their left image, 12 tilts get an undecodable right one.
+  for (int i = 1; i <= 8; ++i) fs::remove(dir / "left" / ("t0" + std::to_string(i) + ".png"));
+  for (int i = 1; i <= 12; ++i) {
+    WriteAll(dir / "right" / ((i < 10 ? "o0" : "o") + std::to_string(i) + ".png"), "not a png");
+  }
+  const Result r = Tcpcal("calibrate " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  int warning_lines = 0;
+  for (size_t at = r.out.find("warning: "); at != std::string::npos;
+       at = r.out.find("warning: ", at + 1))
+    ++warning_lines;
+  EXPECT_LT(warning_lines, 15) << r.out;
+  EXPECT_NE(r.out.find("warning: skipped 8 poses (t01-t08), e.g. t01: "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("warning: skipped 12 poses (o01-o12), e.g. o01: "), std::string::npos)
+      << r.out;
+  const Result j = Tcpcal("calibrate " + dir.string() + " --json");
+  ASSERT_EQ(j.exit_code, 0) << Describe(j);
+  EXPECT_EQ(nlohmann::json::parse(j.out).at("skipped_poses").size(), 20u);
+
+  // A failure after many skips says so in one short message, not a list of every pose.
+  for (int i = 13; i <= 24; ++i) fs::remove(dir / "left" / ("o" + std::to_string(i) + ".png"));
+  const Result failed = Tcpcal("calibrate " + dir.string());
+  EXPECT_NE(failed.exit_code, 0) << Describe(failed);
+  EXPECT_NE(failed.err.find("4 of 36 poses usable"), std::string::npos) << Describe(failed);
+  EXPECT_LT(failed.err.size(), 1200u) << Describe(failed);
+}
+
 TEST(CliReliability, AHugeNumberInPosesCsvIsBadInputNotAnAbort) {
   const fs::path dir = Dataset("huge_pose");
   std::string poses = ReadAll(dir / "poses.csv");

@@ -29,15 +29,38 @@ StatusOr<TcpEstimate> Solve(const ClosedFormMethod& method, const std::vector<Po
   return estimate;
 }
 
+RobustStart StartOf(const ClosedFormMethod& method, const std::vector<PointSample>& points,
+                    const NoiseModel& noise) {
+  std::vector<std::string> ids;
+  for (const PointSample& p : points) ids.push_back(p.id);
+  return FindRobustStart(ids, points, noise, method.robust_start);
+}
+
+std::vector<bool> Kept(const RobustStart& start) {
+  std::vector<bool> kept(start.excluded.size());
+  for (size_t i = 0; i < kept.size(); ++i) kept[i] = !start.excluded[i];
+  return kept;
+}
+
+// The excluded poses go first among the rejected ones and their warnings first among all.
+void AddExclusions(const RobustStart& start, TcpEstimate* estimate) {
+  estimate->rejected_poses.insert(estimate->rejected_poses.begin(), start.excluded_ids.begin(),
+                                  start.excluded_ids.end());
+  estimate->warnings.insert(estimate->warnings.begin(), start.warnings.begin(),
+                            start.warnings.end());
+}
+
 }  // namespace
 
 StatusOr<TcpEstimate> EstimateClosedForm(const ClosedFormMethod& method,
                                          const std::vector<PointSample>& samples,
                                          const NoiseModel& noise) {
-  StatusOr<TcpEstimate> estimate = Solve(method, samples, noise);
-  if (!estimate.ok()) return estimate;
+  const RobustStart start = StartOf(method, samples, noise);
+  StatusOr<TcpEstimate> estimate = Solve(method, KeptSamples(samples, start), noise);
+  if (!estimate.ok()) return AfterExclusions(estimate.status(), start.excluded_ids);
   EvaluatePointResiduals(samples, {estimate->sensor_from_base, estimate->tcp_in_flange}, noise,
-                         std::vector<bool>(samples.size(), true), 9, &estimate.value());
+                         Kept(start), 9, &estimate.value());
+  AddExclusions(start, &estimate.value());
   return estimate;
 }
 
@@ -46,12 +69,14 @@ StatusOr<TcpEstimate> EstimateClosedForm(const ClosedFormMethod& method, const S
                                          const NoiseModel& noise) {
   const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
   if (!points.ok()) return points.status();
-  StatusOr<TcpEstimate> estimate = Solve(method, *points, noise);
-  if (!estimate.ok()) return estimate;
+  const RobustStart start = StartOf(method, *points, noise);
+  StatusOr<TcpEstimate> estimate = Solve(method, KeptSamples(*points, start), noise);
+  if (!estimate.ok()) return AfterExclusions(estimate.status(), start.excluded_ids);
   const Status s =
       EvaluatePixelResiduals(rig, pixels, {estimate->sensor_from_base, estimate->tcp_in_flange},
-                             noise, std::vector<bool>(pixels.size(), true), 9, &estimate.value());
+                             noise, Kept(start), 9, &estimate.value());
   if (!s.ok()) return s;
+  AddExclusions(start, &estimate.value());
   return estimate;
 }
 

@@ -2,12 +2,15 @@
 // linear_method.h) share around their solvers: the design checks before the solve, the
 // observability analysis at the solution, the sandwich covariance of the estimator
 // (tcp_fit.h), and the residuals of every pose, in mm for point samples and in px for pixel
-// samples (which are triangulated first).
+// samples (which are triangulated first). Before the solve, the robust start (robust_start.h)
+// leaves out the poses that are gross outliers, names them in the warnings and the rejected
+// poses, and says so when the design left is what fails.
 #pragma once
 
 #include <vector>
 
 #include "tcpcal/calib/observability.h"
+#include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/calib/tcp_sample.h"
@@ -25,6 +28,7 @@ struct ClosedFormMethod {
   ObservabilityOptions observability;
   // Compute the sandwich covariance (one extra solve per coordinate of every sample).
   bool compute_covariance = true;
+  RobustStartOptions robust_start;
 };
 
 // The method on point samples: residuals in mm.

@@ -109,6 +109,7 @@ void LinearMethodOptions::Check() const {
   TCPCAL_CHECK(min_poses >= 5);
   TCPCAL_CHECK(rank_tolerance > 0.0 && rank_tolerance < 1e-3);
   observability.Check();
+  robust_start.Check();
 }
 
 StatusOr<CellAndTcp> SolveLinearMethod(const std::vector<PointSample>& samples,
@@ -178,6 +179,7 @@ ClosedFormMethod Method(const LinearMethodOptions& options) {
   method.min_poses = options.min_poses;
   method.observability = options.observability;
   method.compute_covariance = options.compute_covariance;
+  method.robust_start = options.robust_start;
   return method;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tcpcal/calib/observability.h"
+#include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/calib/tcp_sample.h"
@@ -26,6 +27,9 @@ struct LinearMethodOptions {
   double rank_tolerance = 1e-10;
   ObservabilityOptions observability;
   bool compute_covariance = true;  // the sandwich covariance
+  // EstimateTcpLinear's exclusion of gross outliers before the solve (closed_form_estimate.h);
+  // not used by SolveLinearMethod, the estimator alone.
+  RobustStartOptions robust_start;
   void Check() const;
 };
 

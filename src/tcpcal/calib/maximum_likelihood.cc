@@ -212,15 +212,36 @@ StatusOr<CellAndTcp> Initialise(const std::vector<PointSample>& points,
   return SolveLinearMethod(points, options.linear);
 }
 
-// A status after the robust start left gross outliers out: says which, since the design
-// without them is what failed.
-Status AfterExclusions(const Status& status, const std::vector<std::string>& excluded) {
-  if (excluded.empty() || status.ok()) return status;
-  std::string ids;
-  for (const std::string& id : excluded) ids += (ids.empty() ? "" : ", ") + id;
-  return Status(status.code(),
-                status.message() + " (without the " + std::to_string(excluded.size()) +
-                    " poses the robust start found to be gross outliers: " + ids + ")");
+// Measured points on a line (R0 undetermined about it), judged against their own noise before
+// any estimate: a noisy line would otherwise give the initialisation a garbage S; and points that
+// barely move (tilts about the target itself), which leave R0 as free.
+Status CheckPointSpread(const std::vector<PointSample>& points, const NoiseModel& noise,
+                        const MaximumLikelihoodOptions& options) {
+  if (points.size() < 2) return Status::Ok();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double noise_var = 0.0;
+  for (const PointSample& p : points) {
+    mean += p.p_in_sensor;
+    noise_var += p.covariance_mm2 ? p.covariance_mm2->trace() / 3.0
+                                  : noise.point_sigma_mm * noise.point_sigma_mm;
+  }
+  const double n = static_cast<double>(points.size());
+  mean /= n;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const PointSample& p : points)
+    scatter += (p.p_in_sensor - mean) * (p.p_in_sensor - mean).transpose();
+  const SymmetricEigen<3> eig(scatter / n);
+  const double across = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
+  if (across < 5.0 * std::sqrt(noise_var / n) + 1e-9)
+    return Degenerate(DescribeCollinearMotion(points));
+  if (across < options.min_point_spread_mm)
+    return Degenerate(
+        "the target moves only " + FormatSignificant(across, 2) +
+        " mm (RMS across the second axis of its motion) over the poses, so the rotation of "
+        "sensor_from_base is not determined: the tilts turn about the tool tip itself. Add "
+        "pure translations (e.g. +-15 mm along base X, Y and Z, as the paper does), or tilt "
+        "about a point away from the tip");
+  return Status::Ok();
 }
 
 // The final misfit test: the residuals against the noise model (chi2/dof at p < 1e-3). When they
@@ -271,40 +292,20 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
       CheckTcpDesign(BaseFromFlanges(samples), min_poses, known, options.observability);
   if (!design.ok()) return design;
 
-  if (!known && init_points.size() >= 2) {
-    // Measured points on a line (R0 undetermined about it), judged against their own noise
-    // before any estimate: a noisy line would otherwise give the initialisation a garbage S.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    double noise_var = 0.0;
-    for (const PointSample& p : init_points) {
-      mean += p.p_in_sensor;
-      noise_var += p.covariance_mm2 ? p.covariance_mm2->trace() / 3.0
-                                    : noise.point_sigma_mm * noise.point_sigma_mm;
-    }
-    const double n = static_cast<double>(init_points.size());
-    mean /= n;
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const PointSample& p : init_points)
-      scatter += (p.p_in_sensor - mean) * (p.p_in_sensor - mean).transpose();
-    const SymmetricEigen<3> eig(scatter / n);
-    const double across = std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
-    if (across < 5.0 * std::sqrt(noise_var / n) + 1e-9)
-      return Degenerate(DescribeCollinearMotion(init_points));
-    if (across < options.min_point_spread_mm)
-      return Degenerate(
-          "the target moves only " + FormatSignificant(across, 2) +
-          " mm (RMS across the second axis of its motion) over the poses, so the rotation of "
-          "sensor_from_base is not determined: the tilts turn about the tool tip itself. Add "
-          "pure translations (e.g. +-15 mm along base X, Y and Z, as the paper does), or tilt "
-          "about a point away from the tip");
+  if (!known) {
+    const Status spread = CheckPointSpread(init_points, noise, options);
+    if (!spread.ok()) return spread;
   }
   std::vector<std::string> ids;
   for (const auto& sample : samples) ids.push_back(sample.id);
   // The robust start (robust_start.h): gross outliers left out before the first estimate.
   RobustStart start;
   start.excluded.assign(samples.size(), false);
-  if (!known && !options.initial.has_value())
-    start = FindRobustStart(ids, init_points, noise, options.robust_start);
+  if (!options.initial.has_value()) {
+    start = known ? FindRobustStartKnownCell(ids, init_points, *options.known_sensor_from_base,
+                                             noise, options.robust_start)
+                  : FindRobustStart(ids, init_points, noise, options.robust_start);
+  }
   std::vector<PointSample> start_points;
   for (const PointSample& p : init_points) {
     if (std::find(start.excluded_ids.begin(), start.excluded_ids.end(), p.id) ==
@@ -313,6 +314,10 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   }
   std::vector<bool> kept(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) kept[i] = !start.excluded[i];
+  if (!known && !start.excluded_ids.empty()) {
+    const Status spread = CheckPointSpread(start_points, noise, options);
+    if (!spread.ok()) return AfterExclusions(spread, start.excluded_ids);
+  }
   StatusOr<CellAndTcp> init = Initialise(start_points, options);
   if (!init.ok()) return AfterExclusions(init.status(), start.excluded_ids);
   CellAndTcp current = *init;

@@ -28,6 +28,7 @@ void PaperMethodOptions::Check() const {
   TCPCAL_CHECK(min_orientation_poses >= 3);
   TCPCAL_CHECK(same_orientation_tolerance_deg > 0.0);
   observability.Check();
+  robust_start.Check();
 }
 
 StatusOr<PaperPoseGroups> GroupPaperPoses(const std::vector<Rigid3>& base_from_flange,
@@ -172,6 +173,7 @@ ClosedFormMethod Method(const PaperMethodOptions& options) {
   method.min_poses = 1;
   method.observability = options.observability;
   method.compute_covariance = options.compute_covariance;
+  method.robust_start = options.robust_start;
   return method;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tcpcal/calib/observability.h"
+#include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/calib/tcp_sample.h"
@@ -32,6 +33,9 @@ struct PaperMethodOptions {
   ObservabilityOptions observability;
   // Compute the sandwich covariance (cheap; off only inside Monte-Carlo loops that don't need it).
   bool compute_covariance = true;
+  // EstimateTcpPaper's exclusion of gross outliers before the solve (closed_form_estimate.h);
+  // not used by SolvePaperMethod, the estimator alone.
+  RobustStartOptions robust_start;
   void Check() const;
 };
 

@@ -15,6 +15,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/linear_algebra.h"
+#include "tcpcal/util/message_list.h"
 #include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 
@@ -116,22 +117,9 @@ std::string FormatMm(double value) {
 }  // namespace
 
 std::string FormatIndexRanges(const std::vector<int>& indices, int max_ranges) {
-  std::string out;
-  int ranges = 0;
-  size_t i = 0;
-  while (i < indices.size()) {
-    size_t j = i;
-    while (j + 1 < indices.size() && indices[j + 1] == indices[j] + 1) ++j;
-    if (ranges == max_ranges) {
-      out += ", ... (" + std::to_string(indices.size() - i) + " more)";
-      break;
-    }
-    out += (out.empty() ? "" : ", ") + std::to_string(indices[i]);
-    if (j > i) out += "-" + std::to_string(indices[j]);
-    ++ranges;
-    i = j + 1;
-  }
-  return out;
+  std::vector<std::string> ids;
+  for (int i : indices) ids.push_back(std::to_string(i));
+  return FormatIdRanges(ids, max_ranges);
 }
 
 void PivotCalibrationOptions::Check() const {

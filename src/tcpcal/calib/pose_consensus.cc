@@ -9,6 +9,7 @@
 #include "tcpcal/calib/linear_method.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/linear_algebra.h"
 #include "tcpcal/util/robust_statistics.h"
 
 namespace tcpcal {
@@ -62,6 +63,23 @@ double RobustScaleMm(const std::vector<double>& d2) {
   const double n = static_cast<double>(v.size());
   const double small_sample = n > 5.0 ? 1.0 + 5.0 / (n - 5.0) : 2.0;
   return small_sample * std::sqrt(Median(v) / ChiSquareMedian(3.0));
+}
+
+// The RMS spread (mm) of the chosen points across the second axis of their scatter: below a
+// millimetre or so they lie on a line or at one point (tilts about the target itself), and the
+// rotation of sensor_from_base about that line is not determined by them.
+double SecondAxisSpreadMm(const std::vector<CandidatePose>& poses, const std::vector<int>& choice) {
+  std::vector<Eigen::Vector3d> points;
+  for (size_t i = 0; i < poses.size(); ++i)
+    if (choice[i] >= 0) points.push_back(poses[i].candidates_in_sensor[choice[i]]);
+  if (points.size() < 3) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const SymmetricEigen<3> eig(scatter / static_cast<double>(points.size()));
+  return std::sqrt(std::max(eig.eigenvalues()(1), 0.0));
 }
 
 StatusOr<CellAndTcp> SolveChosen(const std::vector<CandidatePose>& poses,
@@ -166,6 +184,9 @@ SearchResult Search(const std::vector<CandidatePose>& poses, const Allowed& allo
         if (allowed[i][c]) allowed_c.push_back(static_cast<int>(c));
       choice[i] = allowed_c[std::uniform_int_distribution<size_t>(0, allowed_c.size() - 1)(rng)];
     }
+    // A degenerate set fits itself with any rotation about its line, and would explain the
+    // poses like it (all the tilts about the target) better than the poses that fix it.
+    if (SecondAxisSpreadMm(poses, choice) < options.min_point_spread_mm) continue;
     const StatusOr<CellAndTcp> hypothesis = SolveChosen(poses, choice);
     if (!hypothesis.ok()) continue;
     hypotheses.push_back(*hypothesis);
@@ -204,9 +225,12 @@ SearchResult Search(const std::vector<CandidatePose>& poses, const Allowed& allo
     SearchResult candidate = best;
     candidate.solution = hypotheses[ranked[r].second];
     Refine(poses, allowed, options, fixed_scale_mm, &candidate);
+    if (SecondAxisSpreadMm(poses, candidate.choice) < options.min_point_spread_mm) continue;
     common_scale_mm = std::min(common_scale_mm, candidate.scale_mm);
     refined.push_back(std::move(candidate));
   }
+  // Every refined set degenerate: no consensus that fixes the cell.
+  if (refined.empty()) best.found = false;
   double best_cost = std::numeric_limits<double>::infinity();
   for (SearchResult& candidate : refined) {
     const double cost = msac(candidate.solution, common_scale_mm);
@@ -237,6 +261,7 @@ void PoseConsensusOptions::Check() const {
   TCPCAL_CHECK(std::isfinite(max_scale_mm) && max_scale_mm >= min_scale_mm);
   TCPCAL_CHECK(min_support_margin >= 1);
   TCPCAL_CHECK(min_support >= sample_size);
+  TCPCAL_CHECK(std::isfinite(min_point_spread_mm) && min_point_spread_mm >= 0.0);
 }
 
 StatusOr<PoseConsensus> FindPoseConsensus(const std::vector<CandidatePose>& poses,

@@ -73,6 +73,12 @@ struct PoseConsensusOptions {
   int min_support_margin = 2;
   // Fewest consistent poses for a consensus at all.
   int min_support = 6;
+  // A random set, or a refined consistent set, whose points spread less than this (mm, RMS
+  // across the second axis of their scatter) is degenerate and not used: points on a line, or
+  // at one point as the tilts about the target give, leave the rotation of sensor_from_base
+  // free about that line, so they fit one another with a wrong cell and would outvote the
+  // poses that fix it. The same bound as MaximumLikelihoodOptions::min_point_spread_mm.
+  double min_point_spread_mm = 1.0;
   std::uint64_t seed = 1;  // the search is deterministic for a given seed
   void Check() const;
 };

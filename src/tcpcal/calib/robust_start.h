@@ -14,6 +14,8 @@
 #include "tcpcal/calib/pose_consensus.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/calib/tcp_sample.h"
+#include "tcpcal/geometry/rigid3.h"
+#include "tcpcal/util/status.h"
 
 namespace tcpcal {
 
@@ -58,5 +60,30 @@ struct RobustStart {
 RobustStart FindRobustStart(const std::vector<std::string>& sample_ids,
                             const std::vector<PointSample>& points, const NoiseModel& noise,
                             const RobustStartOptions& options);
+
+// The robust start when sensor_from_base is known (re-calibration, the check): every pose alone
+// gives the TCP, tcp_i = flange_from_base_i * base_from_sensor * p_in_sensor_i, so the consensus
+// is the location most of those agree on: the coordinate-wise median (half the poses may be
+// wrong without moving it), the scale from the median squared distance to it (never below the
+// declared noise), then the mean of the poses inside the gate. A pose is a gross outlier when it
+// lies outside the gate and at least min_outlier_distance_mm from the consensus. Needs three
+// poses (of two, neither can be told wrong); options.min_poses is not used here.
+RobustStart FindRobustStartKnownCell(const std::vector<std::string>& sample_ids,
+                                     const std::vector<PointSample>& points,
+                                     const Rigid3& sensor_from_base, const NoiseModel& noise,
+                                     const RobustStartOptions& options);
+
+// The samples the robust start kept, in order.
+template <typename Sample>
+std::vector<Sample> KeptSamples(const std::vector<Sample>& samples, const RobustStart& start) {
+  std::vector<Sample> kept;
+  for (size_t i = 0; i < samples.size(); ++i)
+    if (i >= start.excluded.size() || !start.excluded[i]) kept.push_back(samples[i]);
+  return kept;
+}
+
+// A status after the robust start left gross outliers out: says which, since the design without
+// them is what failed. `status` unchanged when ok or nothing was excluded.
+Status AfterExclusions(const Status& status, const std::vector<std::string>& excluded);
 
 }  // namespace tcpcal

@@ -19,6 +19,7 @@
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/observability.h"
 #include "tcpcal/calib/outlier_rejection.h"
+#include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
@@ -454,32 +455,63 @@ std::vector<PixelSample> SamplesOfTarget(const std::vector<ToolPixelSample>& sam
 // Initial values: sensor_from_base from the TCP-only solve of the most seen target (unless
 // known); every sighting triangulated and carried into the flange; flange_from_tool from those
 // points by the least-squares rigid fit (full) or the line fit (axis).
+// The robust start (robust_start.h) on the most seen target: the poses it finds to be gross
+// outliers (a typo in a pose row moves every target of the pose) are left out of the initial
+// values and of the solve.
+StatusOr<RobustStart> FindToolRobustStart(const StereoRig& rig,
+                                          const std::vector<PixelSample>& best,
+                                          const NoiseModel& noise,
+                                          const ToolFrameOptions& options) {
+  const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, best, noise);
+  if (!points.ok()) return points.status();
+  std::vector<std::string> ids;
+  for (const PixelSample& p : best) ids.push_back(p.id);
+  const RobustStartOptions& robust = options.initialisation.robust_start;
+  if (options.known_sensor_from_base.has_value())
+    return FindRobustStartKnownCell(ids, *points, *options.known_sensor_from_base, noise, robust);
+  return FindRobustStart(ids, *points, noise, robust);
+}
+
+bool Contains(const std::vector<std::string>& ids, const std::string& id) {
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
+
 StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>& targets,
                             const std::vector<ToolPixelSample>& samples, const NoiseModel& noise,
                             const ToolFrameOptions& options, ToolFrameObservability observability,
-                            const TargetLine& line) {
+                            const TargetLine& line, RobustStart* start) {
   Params init;
+  size_t best = 0, best_count = 0;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const size_t count = SamplesOfTarget(samples, targets[k].id).size();
+    if (count > best_count) best = k, best_count = count;
+  }
+  const std::vector<PixelSample> best_pixels = SamplesOfTarget(samples, targets[best].id);
+  StatusOr<RobustStart> found = FindToolRobustStart(rig, best_pixels, noise, options);
+  if (!found.ok())
+    return Status(found.status().code(),
+                  "target '" + targets[best].id + "': " + found.status().message());
+  *start = std::move(*found);
   if (options.known_sensor_from_base.has_value()) {
     init.sensor_from_base = *options.known_sensor_from_base;
   } else {
-    size_t best = 0, best_count = 0;
-    for (size_t k = 0; k < targets.size(); ++k) {
-      const size_t count = SamplesOfTarget(samples, targets[k].id).size();
-      if (count > best_count) best = k, best_count = count;
-    }
     MaximumLikelihoodOptions tip = options.initialisation;
     tip.reject_outliers = false;
+    tip.robust_start.enabled = false;  // done above
     const StatusOr<TcpEstimate> first =
-        EstimateTcpMaximumLikelihood(rig, SamplesOfTarget(samples, targets[best].id), noise, tip);
+        EstimateTcpMaximumLikelihood(rig, KeptSamples(best_pixels, *start), noise, tip);
     if (!first.ok())
-      return Status(first.status().code(),
-                    "target '" + targets[best].id + "': " + first.status().message());
+      return AfterExclusions(Status(first.status().code(), "target '" + targets[best].id +
+                                                               "': " + first.status().message()),
+                             start->excluded_ids);
     init.sensor_from_base = first->sensor_from_base;
   }
   const Rigid3 base_from_sensor = init.sensor_from_base.Inverse();
   std::vector<Eigen::Vector3d> in_tool, in_flange;
   for (const ToolTarget& target : targets) {
-    const std::vector<PixelSample> pixels = SamplesOfTarget(samples, target.id);
+    std::vector<PixelSample> pixels;
+    for (const PixelSample& p : SamplesOfTarget(samples, target.id))
+      if (!Contains(start->excluded_ids, p.id)) pixels.push_back(p);
     if (pixels.empty()) continue;
     const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
     if (!points.ok())
@@ -616,7 +648,9 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
     return Degenerate(std::to_string(samples.size()) + " poses: the tool frame needs at least " +
                       std::to_string(min_poses));
 
-  StatusOr<Params> init = Initialise(rig, targets, samples, noise, options, *observability, line);
+  RobustStart start;
+  StatusOr<Params> init =
+      Initialise(rig, targets, samples, noise, options, *observability, line, &start);
   if (!init.ok()) return init.status();
   Params current = *init;
   const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
@@ -625,6 +659,10 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   std::vector<std::string> ids;
   for (const PoseData& pose : data) ids.push_back(pose.id);
   OutlierRejectionOptions rejection;
+  rejection.excluded.assign(data.size(), false);
+  for (size_t i = 0; i < data.size(); ++i)
+    rejection.excluded[i] = Contains(start.excluded_ids, data[i].id);
+  if (start.ran) rejection.min_scale2 = start.scale2;
   rejection.reject_outliers = options.reject_outliers;
   rejection.outlier_probability = options.outlier_probability;
   rejection.min_poses = min_poses;
@@ -658,9 +696,10 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
              }
              return solver.CovarianceAt(used, current).status();
            }});
-  if (!rejected_or.ok()) return rejected_or.status();
+  if (!rejected_or.ok()) return AfterExclusions(rejected_or.status(), start.excluded_ids);
   const std::vector<bool>& used = rejected_or->used;
-  const std::vector<std::string> rejected = rejected_or->RejectedIds();
+  std::vector<std::string> rejected = start.excluded_ids;
+  for (const std::string& id : rejected_or->RejectedIds()) rejected.push_back(id);
   const StatusOr<Matrix12d> cov = solver.CovarianceAt(used, current);
   if (!cov.ok()) return AfterRejections(cov.status(), rejected);
 
@@ -706,6 +745,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   out.rms_px = std::sqrt(sum_sq / (4.0 * std::max(out.observations, 1)));
   out.dof = 4 * out.observations - solver.NumFree();
   out.rejected_poses = rejected;
+  out.warnings.insert(out.warnings.begin(), start.warnings.begin(), start.warnings.end());
   for (const std::string& w : rejected_or->Warnings()) out.warnings.push_back(w);
   return out;
 }

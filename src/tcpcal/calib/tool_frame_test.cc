@@ -278,6 +278,32 @@ TEST(ToolFrame, OnePoseChecksTheToolWithAKnownCell) {
             4.0 * e->tool_axes_sigma_deg.z());
 }
 
+TEST(ToolFrame, GrossErrorsInPoseRowsAreNamedAndLeftOut) {
+  // A typo of 200 mm in one pose row and 500 mm in another: every target of those poses is off.
+  const NoiseModel noise = Noise(0.05, 0.02, 0.002);
+  ToolScene scene = MakeScene(ThreeTargets(), noise, 8);
+  const ToolScene clean = scene;
+  scene.samples[2].base_from_flange.translation.x() += 200.0;
+  scene.samples[8].base_from_flange.translation.z() += 500.0;
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_THAT(e->rejected_poses, ::testing::UnorderedElementsAre("p2", "p8"));
+  int named = 0;
+  for (const std::string& w : e->warnings) named += w.find("as a gross outlier") != w.npos;
+  EXPECT_EQ(named, 2);
+  std::vector<ToolPixelSample> good = clean.samples;
+  good.erase(good.begin() + 8);
+  good.erase(good.begin() + 2);
+  const StatusOr<ToolFrameEstimate> reference =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), good, noise);
+  ASSERT_TRUE(reference.ok()) << reference.status().ToString();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(e->flange_from_tool.translation(k), reference->flange_from_tool.translation(k),
+                reference->tcp_sigma_mm(k));
+  }
+}
+
 TEST(ToolFrame, RejectsAPoseWithABadTarget) {
   const NoiseModel noise = Noise(0.05);
   ToolScene scene = MakeScene(ThreeTargets(), noise, 6);

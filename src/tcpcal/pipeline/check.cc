@@ -55,11 +55,46 @@ void ToolCheckOptions::Check() const {
   TCPCAL_CHECK(std::isfinite(tolerance_deg) && tolerance_deg >= 0.0);
   TCPCAL_CHECK(significance > 0.0 && significance < 1.0);
   noise.Check();
+  robust_start.Check();
 }
 
 double SignificancePerTest(double significance, bool axis_tested) {
   return axis_tested ? significance / 2.0 : significance;
 }
+
+namespace {
+
+// The robust start with the cell known (calib/robust_start.h): with three or more check poses, a
+// pose whose TCP lies far from where the others agree it is (a typo in its pose row, a swapped
+// image) is named in the notes and left out of the verdict. A moved tool moves every pose alike
+// and is what the check reports.
+void ExcludeGrossOutliers(const TcpEstimate& reference, const ToolCheckOptions& options,
+                          ToolCheck* out) {
+  std::vector<std::string> ids;
+  std::vector<PointSample> points;
+  for (size_t i = 0; i < out->poses.size(); ++i) {
+    const TcpCheck& c = out->poses[i];
+    ids.push_back(c.id);
+    points.push_back({c.id, out->base_from_flange[i], std::nullopt, c.measured_in_sensor,
+                      c.deviation_covariance_mm2});
+  }
+  const RobustStart start = FindRobustStartKnownCell(ids, points, reference.sensor_from_base,
+                                                     options.noise, options.robust_start);
+  if (start.excluded_ids.empty()) return;
+  ToolCheck kept = *out;
+  kept.poses.clear();
+  kept.base_from_flange.clear();
+  for (size_t i = 0; i < out->poses.size(); ++i) {
+    if (start.excluded[i]) continue;
+    kept.poses.push_back(out->poses[i]);
+    kept.base_from_flange.push_back(out->base_from_flange[i]);
+  }
+  kept.excluded_poses = start.excluded_ids;
+  for (const std::string& w : start.warnings) kept.notes.push_back(w);
+  *out = std::move(kept);
+}
+
+}  // namespace
 
 StatusOr<ToolCheck> CheckTool(const CheckMeasurements& m, const CellFile& cell,
                               const ToolCheckOptions& options) {
@@ -91,6 +126,7 @@ StatusOr<ToolCheck> CheckTool(const CheckMeasurements& m, const CellFile& cell,
     for (const std::string& n : out.notes) message += "; " + n;
     return Status(StatusCode::kNotFound, message);
   }
+  ExcludeGrossOutliers(reference, options, &out);
   out.tolerance_mm = options.tolerance_mm;
   out.tolerance_deg = options.tolerance_deg;
   out.significance = options.significance;

@@ -11,6 +11,7 @@
 
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/recalibration.h"
+#include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_deviation.h"
 #include "tcpcal/calib/tool_axis_deviation.h"
 #include "tcpcal/calib/tool_frame.h"
@@ -28,7 +29,10 @@ struct ToolCheckOptions {
   double tolerance_deg = ToolAxisDeviationOptions{}.tolerance_deg;
   // Probability of failing an unchanged tool, over both tests (see SignificancePerTest).
   double significance = TcpDeviationOptions{}.significance;
-  NoiseModel noise;    // measurement and robot noise of the check poses
+  NoiseModel noise;  // measurement and robot noise of the check poses
+  // With three or more check poses, gross outliers among them are named and left out
+  // (calib/robust_start.h, FindRobustStartKnownCell).
+  RobustStartOptions robust_start;
   void Check() const;  // CHECKs tolerances >= 0, 0 < significance < 1, noise.Check()
 };
 
@@ -54,8 +58,9 @@ struct AxisCheck {
 };
 
 struct ToolCheck {
-  std::vector<TcpCheck> poses;           // one per pose that gave a check
-  std::vector<Rigid3> base_from_flange;  // of those poses
+  std::vector<TcpCheck> poses;              // one per pose that gave a check and was kept
+  std::vector<std::string> excluded_poses;  // gross outliers left out (the notes say why)
+  std::vector<Rigid3> base_from_flange;     // of those poses
   TcpDeviation tcp;
   std::optional<AxisCheck> axis;  // nullopt: not tested (a note says why)
   double tolerance_mm = 0.0;

@@ -52,6 +52,28 @@ TEST(CheckTool, PassesTheUnchangedToolAndFailsTheBumpedOne) {
   EXPECT_EQ(CheckHistoryRecord(*fail, cell, {"dir", "", {}}, "T").status, "fail");
 }
 
+TEST(CheckTool, AGrossErrorInOneOfThreePosesIsNamedAndLeftOutOfTheVerdict) {
+  const CellFile cell = CalibratedCell();
+  CheckMeasurements typo;
+  typo.pixels = Scene(0, 3, 31).pixels;
+  typo.pixels[1].base_from_flange.translation.x() += 200.0;  // 1252.5 for 1052.5
+  const StatusOr<ToolCheck> c = CheckTool(typo, cell, Options());
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_TRUE(c->passed) << c->verdict;
+  EXPECT_THAT(c->excluded_poses, ::testing::ElementsAre(typo.pixels[1].id));
+  EXPECT_EQ(c->poses.size(), 2u);
+  EXPECT_THAT(c->notes, ::testing::Contains(::testing::HasSubstr("as a gross outlier")));
+
+  // A bumped tool moves every pose alike: nothing is excluded and the check fails.
+  CheckMeasurements knocked;
+  knocked.pixels =
+      Scene(0, 3, 32, SyntheticSceneOptions{}.gt_tcp_in_flange + Eigen::Vector3d(0, 0, 5.0)).pixels;
+  const StatusOr<ToolCheck> fail = CheckTool(knocked, cell, Options());
+  ASSERT_TRUE(fail.ok()) << fail.status().ToString();
+  EXPECT_FALSE(fail->passed);
+  EXPECT_TRUE(fail->excluded_poses.empty());
+}
+
 TEST(CheckTool, NoUsablePoseIsNotFoundWithTheNotes) {
   CheckMeasurements none;
   none.notes = {"skipped o01: no target"};

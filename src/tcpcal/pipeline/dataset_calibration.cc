@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include "tcpcal/util/check.h"
@@ -119,13 +118,8 @@ StatusOr<DatasetCalibration> CalibrateImageDataset(ImageDataset dataset,
   AdoptToolFrame(SolveToolFrame(out.dataset, options.noise, options.tool_frame), &out);
   const Status& first = out.results.front().estimate.status();
   if (!first.ok()) {
-    std::ostringstream os;
-    os << TcpMethodName(options.methods.front()) << ": " << first.message() << " ("
-       << samples.size() << " of " << out.dataset.poses.size() << " poses usable";
-    const std::vector<std::string> skipped = out.dataset.SkippedPoses();
-    for (const std::string& s : skipped) os << "; skipped " << s;
-    os << ")";
-    return Status(first.code(), os.str());
+    return Status(first.code(), std::string(TcpMethodName(options.methods.front())) + ": " +
+                                    first.message() + out.dataset.UsableNote(samples.size()));
   }
   out.disk_axis = SolveDiskAxis(out.dataset, out.Result());
   return out;

@@ -9,6 +9,7 @@
 #include "tcpcal/dataset/dataset_manifest.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
+#include "tcpcal/util/message_list.h"
 #include "tcpcal/vision/image_file.h"
 
 namespace tcpcal {
@@ -246,6 +247,16 @@ std::vector<std::string> ImageDataset::SkippedPoses() const {
     if (!p.used()) out.push_back(p.pose.id + ": " + p.skip_reason);
   }
   return out;
+}
+
+std::string ImageDataset::UsableNote(size_t usable) const {
+  constexpr size_t kMaxSkipLines = 4;
+  std::vector<std::string> skipped;
+  for (const std::string& s : SkippedPoses()) skipped.push_back("skipped " + s);
+  std::string note =
+      " (" + std::to_string(usable) + " of " + std::to_string(poses.size()) + " poses usable";
+  for (const std::string& s : CompactPoseMessages(skipped, kMaxSkipLines)) note += "; " + s;
+  return note + ")";
 }
 
 std::vector<ToolTarget> DeclaredTargets(const fs::path& dir) {

@@ -97,6 +97,9 @@ struct ImageDataset {
   // tool_sample.h); a pose with no usable target is left out.
   std::vector<ToolPixelSample> ToolSamples() const;
   std::vector<std::string> SkippedPoses() const;  // "id: reason"
+  // " (12 of 36 poses usable; skipped ...)" for a solver's failure message: the skipped poses
+  // grouped by reason when there are many (util/message_list.h), so the message stays short.
+  std::string UsableNote(size_t usable) const;
 };
 
 // The targets a dataset folder's dataset.json declares (the default 6 mm disk without one), read

@@ -97,11 +97,8 @@ DatasetRecalibration RecalibrateDataset(const std::filesystem::path& dir,
   AdoptToolFrame(SolveToolFrame(c.dataset, options.noise, frame), &c);
   const Status& first = c.results.front().estimate.status();
   if (!first.ok()) {
-    std::string message = "re-calibration: " + first.message() + " (" +
-                          std::to_string(samples.size()) + " of " +
-                          std::to_string(c.dataset.poses.size()) + " poses usable";
-    for (const std::string& skip : c.dataset.SkippedPoses()) message += "; skipped " + skip;
-    out.calibration = Status(first.code(), message + ")");
+    out.calibration = Status(
+        first.code(), "re-calibration: " + first.message() + c.dataset.UsableNote(samples.size()));
     return out;
   }
   out.calibration = std::move(c);
