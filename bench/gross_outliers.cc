@@ -46,6 +46,9 @@ struct Totals {
   int trials_good_rejected = 0;
   double sum_sq_clean = 0.0;
   double sum_sq_corrupted = 0.0;
+  double sum_sq_good_only = 0.0;  // the clean solve on the poses that were not corrupted
+  double sum_sq_corrupted_where_good_only = 0.0;  // the trials where that solve exists
+  int good_only_solved = 0;
   std::vector<std::string> notes;
 };
 
@@ -152,6 +155,19 @@ void Trial(int seed, const StereoRig& rig, Totals* totals) {
   }
   totals->sum_sq_clean += (clean->tcp_in_flange - scene.gt_tcp_in_flange).squaredNorm();
   totals->sum_sq_corrupted += (ml->tcp_in_flange - scene.gt_tcp_in_flange).squaredNorm();
+  // What an oracle that knew the bad rows would get: the same data without them. Leaving poses
+  // out costs accuracy by itself (a third of the tilts gone is sqrt(1.5) in sigma), so this is
+  // the fair reference for what the gross errors cost.
+  std::vector<PixelSample> good;
+  for (const PixelSample& p : scene.pixels)
+    if (!bad.count(p.id)) good.push_back(p);
+  const StatusOr<TcpEstimate> oracle = EstimateTcpMaximumLikelihood(rig, good, noise);
+  if (oracle.ok()) {
+    ++totals->good_only_solved;
+    totals->sum_sq_good_only += (oracle->tcp_in_flange - scene.gt_tcp_in_flange).squaredNorm();
+    totals->sum_sq_corrupted_where_good_only +=
+        (ml->tcp_in_flange - scene.gt_tcp_in_flange).squaredNorm();
+  }
 }
 
 std::string Percent(int a, int b) {
@@ -179,19 +195,25 @@ int Main(int argc, char** argv) {
     Trial(s, rig, &t);
   const double clean_rms = std::sqrt(t.sum_sq_clean / std::max(t.solved, 1));
   const double corrupted_rms = std::sqrt(t.sum_sq_corrupted / std::max(t.solved, 1));
+  const double good_only_rms = std::sqrt(t.sum_sq_good_only / std::max(t.good_only_solved, 1));
+  const double corrupted_where_rms =
+      std::sqrt(t.sum_sq_corrupted_where_good_only / std::max(t.good_only_solved, 1));
   std::printf(
       "Seeds %d..%d: 12-24 poses, 1-5 gross errors each (10-500 mm, 5-90 deg, image swaps)\n\n",
       settings.first_seed, settings.first_seed + settings.seeds - 1);
   std::printf(
       "| trials | solved | corrupted poses rejected | trials with every one rejected | trials "
-      "with a good pose rejected | TCP RMS error, clean, um | with the errors, um | ratio |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  std::printf("| %d | %d | %d of %d (%s) | %d (%s) | %d (%s) | %.1f | %.1f | %.2f |\n", t.trials,
-              t.solved, t.outliers_rejected, t.outliers,
-              Percent(t.outliers_rejected, t.outliers).c_str(), t.trials_all_rejected,
-              Percent(t.trials_all_rejected, t.solved).c_str(), t.trials_good_rejected,
-              Percent(t.trials_good_rejected, t.solved).c_str(), 1000.0 * clean_rms,
-              1000.0 * corrupted_rms, corrupted_rms / clean_rms);
+      "with a good pose rejected | TCP RMS error, clean, um | with the errors, um | ratio | "
+      "clean without the corrupted poses (trials), um | ratio to it |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| %d | %d | %d of %d (%s) | %d (%s) | %d (%s) | %.1f | %.1f | %.2f | %.1f (%d) | %.2f |\n",
+      t.trials, t.solved, t.outliers_rejected, t.outliers,
+      Percent(t.outliers_rejected, t.outliers).c_str(), t.trials_all_rejected,
+      Percent(t.trials_all_rejected, t.solved).c_str(), t.trials_good_rejected,
+      Percent(t.trials_good_rejected, t.solved).c_str(), 1000.0 * clean_rms, 1000.0 * corrupted_rms,
+      corrupted_rms / clean_rms, 1000.0 * good_only_rms, t.good_only_solved,
+      corrupted_where_rms / good_only_rms);
   for (const std::string& n : t.notes) std::printf("\n- %s", n.c_str());
   std::printf("\n");
   return 0;

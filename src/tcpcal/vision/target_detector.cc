@@ -224,37 +224,46 @@ Ellipse CoarseEllipse(const std::vector<cv::Point>& contour) {
   return e;
 }
 
-cv::RotatedRect ToRotatedRect(const Ellipse& e, double grow) {
-  return cv::RotatedRect(
-      cv::Point2f(e.center.x(), e.center.y()),
-      cv::Size2f(2 * std::max(e.semi_major + grow, 0.5), 2 * std::max(e.semi_minor + grow, 0.5)),
-      e.angle_rad * kRadToDeg);
-}
-
-// Contrast and saturation from filled-ellipse masks: the inner region shrunk by 2 px, the
-// background ring 2-5 px outside. Mask pixels outside `img` are simply absent.
+// The inner region (the ellipse shrunk by 2 px) and the ring 2-5 px outside it, by one pass over
+// the ellipse's box: a pixel belongs to the ellipse grown by d when its centre satisfies
+// (x/(a+d))^2 + (y/(b+d))^2 <= 1 in the ellipse's axes.
 void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, double* saturated) {
+  *contrast = 0.0;
+  *saturated = 0.0;
   const double reach = e.semi_major + 6.0;
-  const cv::Rect box = cv::Rect(static_cast<int>(std::floor(e.center.x() - reach)),
-                                static_cast<int>(std::floor(e.center.y() - reach)),
-                                static_cast<int>(2 * reach + 2), static_cast<int>(2 * reach + 2)) &
-                       cv::Rect(0, 0, img.cols, img.rows);
-  Ellipse local = e;
-  local.center -= Eigen::Vector2d(box.x, box.y);
-  cv::Mat inner(box.size(), CV_8U, cv::Scalar(0)), ring(box.size(), CV_8U, cv::Scalar(0));
-  cv::ellipse(inner, ToRotatedRect(local, -2.0), cv::Scalar(255), cv::FILLED);
-  cv::ellipse(ring, ToRotatedRect(local, 5.0), cv::Scalar(255), cv::FILLED);
-  cv::ellipse(ring, ToRotatedRect(local, 2.0), cv::Scalar(0), cv::FILLED);
-  const cv::Mat patch = img(box);
-  const int num_inner = cv::countNonZero(inner);
-  if (num_inner == 0 || cv::countNonZero(ring) == 0) {
-    *contrast = 0.0;
-    *saturated = 0.0;
-    return;
+  const int x0 = std::max(0, static_cast<int>(std::floor(e.center.x() - reach)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(e.center.y() - reach)));
+  const int x1 = std::min(img.cols - 1, static_cast<int>(std::ceil(e.center.x() + reach)));
+  const int y1 = std::min(img.rows - 1, static_cast<int>(std::ceil(e.center.y() + reach)));
+  const double c = std::cos(e.angle_rad), s = std::sin(e.angle_rad);
+  // Semi-axes never below half a pixel, so that a small blob keeps an inner region.
+  const auto inside = [](double u, double v, double a, double b) {
+    a = std::max(a, 0.5);
+    b = std::max(b, 0.5);
+    return (u / a) * (u / a) + (v / b) * (v / b) <= 1.0;
+  };
+  double sum_inner = 0.0, sum_ring = 0.0;
+  int num_inner = 0, num_ring = 0, num_max = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* row = img.ptr<uint8_t>(y);
+    const double dy = y - e.center.y();
+    for (int x = x0; x <= x1; ++x) {
+      const double dx = x - e.center.x();
+      const double u = c * dx + s * dy, v = -s * dx + c * dy;
+      if (inside(u, v, e.semi_major - 2.0, e.semi_minor - 2.0)) {
+        sum_inner += row[x];
+        ++num_inner;
+        num_max += row[x] == 255;
+      } else if (inside(u, v, e.semi_major + 5.0, e.semi_minor + 5.0) &&
+                 !inside(u, v, e.semi_major + 2.0, e.semi_minor + 2.0)) {
+        sum_ring += row[x];
+        ++num_ring;
+      }
+    }
   }
-  *contrast = cv::mean(patch, inner)[0] - cv::mean(patch, ring)[0];
-  const cv::Mat at_max = (patch == 255) & inner;
-  *saturated = static_cast<double>(cv::countNonZero(at_max)) / num_inner;
+  if (num_inner == 0 || num_ring == 0) return;
+  *contrast = sum_inner / num_inner - sum_ring / num_ring;
+  *saturated = static_cast<double>(num_max) / num_inner;
 }
 
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ProfilesAlong(const Ellipse& e,
@@ -292,11 +301,12 @@ StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offs
     }
     const Eigen::Vector2d where = current.center + offset;
     if (off_image > kMaxOffImageFraction * profiles.size()) {
-      return OutOfRange("target at " + FormatPx(where) + " touches the image border");
+      return OutOfRange("candidate at " + FormatPx(where) + " touches the image border");
     }
     if (static_cast<int>(edges.size()) < kMinEdgePoints) {
-      return FailedCheck("target at " + FormatPx(where) + ": only " + std::to_string(edges.size()) +
-                         " edge points of " + std::to_string(profiles.size()) + " profiles");
+      return FailedCheck("candidate at " + FormatPx(where) + ": only " +
+                         std::to_string(edges.size()) + " edge points of " +
+                         std::to_string(profiles.size()) + " profiles");
     }
     const bool final_pass = pass == 1;
     const bool undistort = final_pass && camera != nullptr;
@@ -314,11 +324,11 @@ StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offs
     }
     const StatusOr<Ellipse> direct = FitEllipseDirect(points);
     if (!direct.ok()) {
-      return FailedCheck("target at " + FormatPx(where) + ": " + direct.status().message());
+      return FailedCheck("candidate at " + FormatPx(where) + ": " + direct.status().message());
     }
     const StatusOr<EllipseFit> fit = FitEllipseGeometric(points, *direct, options.fit);
     if (!fit.ok()) {
-      return FailedCheck("target at " + FormatPx(where) + ": " + fit.status().message());
+      return FailedCheck("candidate at " + FormatPx(where) + ": " + fit.status().message());
     }
     if (!final_pass) {
       current = fit->ellipse;
@@ -362,6 +372,7 @@ void TargetDetectorOptions::Check() const {
   TCPCAL_CHECK_MSG(adaptive_block_px >= 3 && adaptive_block_px % 2 == 1,
                    "adaptive_block_px=" << adaptive_block_px);
   TCPCAL_CHECK_MSG(std::isfinite(adaptive_offset_dn), "adaptive_offset_dn");
+  TCPCAL_CHECK_MSG(opening_px >= 1 && opening_px <= 15, "opening_px=" << opening_px);
   TCPCAL_CHECK_MSG(min_diameter_px > 0.0, "min_diameter_px=" << min_diameter_px);
   TCPCAL_CHECK_MSG(max_diameter_px == 0.0 || max_diameter_px >= min_diameter_px,
                    "max_diameter_px=" << max_diameter_px);
@@ -465,6 +476,11 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
   } else {
     cv::adaptiveThreshold(search, binaries[0], 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
                           options.adaptive_block_px, -options.adaptive_offset_dn);
+  }
+  if (options.opening_px > 1) {
+    const cv::Mat square =
+        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(options.opening_px, options.opening_px));
+    for (cv::Mat& binary : binaries) cv::morphologyEx(binary, binary, cv::MORPH_OPEN, square);
   }
   std::vector<std::vector<cv::Point>> contours;
   std::vector<int> contour_level;

@@ -4,7 +4,8 @@
 // Pipeline (docs/vision.md has the reasoning and measured figures):
 //  1. Threshold the search region (the ROI hint, else the whole image) by Otsu's method or an
 //     adaptive mean threshold; dark targets are handled by inverting the image first. With
-//     Otsu, a second level splits the bright class again (threshold_levels).
+//     Otsu, a second level splits the bright class again (threshold_levels). Specks are
+//     removed by a morphological opening (opening_px).
 //  2. The outer boundary of every connected blob of the binary image, at every level of nesting
 //     (a bright disk on a dark plate inside a bright background is a blob inside a hole inside a
 //     blob; cv::findContours RETR_CCOMP lists all of them at its top level). Each is a
@@ -75,6 +76,13 @@ struct TargetDetectorOptions {
   bool nested_blobs = true;
   // Blobs of fewer pixels are threshold noise and are dropped without a message.
   int min_blob_area_px = 12;
+  // Each binary image is opened (eroded, then dilated) with a square of this side (px) before
+  // its blobs are traced; 1 = not. Texture and noise leave thousands of specks and one-pixel
+  // threads in a cluttered scene's binary image (8,000 contours in bench/speed_bench's
+  // cluttered frame, 550 after the opening), and tracing them was most of the detection time;
+  // no target is among them (min_diameter_px). The contour is only the coarse start of the
+  // edge-profile refinement, which reads the grey image.
+  int opening_px = 3;
   double min_contrast_dn = 20.0;  // foreground minus background level, DN
   double min_convexity = 0.9;     // blob area / convex hull area
   // RMS distance of the blob contour to its coarse ellipse (px): rejects non-elliptical blobs.
