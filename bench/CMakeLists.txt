@@ -2,9 +2,10 @@
 # Release build: cmake -DTCPCAL_BUILD_BENCH=ON; BENCHMARKS.md has the commands and results.
 #  - every <name>_bench.cc is one Google Benchmark executable <name>_bench (speed);
 #  - calibrate_call times the C++ call behind tcpcal.calibrate (bench/python_overhead.py);
-#  - accuracy, centre_accuracy, cluttered_scenes, gross_outliers and tool_frame are plain
-#    programs printing markdown tables (accuracy against ground truth and the Cramer-Rao bound,
-#    target picks among clutter, gross outliers named; they measure errors, not time).
+#  - accuracy, centre_accuracy, cluttered_scenes, functional_accuracy, gross_outliers,
+#    tool_frame and verify_tip are plain programs printing markdown tables (accuracy against
+#    ground truth and the Cramer-Rao bound, target picks among clutter, gross outliers named, the
+#    tip's wander; they measure errors, not time).
 # All link every layer.
 find_package(benchmark REQUIRED)
 get_property(layer_targets GLOBAL PROPERTY TCPCAL_LAYER_TARGETS)
@@ -18,8 +19,8 @@ foreach(src IN LISTS bench_sources)
 endforeach()
 
 find_package(Threads REQUIRED)
-foreach(name IN ITEMS accuracy calibrate_call centre_accuracy cluttered_scenes gross_outliers
-                     tool_frame)
+foreach(name IN ITEMS accuracy calibrate_call centre_accuracy cluttered_scenes functional_accuracy
+                     gross_outliers tool_frame verify_tip)
   add_executable(${name} ${name}.cc)
   target_compile_options(${name} PRIVATE ${TCPCAL_WARNINGS})
   target_link_libraries(${name} PRIVATE ${layer_targets} Threads::Threads)

@@ -21,7 +21,6 @@
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/pipeline/calibration_program.h"
 #include "tcpcal/robot/irb2400.h"
-#include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 
 namespace tcpcal::cli {
@@ -52,6 +51,10 @@ struct PlanCliOptions {
   std::string server;  // --capture socket: HOST:PORT of tcpcal serve
   double speed_mm_s = 100.0;
   double settle_s = 0.5;
+  bool verify = false;
+  int verify_poses = 8;
+  double verify_max_deg = 30.0;
+  std::string second_start;  // --verify: the second work point's start pose
   bool json = false;
 };
 
@@ -92,6 +95,9 @@ CalibrationProgramRequest PlanRequest(const PlanCliOptions& o) {
   r.server = o.server;
   r.speed_mm_s = o.speed_mm_s;
   r.settle_s = o.settle_s;
+  r.verify = o.verify;
+  r.verify_poses = o.verify_poses;
+  r.verify_max_deg = o.verify_max_deg;
   return r;
 }
 
@@ -106,6 +112,16 @@ int RunPlan(const PlanCliOptions& o) {
   const CalibrationProgramRequest request = PlanRequest(o);
   CalibrationPlanOptions plan_options = ToCalibrationPlanOptions(request, PlanFlagOf);
   plan_options.robot = robot_ptr;
+  if (!o.second_start.empty() && !o.verify) throw InputError("--second-start: only with --verify");
+  if (o.verify) {
+    std::vector<Rigid3> starts = {ParseStart(o, robot_ptr)};
+    if (!o.second_start.empty()) {
+      PlanCliOptions second = o;
+      second.start = o.second_start;
+      starts.push_back(ParseStart(second, robot_ptr));
+    }
+    return RunPlanVerification(rig, starts, plan_options, request, PlanFlagOf, o.out_dir, o.json);
+  }
   const Rigid3 start = ParseStart(o, robot_ptr);
   const DesignSigmaOptions sigma_options = ToDesignSigmaOptions(request, PlanFlagOf);
   // Every failure comes from the user's start pose, rig or design: bad input, exit 2.
@@ -121,11 +137,7 @@ int RunPlan(const PlanCliOptions& o) {
   if (!o.out_dir.empty()) {
     // Everything is generated before anything is written: a failure leaves no partial set.
     files = CalibrationProgramFiles(*program, program_options);
-    std::error_code ec;
-    std::filesystem::create_directories(o.out_dir, ec);
-    if (ec) throw InputError(o.out_dir + ": cannot create the folder: " + ec.message());
-    for (const auto& [name, contents] : files)
-      WriteFileAtomically(std::filesystem::path(o.out_dir) / name, contents);
+    WritePlanFiles(o.out_dir, files);
   }
 
   if (o.json) {
@@ -223,6 +235,17 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
       ->capture_default_str();
   cmd->add_option("--settle-s", o->settle_s, "wait after each stop before the capture, s")
       ->capture_default_str();
+  cmd->add_flag("--verify", o->verify,
+                "plan a verification instead: reorientations about --tcp-mm (the TCP under "
+                "test), for tcpcal verify");
+  cmd->add_option("--verify-poses", o->verify_poses, "--verify: reorientations per work point")
+      ->capture_default_str();
+  cmd->add_option("--verify-max-deg", o->verify_max_deg,
+                  "--verify: largest tilt of the tool axis from the start's, deg")
+      ->capture_default_str();
+  cmd->add_option("--second-start", o->second_start,
+                  "--verify: the start pose of a second work point (its poses w01..), in "
+                  "--pose-format");
   cmd->add_flag("--json", o->json, "print the plan as JSON");
   cmd->callback([o, &run] { run = [o] { return RunPlan(*o); }; });
 }

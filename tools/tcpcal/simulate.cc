@@ -44,6 +44,9 @@ struct SimulateOptions {
   double marker_diameter_mm = 0.0;  // 0: 6 mm for a disk, 10 mm for a sphere
   double margin_px = 20.0;
   double max_facing_deg = 60.0;
+  bool verify = false;
+  int verify_poses = 8;
+  double verify_max_deg = 30.0;
   SceneFlags scene;
   bool json = false;
 };
@@ -95,6 +98,9 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   r.marker_diameter_mm = o.marker_diameter_mm;
   r.margin_px = o.margin_px;
   r.max_facing_deg = o.max_facing_deg;
+  r.verify = o.verify;
+  r.verify_poses = o.verify_poses;
+  r.verify_max_deg = o.verify_max_deg;
   SimulationOptions s = ToSimulationOptions(r, SimulateFlagOf);
   s.scene = ToSceneOptions(o.scene, s.cell.markers.front().type);
   return s;
@@ -113,6 +119,10 @@ int RunSimulate(const SimulateOptions& options) {
                         {"rig", dataset->cell.rig.name},
                         {"seed", options.seed}};
     std::cout << j.dump(2) << "\n";
+  } else if (options.verify) {
+    std::cout << "wrote " << dataset->poses.size() << " reorientations within "
+              << options.verify_max_deg << " deg about the nominal TCP to " << options.out_dir
+              << " (rig " << dataset->cell.rig.name << ", seed " << options.seed << ")\n";
   } else {
     std::cout << "wrote " << dataset->poses.size() << " poses (" << options.translations
               << " translations, " << options.orientations << " orientations) to "
@@ -197,6 +207,14 @@ void RegisterSimulate(CLI::App& app, RunFn& run) {
       ->capture_default_str();
   cmd->add_option("--max-facing-deg", o->max_facing_deg,
                   "largest angle between a disk's normal and the direction to a camera, deg")
+      ->capture_default_str();
+  cmd->add_flag("--verify", o->verify,
+                "a verification dataset: reorientations about --nominal-tcp-mm (the TCP the "
+                "controller is told) instead of the calibration poses, for tcpcal verify");
+  cmd->add_option("--verify-poses", o->verify_poses, "with --verify: number of reorientations")
+      ->capture_default_str();
+  cmd->add_option("--verify-max-deg", o->verify_max_deg,
+                  "with --verify: largest tilt of the tool axis, deg")
       ->capture_default_str();
   AddSceneFlags(cmd, o->scene);
   cmd->add_flag("--json", o->json, "print a JSON summary");

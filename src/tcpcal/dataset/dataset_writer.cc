@@ -6,6 +6,7 @@
 #include <set>
 #include <system_error>
 
+#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/dataset/dataset_manifest.h"
 #include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/so3.h"
@@ -181,6 +182,22 @@ std::string FormatTruthJson(const SimulatedDataset& dataset) {
     truth["bump"] = {{"translation_mm", VectorJson(o.bump_translation_mm)},
                      {"rotation_x_deg", o.bump_rotation_x_rad * kRadToDeg},
                      {"reference_flange_from_tool", TransformJson(o.cell.gt_flange_from_tool)}};
+  }
+
+  if (o.verification) {
+    // Only verification datasets carry the key: the true tip's wander over the reorientations,
+    // what `tcpcal verify` should measure (calib/tip_wander.h).
+    std::vector<TipPosition> tips;
+    for (const SimulatedPose& pose : dataset.poses)
+      tips.push_back({pose.id, pose.gt_tcp_in_sensor, std::nullopt});
+    const StatusOr<TipWander> wander = MeasureTipWander(tips);
+    ordered_json v{{"num_poses", o.verification->num_poses},
+                   {"max_tilt_deg", o.verification->max_tilt_rad * kRadToDeg}};
+    if (wander.ok()) {
+      v["gt_wander_rms_mm"] = wander->rms_mm;
+      v["gt_wander_max_mm"] = wander->max_mm;
+    }
+    truth["verification"] = v;
   }
 
   const bool cluttered = o.scene.kind == SceneKind::kCluttered;

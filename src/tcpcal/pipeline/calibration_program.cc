@@ -38,6 +38,17 @@ void SetServer(const std::string& server, const FieldName& name, RobotProgramOpt
   p->server_port = std::stoi(port);
 }
 
+// poses.csv and the programs that visit `poses` from `start`.
+std::vector<std::pair<std::string, std::string>> ProgramFiles(const Rigid3& start,
+                                                              const std::vector<RobotPose>& rows,
+                                                              const std::vector<ProgramPose>& poses,
+                                                              const RobotProgramOptions& options) {
+  return {{"poses.csv", FormatPoseCsv(rows, PoseConvention::kAbb)},
+          {options.name + ".mod", FormatRapidModule(start, poses, options)},
+          {options.name + ".src", FormatKrlProgram(start, poses, options)},
+          {options.name + ".script", FormatUrScript(start, poses, options)}};
+}
+
 }  // namespace
 
 CalibrationPlanOptions ToCalibrationPlanOptions(const CalibrationProgramRequest& r,
@@ -59,6 +70,13 @@ CalibrationPlanOptions ToCalibrationPlanOptions(const CalibrationProgramRequest&
   RequireField(std::isfinite(r.marker_diameter_mm) && r.marker_diameter_mm >= 0, name,
                "marker_diameter_mm", "must be > 0 mm");
   CalibrationPlanOptions p;
+  if (r.verify) {
+    RequireField(r.verify_poses >= 3, name, "verify_poses", "must be >= 3");
+    RequireField(std::isfinite(r.verify_max_deg) && r.verify_max_deg > 0 && r.verify_max_deg < 90,
+                 name, "verify_max_deg", "must be in (0, 90) deg");
+    p.verification = VerificationTrajectoryOptions{.num_poses = r.verify_poses,
+                                                   .max_tilt_rad = r.verify_max_deg * kDegToRad};
+  }
   p.trajectory.num_translations = r.translations;
   p.trajectory.translation_step_mm = r.step_mm;
   p.trajectory.num_orientations = r.orientations;
@@ -151,13 +169,56 @@ StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const 
   return out;
 }
 
+StatusOr<VerificationProgram> PlanVerificationProgram(const StereoRig& rig,
+                                                      const std::vector<Rigid3>& starts,
+                                                      const CalibrationPlanOptions& plan_options) {
+  TCPCAL_CHECK(starts.size() == 1 || starts.size() == 2);
+  TCPCAL_CHECK(plan_options.verification.has_value());
+  VerificationProgram out;
+  for (size_t k = 0; k < starts.size(); ++k) {
+    CalibrationPlanOptions options = plan_options;
+    options.verification_id_prefix = k == 0 ? 'v' : 'w';
+    StatusOr<CalibrationPlan> plan = PlanCalibration(rig, starts[k], options);
+    if (!plan.ok()) {
+      if (k == 0) return plan.status();
+      return Status(plan.status().code(), "second work point: " + plan.status().message());
+    }
+    for (const TrajectoryPose& pose : plan->poses) {
+      RobotPose row;
+      row.id = pose.id;
+      row.base_from_flange = pose.base_from_flange;
+      row.kind = pose.kind;
+      out.rows.push_back(row);
+      std::optional<Joints> q_controller;
+      if (plan_options.robot)
+        q_controller = plan_options.robot->ControllerFromSerialJoints(pose.q_serial);
+      out.program_poses.push_back({pose.id, pose.base_from_flange, q_controller});
+    }
+    out.work_points.push_back(std::move(plan).value());
+  }
+  return out;
+}
+
+std::string VerificationProgramHeader(const CalibrationProgramRequest& r, int work_points,
+                                      const std::string& rig_name) {
+  TCPCAL_CHECK(r.tcp_mm.size() == 3);
+  return "verification: " + std::to_string(r.verify_poses) + " reorientations within " +
+         FormatFixed(r.verify_max_deg, 3) + " deg about the TCP [" + FormatFixed(r.tcp_mm[0], 3) +
+         "," + FormatFixed(r.tcp_mm[1], 3) + "," + FormatFixed(r.tcp_mm[2], 3) + "] mm at " +
+         std::to_string(work_points) + (work_points == 1 ? " work point" : " work points") +
+         "; rig " + rig_name;
+}
+
+std::vector<std::pair<std::string, std::string>> VerificationProgramFiles(
+    const VerificationProgram& program, const RobotProgramOptions& options) {
+  return ProgramFiles(program.work_points.front().start_base_from_flange, program.rows,
+                      program.program_poses, options);
+}
+
 std::vector<std::pair<std::string, std::string>> CalibrationProgramFiles(
     const CalibrationProgram& program, const RobotProgramOptions& options) {
-  const Rigid3& start = program.plan.start_base_from_flange;
-  return {{"poses.csv", FormatPoseCsv(program.rows, PoseConvention::kAbb)},
-          {options.name + ".mod", FormatRapidModule(start, program.program_poses, options)},
-          {options.name + ".src", FormatKrlProgram(start, program.program_poses, options)},
-          {options.name + ".script", FormatUrScript(start, program.program_poses, options)}};
+  return ProgramFiles(program.plan.start_base_from_flange, program.rows, program.program_poses,
+                      options);
 }
 
 }  // namespace tcpcal

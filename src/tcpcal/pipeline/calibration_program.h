@@ -56,6 +56,11 @@ struct CalibrationProgramRequest {
   std::string server;
   double speed_mm_s = 100.0;
   double settle_s = 0.5;
+  // A verification trajectory (plan --verify) instead of the calibration's: verify_poses
+  // reorientations (>= 3) within verify_max_deg (in (0, 90)) about tcp_mm, the TCP under test.
+  bool verify = false;
+  int verify_poses = 8;
+  double verify_max_deg = 30.0;
 };
 
 // The planner's options (robot and up direction at their defaults). Throws InputError for a
@@ -81,5 +86,31 @@ std::string CalibrationProgramHeader(const CalibrationProgramRequest& request,
 // NAME = options.name; all generated before any is written.
 std::vector<std::pair<std::string, std::string>> CalibrationProgramFiles(
     const CalibrationProgram& program, const RobotProgramOptions& options);
+
+// `tcpcal plan --verify`: the verification trajectory at one or two work points, each planned
+// about its own start pose by PlanCalibration with plan_options.verification set (the first
+// work point's poses v01.., the second's w01..; each checked for visibility as if the sensor
+// had been placed for its start, and for reachability with a robot). The programs visit the
+// first start, every pose in order, and return to it.
+struct VerificationProgram {
+  std::vector<CalibrationPlan> work_points;  // one per start
+  std::vector<RobotPose> rows;               // poses.csv's rows, in program order
+  std::vector<ProgramPose> program_poses;
+};
+
+// The planner's status naming the pose when a pose fails. CHECKs 1 or 2 starts and
+// plan_options.verification set.
+StatusOr<VerificationProgram> PlanVerificationProgram(const StereoRig& rig,
+                                                      const std::vector<Rigid3>& starts,
+                                                      const CalibrationPlanOptions& plan_options);
+
+// The comment line of a verification program: "verification: 8 reorientations within 30.000
+// deg about the TCP [0.000,0.000,165.000] mm at 1 work point; rig NAME".
+std::string VerificationProgramHeader(const CalibrationProgramRequest& request, int work_points,
+                                      const std::string& rig_name);
+
+// poses.csv and the three programs, as CalibrationProgramFiles.
+std::vector<std::pair<std::string, std::string>> VerificationProgramFiles(
+    const VerificationProgram& program, const RobotProgramOptions& options);
 
 }  // namespace tcpcal

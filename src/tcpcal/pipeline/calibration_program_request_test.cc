@@ -74,5 +74,22 @@ TEST(CalibrationProgramRequestTest, BadValuesNameTheirFieldAsTheCallerCallsIt) {
             "<name>: '9lives' must be a letter, then letters, digits or '_', at most 24");
 }
 
+TEST(CalibrationProgramRequestTest, VerificationSettingsAreCheckedAndConverted) {
+  CalibrationProgramRequest r = Valid();
+  EXPECT_FALSE(ToCalibrationPlanOptions(r, Bracketed).verification.has_value());
+  r.verify = true;
+  r.verify_poses = 12;
+  r.verify_max_deg = 20.0;
+  const CalibrationPlanOptions plan = ToCalibrationPlanOptions(r, Bracketed);
+  ASSERT_TRUE(plan.verification.has_value());
+  EXPECT_EQ(plan.verification->num_poses, 12);
+  EXPECT_DOUBLE_EQ(plan.verification->max_tilt_rad, 20.0 * kDegToRad);
+  r.verify_poses = 2;
+  EXPECT_NE(ProgramRequestError(r).find("<verify_poses>"), std::string::npos);
+  r.verify_poses = 8;
+  r.verify_max_deg = 90.0;
+  EXPECT_NE(ProgramRequestError(r).find("<verify_max_deg>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tcpcal

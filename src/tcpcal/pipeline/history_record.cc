@@ -65,4 +65,27 @@ HistoryRecord CheckHistoryRecord(const ToolCheck& check, const CellFile& cell,
   return r;
 }
 
+HistoryRecord VerificationHistoryRecord(const TipVerification& verification,
+                                        const std::string& tool_name, const Eigen::Vector3d& tcp_mm,
+                                        const HistoryInput& input, const std::string& time_utc) {
+  HistoryRecord r;
+  r.time_utc = time_utc;
+  r.command = "verify";
+  r.tool = tool_name;
+  r.method = "verify";
+  r.tcp_mm = tcp_mm;
+  Eigen::Vector3d worst = Eigen::Vector3d::Zero();
+  for (const WorkPointWander& w : verification.work_points) {
+    for (const TipWanderPose& p : w.wander.poses) {
+      if (p.deviation_mm > worst.norm()) worst = p.deviation_in_sensor_mm;
+    }
+  }
+  r.deviation_mm = worst;
+  r.tolerance_mm = verification.tolerance_mm;
+  r.status = verification.passed ? "pass" : "fail";
+  r.input = std::filesystem::absolute(input.source).string();
+  r.input_digest = Digest(input);
+  return r;
+}
+
 }  // namespace tcpcal

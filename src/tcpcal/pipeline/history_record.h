@@ -11,6 +11,7 @@
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
 #include "tcpcal/pipeline/check.h"
+#include "tcpcal/pipeline/tip_verification.h"
 #include "tcpcal/util/status.h"
 
 namespace tcpcal {
@@ -44,5 +45,13 @@ std::optional<HistoryRecord> CalibrationHistoryRecord(
 // "pass" or "fail".
 HistoryRecord CheckHistoryRecord(const ToolCheck& check, const CellFile& cell,
                                  const HistoryInput& input, const std::string& time_utc);
+
+// The record of a verification (`tcpcal verify`): command and method "verify", tcp_mm the TCP
+// the controller was told (zero when not given), sigma zero, deviation_mm the largest deviation
+// of the tip from its mean position (the worst pose of the worst work point, sensor frame: its
+// norm is the verification's max wander), the tolerance and "pass" or "fail".
+HistoryRecord VerificationHistoryRecord(const TipVerification& verification,
+                                        const std::string& tool_name, const Eigen::Vector3d& tcp_mm,
+                                        const HistoryInput& input, const std::string& time_utc);
 
 }  // namespace tcpcal

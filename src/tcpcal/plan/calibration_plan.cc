@@ -1,5 +1,7 @@
 #include "tcpcal/plan/calibration_plan.h"
 
+#include <cctype>
+
 #include "tcpcal/camera/stereo_geometry.h"
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/util/check.h"
@@ -13,6 +15,10 @@ void CalibrationPlanOptions::Check() const {
                    "num_orientations=" << trajectory.num_orientations
                                        << ": 1 or 2 tilts turn about a single line");
   TCPCAL_CHECK(up_in_base.allFinite() && up_in_base.norm() > 0.0);
+  if (verification) {
+    verification->Check();
+    TCPCAL_CHECK(std::isalpha(static_cast<unsigned char>(verification_id_prefix)) != 0);
+  }
 }
 
 StatusOr<CalibrationPlan> PlanCalibration(const StereoRig& rig,
@@ -62,6 +68,11 @@ StatusOr<CalibrationPlan> PlanCalibration(const StereoRig& rig,
     return visible;
   }
 
+  std::vector<TrajectoryPose> planned =
+      options.verification
+          ? MakeVerificationPoses(start_base_from_flange, nominal_tool, *options.verification,
+                                  options.verification_id_prefix)
+          : MakeTrajectoryPoses(start_base_from_flange, options.trajectory);
   if (options.robot != nullptr) {
     // The start pose's joints from IK with restarts: the arm configuration found here is the
     // one every planned pose keeps (PlanTrajectory seeds each pose's IK at it).
@@ -73,11 +84,12 @@ StatusOr<CalibrationPlan> PlanCalibration(const StereoRig& rig,
     plan.start_q_serial = *start_q;
     cell.start_q_serial = *start_q;
     cell.start_q_controller = options.robot->ControllerFromSerialJoints(*start_q);
-    StatusOr<std::vector<TrajectoryPose>> poses = PlanTrajectory(cell, options.trajectory);
+    StatusOr<std::vector<TrajectoryPose>> poses =
+        PlanPoses(cell, std::move(planned), options.trajectory);
     if (!poses.ok()) return poses.status();
     plan.poses = std::move(poses).value();
   } else {
-    plan.poses = MakeTrajectoryPoses(start_base_from_flange, options.trajectory);
+    plan.poses = std::move(planned);
     for (const TrajectoryPose& pose : plan.poses) {
       if (Status visible =
               CheckTargetVisible(cell, pose.id, pose.base_from_flange, options.trajectory);

@@ -39,8 +39,14 @@ struct CalibrationPlanOptions {
   const SerialChain* robot = nullptr;
   // The base's up direction, which the sensor's image-up (-y) is assumed aligned with.
   Eigen::Vector3d up_in_base = Eigen::Vector3d::UnitZ();
+  // A verification trajectory instead (`tcpcal plan --verify`): MakeVerificationPoses about
+  // trajectory.nominal_flange_from_tool (the TCP under test), ids verification_id_prefix
+  // followed by the pose number; trajectory's counts and tilt are then unused.
+  std::optional<VerificationTrajectoryOptions> verification;
+  char verification_id_prefix = 'v';
 
-  // CHECKs trajectory.Check(), marker.Check(), num_orientations != 1, 2, a non-zero up.
+  // CHECKs trajectory.Check(), marker.Check(), num_orientations != 1, 2, a non-zero up, and
+  // verification->Check() with a letter as its prefix.
   void Check() const;
 };
 

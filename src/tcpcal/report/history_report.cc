@@ -21,8 +21,11 @@ std::vector<Reference> References(const std::vector<HistoryRecord>& records,
                                   const HistoryReportOptions& options) {
   std::vector<Reference> out;
   for (const HistoryRecord& r : records) {
-    const Eigen::Vector3d reference =
-        r.deviation_mm ? Eigen::Vector3d(r.tcp_mm - *r.deviation_mm) : r.tcp_mm;
+    // A verification's deviation is the tip's wander in the sensor frame, not a TCP change:
+    // its reference is the TCP it verified.
+    const Eigen::Vector3d reference = r.deviation_mm && r.command != "verify"
+                                          ? Eigen::Vector3d(r.tcp_mm - *r.deviation_mm)
+                                          : r.tcp_mm;
     out.push_back({reference, r.tolerance_mm.value_or(options.tolerance_mm)});
   }
   return out;
@@ -91,7 +94,7 @@ std::string SvgDriftChart(const std::vector<HistoryRecord>& records, int axis,
   for (int i = 0; i < n; ++i) {
     const HistoryRecord& r = records[i];
     const double v = r.tcp_mm[axis], s = r.tcp_sigma_mm[axis];
-    const bool check = r.command == "check";
+    const bool check = r.command == "check" || r.command == "verify";
     const std::string color = r.status == "fail" || r.status == "refused" || r.status == "failed"
                                   ? "#d62728"
                               : check ? "#2ca02c"
@@ -139,7 +142,8 @@ std::string HistoryReportHtml(const std::vector<HistoryRecord>& records,
       "</style></head><body><h1>" +
       EscapeHtml(options.title) + "</h1><p>" + EscapeHtml(options.source) + ": " +
       std::to_string(records.size()) +
-      " records. Squares: calibrations; circles: checks (red: FAIL, refused or a failed gate). "
+      " records. Squares: calibrations; circles: checks and verifications (red: FAIL, refused or a "
+      "failed gate). "
       "Bars: &#177; 1 sigma. Band: the reference each record was judged against &#177; the "
       "tolerance (a check's own, else " +
       FormatFixed(options.tolerance_mm, 3) + " mm).</p>";

@@ -1,8 +1,9 @@
 // The history's drift report (`tcpcal history --report FILE.html`): per tool, one SVG
 // chart per TCP component over the records in order, calibrations as squares and checks as
-// circles (green pass, red fail), each with its +-1 sigma bar, on the tolerance band around the
-// reference each record was judged against (a check's reference is its TCP minus its deviation;
-// a calibration's is its own TCP). Self-contained, well-formed XHTML like the calibration report.
+// circles (green pass, red fail; verifications too), each with its +-1 sigma bar, on the
+// tolerance band around the reference each record was judged against (a check's reference is its
+// TCP minus its deviation; a calibration's and a verification's is its own TCP). Self-contained,
+// well-formed XHTML like the calibration report.
 #pragma once
 
 #include <filesystem>

@@ -61,6 +61,28 @@ TEST(HistoryReport, CheckBandIsCentredOnItsReference) {
   EXPECT_NE(svg.find("fail: 0.9500"), std::string::npos);
 }
 
+// A verification's deviation is the tip's wander in the sensor frame: its band is centred on
+// its own TCP, as a calibration's.
+TEST(HistoryReport, VerificationBandIsCentredOnItsOwnTcp) {
+  HistoryRecord calibration = Records()[0];  // TCP x 0.15, no deviation
+  HistoryRecord verification = calibration;
+  verification.command = "verify";
+  verification.status = "pass";
+  verification.deviation_mm = Eigen::Vector3d(0.07, 0, 0);
+  verification.tolerance_mm = 0.1;
+  const std::string svg = SvgDriftChart({calibration, verification}, 0, {});
+  EXPECT_EQ(testing::XmlWellFormednessError(svg), "");
+  std::vector<std::string> y1;
+  for (size_t at = svg.find("stroke-dasharray"); at != std::string::npos;
+       at = svg.find("stroke-dasharray", at + 1)) {
+    const size_t start = svg.rfind("y1=\"", at) + 4;
+    y1.push_back(svg.substr(start, svg.find('"', start) - start));
+  }
+  ASSERT_EQ(y1.size(), 2u);
+  EXPECT_EQ(y1[0], y1[1]);
+  EXPECT_NE(svg.find("<circle"), std::string::npos);  // drawn as a check is
+}
+
 TEST(HistoryReport, EmptyHistoryStillGivesADocument) {
   const std::string html = HistoryReportHtml({}, {});
   EXPECT_EQ(testing::XmlWellFormednessError(html), "");

@@ -4,6 +4,7 @@
 #include <optional>
 #include <random>
 
+#include "tcpcal/sim/functional_accuracy.h"
 #include "tcpcal/util/check.h"
 
 namespace tcpcal {
@@ -24,6 +25,7 @@ void SimulationOptions::Check() const {
   scene.Check();
   TCPCAL_CHECK(bump_translation_mm.allFinite());
   TCPCAL_CHECK(std::isfinite(bump_rotation_x_rad));
+  if (verification) verification->Check();
 }
 
 Rigid3 BumpedFlangeFromTool(const SimulationOptions& options) {
@@ -40,20 +42,17 @@ StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
   if (!cell.ok()) return cell.status();
   // After MakeCell: the sensor was placed for the reference tool and stays where it is.
   cell->gt_flange_from_tool = BumpedFlangeFromTool(options);
-  StatusOr<std::vector<TrajectoryPose>> trajectory = PlanTrajectory(*cell, options.trajectory);
+  StatusOr<std::vector<TrajectoryPose>> trajectory =
+      options.verification
+          ? PlanPoses(*cell,
+                      MakeVerificationPoses(cell->start_base_from_flange,
+                                            options.trajectory.nominal_flange_from_tool,
+                                            *options.verification),
+                      options.trajectory)
+          : PlanTrajectory(*cell, options.trajectory);
   if (!trajectory.ok()) return trajectory.status();
 
-  SimulatedControllerOptions controller_options;
-  controller_options.seed = options.seed;
-  controller_options.repeatability = options.repeatability;
-  if (options.kinematic_errors) {
-    controller_options.kinematic_errors = options.kinematic_error_sizes;
-  } else {
-    controller_options.kinematic_errors.length_sigma_mm = 0.0;
-    controller_options.kinematic_errors.twist_sigma_rad = 0.0;
-    controller_options.kinematic_errors.joint_zero_sigma_rad = 0.0;
-  }
-  SimulatedController controller(cell->nominal_robot, controller_options);
+  SimulatedController controller(cell->nominal_robot, SimulatedControllerOptionsOf(options));
 
   std::seed_seq image_seed{static_cast<std::uint32_t>(options.seed),
                            static_cast<std::uint32_t>(options.seed >> 32), std::uint32_t{1}};

@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,11 @@ struct SimulationOptions {
   // one made from the same options share the sensor and base, as after a real collision.
   Eigen::Vector3d bump_translation_mm = Eigen::Vector3d::Zero();
   double bump_rotation_x_rad = 0.0;
+  // A verification dataset instead of a calibration: the poses are MakeVerificationPoses
+  // (trajectory.h) about trajectory.nominal_flange_from_tool, the TCP the controller is told
+  // (trajectory's counts and tilt are then unused, its visibility margins still apply). The
+  // tip's true spread over them is the wander the verification should measure.
+  std::optional<VerificationTrajectoryOptions> verification;
 
   // CHECKs every nested Check().
   void Check() const;

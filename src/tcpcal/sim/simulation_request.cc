@@ -48,6 +48,9 @@ void CheckRequest(const SimulationRequest& r, const FieldName& name) {
   RequireFiniteVector(r.bump_mm, name, "bump_mm");
   RequireField(std::isfinite(r.bump_deg) && std::abs(r.bump_deg) < 180, name, "bump_deg",
                "must be in (-180, 180) deg", r.bump_deg);
+  RequireField(r.verify_poses >= 3, name, "verify_poses", "must be >= 3", r.verify_poses);
+  RequireField(std::isfinite(r.verify_max_deg) && r.verify_max_deg > 0 && r.verify_max_deg < 90,
+               name, "verify_max_deg", "must be in (0, 90) deg", r.verify_max_deg);
   RequireFiniteVector(r.tool_rotation_deg, name, "tool_rotation_deg");
   for (int i = 0; i < 3; ++i) {
     RequireField(std::abs(r.tool_rotation_deg[i]) <= 180, name, "tool_rotation_deg",
@@ -113,6 +116,11 @@ SimulationOptions ToSimulationOptions(const SimulationRequest& r, const FieldNam
   s.kinematic_error_sizes.joint_zero_sigma_rad = r.kinematic_error_deg * kDegToRad;
   s.repeatability.position_sigma_mm = r.robot_noise_mm;
   s.repeatability.rotation_sigma_rad = r.robot_noise_deg * kDegToRad;
+
+  if (r.verify) {
+    s.verification = VerificationTrajectoryOptions{.num_poses = r.verify_poses,
+                                                   .max_tilt_rad = r.verify_max_deg * kDegToRad};
+  }
 
   s.render.read_noise_dn = r.image_noise_dn;
   s.render.blur_sigma_px = r.blur_px;

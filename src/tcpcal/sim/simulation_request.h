@@ -49,6 +49,11 @@ struct SimulationRequest {
   double marker_diameter_mm = 0.0;
   double margin_px = 20.0;       // target outline this far inside both images, >= 0
   double max_facing_deg = 60.0;  // largest disk normal to camera angle, in (0, 90]
+  // A verification dataset (SimulationOptions::verification): verify_poses reorientations (>= 3)
+  // within verify_max_deg (in (0, 90)) about nominal_tcp_mm, instead of the calibration poses.
+  bool verify = false;
+  int verify_poses = 8;
+  double verify_max_deg = 30.0;
 };
 
 // The library options (render, scene and the rest at their defaults). Throws InputError

@@ -159,9 +159,42 @@ Status CheckTargetVisible(const Cell& cell, const std::string& pose_id,
   return Status::Ok();
 }
 
+void VerificationTrajectoryOptions::Check() const {
+  TCPCAL_CHECK_MSG(num_poses >= 3, "num_poses = " << num_poses);
+  TCPCAL_CHECK_MSG(std::isfinite(max_tilt_rad) && max_tilt_rad > 0.0 && max_tilt_rad < M_PI / 2,
+                   "max_tilt_rad = " << max_tilt_rad);
+}
+
+std::vector<TrajectoryPose> MakeVerificationPoses(const Rigid3& start_base_from_flange,
+                                                  const Rigid3& flange_from_tool,
+                                                  const VerificationTrajectoryOptions& options,
+                                                  char id_prefix) {
+  options.Check();
+  const double golden_angle_rad = M_PI * (3.0 - std::sqrt(5.0));
+  const Rigid3 base_from_tool = start_base_from_flange * flange_from_tool;
+  std::vector<TrajectoryPose> poses;
+  for (int j = 0; j < options.num_poses; ++j) {
+    const double theta = options.max_tilt_rad * std::sqrt((j + 0.5) / options.num_poses);
+    const double psi = j * golden_angle_rad;
+    const Eigen::Vector3d axis_in_tool(std::cos(psi), std::sin(psi), 0.0);
+    const Rigid3 tilt(Eigen::Quaterniond(Eigen::AngleAxisd(theta, axis_in_tool)),
+                      Eigen::Vector3d::Zero());
+    TrajectoryPose pose;
+    pose.id = PoseId(id_prefix, j + 1);
+    pose.kind = PoseKind::kOrientation;
+    pose.base_from_flange = base_from_tool * tilt * flange_from_tool.Inverse();
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
 StatusOr<std::vector<TrajectoryPose>> PlanTrajectory(const Cell& cell,
                                                      const TrajectoryOptions& options) {
-  std::vector<TrajectoryPose> poses = MakeTrajectoryPoses(cell.start_base_from_flange, options);
+  return PlanPoses(cell, MakeTrajectoryPoses(cell.start_base_from_flange, options), options);
+}
+
+StatusOr<std::vector<TrajectoryPose>> PlanPoses(const Cell& cell, std::vector<TrajectoryPose> poses,
+                                                const TrajectoryOptions& options) {
   for (TrajectoryPose& pose : poses) {
     // Seeded at the start joints: every pose is a small move from there, so IK lands on the
     // same arm configuration (no elbow or wrist flip between poses).

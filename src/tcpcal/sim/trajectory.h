@@ -17,6 +17,10 @@
 //     so the nominal TCP stays put in the base frame while the true one moves by
 //     |true TCP - nominal TCP| * 2 sin(tilt / 2) at most: the signal eq. 8 of the paper solves.
 // Ids: translations "t01".."tNN", orientations "o01".."oMM" (two digits, more when needed).
+//
+// A verification trajectory (MakeVerificationPoses) reorients the tool about the TCP under test
+// and nothing else: told that TCP, the controller should keep the physical tip on one point, and
+// the tip's spread over the poses is what a user of that TCP sees (calib/tip_wander.h).
 #pragma once
 
 #include <string>
@@ -74,6 +78,30 @@ struct TrajectoryPose {
 std::vector<TrajectoryPose> MakeTrajectoryPoses(const Rigid3& start_base_from_flange,
                                                 const TrajectoryOptions& options);
 
+struct VerificationTrajectoryOptions {
+  // Reorientations per work point (default 8).
+  int num_poses = 8;
+  // The largest tilt of the tool axis from its direction at the start, rad (default 30 deg).
+  double max_tilt_rad = 30.0 * kDegToRad;
+  // CHECKs num_poses >= 3 and 0 < max_tilt_rad < pi/2.
+  void Check() const;
+};
+
+// The verification poses about start_base_from_flange, ids "<prefix>01".."<prefix>NN", kind
+// orientation. Pose j of N turns the tool about its TCP (the translation of flange_from_tool,
+// the TCP the controller is told) by
+//   theta_j = max_tilt * sqrt((j + 1/2) / N)   about   cos(psi_j) x_tool + sin(psi_j) y_tool,
+//   psi_j = j * 137.508 deg (the golden angle),
+// so the tool axis visits a Fibonacci spiral over the cap of half-angle max_tilt: equal area of
+// the cap per pose, every pose at its own tilt and azimuth, unlike the calibration's tilts (all
+// of one angle, at azimuths 360 / M apart). The TCP stays put in the base frame:
+//   base_from_flange_j = start * flange_from_tool * Rot(axis_j, theta_j) * flange_from_tool^-1.
+// Pure geometry: no reachability or visibility check. CHECKs options.Check().
+std::vector<TrajectoryPose> MakeVerificationPoses(const Rigid3& start_base_from_flange,
+                                                  const Rigid3& flange_from_tool,
+                                                  const VerificationTrajectoryOptions& options,
+                                                  char id_prefix = 'v');
+
 // OK when the cell's target, with the flange at base_from_flange (and the cell's gt tool and
 // gt sensor_from_base), is in front of both cameras, its outline at least image_margin_px
 // inside both images, and every disk faces both cameras within max_facing_angle_rad.
@@ -89,5 +117,10 @@ Status CheckTargetVisible(const Cell& cell, const std::string& pose_id,
 // limits: ..." / the visibility messages above.
 StatusOr<std::vector<TrajectoryPose>> PlanTrajectory(const Cell& cell,
                                                      const TrajectoryOptions& options);
+
+// The same checks (IK seeded at the cell's start joints, then CheckTargetVisible with the
+// margins of `options`) for poses made elsewhere (MakeVerificationPoses); fills q_serial.
+StatusOr<std::vector<TrajectoryPose>> PlanPoses(const Cell& cell, std::vector<TrajectoryPose> poses,
+                                                const TrajectoryOptions& options);
 
 }  // namespace tcpcal

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/sim/testing/ik_tolerance.h"
@@ -77,6 +80,82 @@ TEST(Trajectory, TiltsTurnAboutAxesPerpendicularToTheToolThroughTheNominalTcp) {
   }
   EXPECT_EQ(poses[0].id, "o01");
   EXPECT_EQ(poses[5].id, "o06");
+}
+
+TEST(Trajectory, VerificationPosesTurnAboutTheTcpOverTheWholeCap) {
+  const Rigid3 start =
+      Rigid3::FromRotationVector(Eigen::Vector3d(0.1, 0.9, -0.2), Eigen::Vector3d(1000, 20, 1300));
+  const Rigid3 flange_from_tool(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, -1, 0).normalized())),
+      Eigen::Vector3d(3, -2, 170));
+  const VerificationTrajectoryOptions options;  // 8 poses within 30 deg
+  const std::vector<TrajectoryPose> poses =
+      MakeVerificationPoses(start, flange_from_tool, options, 'w');
+  ASSERT_EQ(poses.size(), 8u);
+  EXPECT_EQ(poses.front().id, "w01");
+  EXPECT_EQ(poses.back().id, "w08");
+  const Rigid3 start_base_from_tool = start * flange_from_tool;
+  const Eigen::Vector3d z_start = start_base_from_tool.rotation * Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector3d> z_axes;
+  double previous_tilt = 0.0;
+  for (const TrajectoryPose& pose : poses) {
+    SCOPED_TRACE(pose.id);
+    EXPECT_EQ(pose.kind, PoseKind::kOrientation);
+    const Rigid3 base_from_tool = pose.base_from_flange * flange_from_tool;
+    // The TCP under test stays put: only its orientation changes.
+    EXPECT_LT((base_from_tool.translation - start_base_from_tool.translation).norm(),
+              kComposeToleranceMm);
+    const Eigen::Vector3d z = base_from_tool.rotation * Eigen::Vector3d::UnitZ();
+    const double tilt = std::acos(std::clamp(z.dot(z_start), -1.0, 1.0));
+    // Within the cap, every pose at its own, larger tilt.
+    EXPECT_LE(tilt, options.max_tilt_rad + kComposeToleranceRad);
+    EXPECT_GT(tilt, previous_tilt + 1.0 * kDegToRad);
+    previous_tilt = tilt;
+    // A tilt only: no turn about the tool axis beyond what tilting the axis needs.
+    const Eigen::Vector3d rvec = RotationVectorFromQuaternion(
+        start_base_from_tool.rotation.inverse() * base_from_tool.rotation);
+    EXPECT_NEAR(rvec.normalized().z(), 0.0, kComposeToleranceRad);
+    z_axes.push_back(z);
+  }
+  // Spread over directions: the tilted axes point to every side of the start's axis (each
+  // quadrant around it holds at least one), and no two are within 8 deg of each other.
+  const Eigen::Vector3d x_start = start_base_from_tool.rotation * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d y_start = start_base_from_tool.rotation * Eigen::Vector3d::UnitY();
+  int quadrants[4] = {0, 0, 0, 0};
+  for (size_t j = 0; j < z_axes.size(); ++j) {
+    const double azimuth = std::atan2(z_axes[j].dot(y_start), z_axes[j].dot(x_start));
+    ++quadrants[static_cast<int>(std::floor((azimuth + M_PI) / (M_PI / 2))) % 4];
+    for (size_t k = j + 1; k < z_axes.size(); ++k) {
+      EXPECT_GT(std::acos(std::clamp(z_axes[j].dot(z_axes[k]), -1.0, 1.0)), 8.0 * kDegToRad)
+          << poses[j].id << " " << poses[k].id;
+    }
+  }
+  for (int q : quadrants) EXPECT_GE(q, 1);
+}
+
+TEST(Trajectory, VerificationPosesDifferFromTheCalibrationTilts) {
+  const Cell cell = DefaultCell();
+  const TrajectoryOptions calibration;
+  const std::vector<TrajectoryPose> tilts =
+      MakeTrajectoryPoses(cell.start_base_from_flange, calibration);
+  const std::vector<TrajectoryPose> verification =
+      MakeVerificationPoses(cell.start_base_from_flange, calibration.nominal_flange_from_tool,
+                            VerificationTrajectoryOptions{});
+  for (const TrajectoryPose& v : verification) {
+    for (const TrajectoryPose& t : tilts) {
+      if (t.kind != PoseKind::kOrientation) continue;
+      EXPECT_GT(RotationDistance(v.base_from_flange, t.base_from_flange), 3.0 * kDegToRad)
+          << v.id << " " << t.id;
+    }
+  }
+  const StatusOr<std::vector<TrajectoryPose>> planned =
+      PlanPoses(cell, verification, TrajectoryOptions{});
+  ASSERT_TRUE(planned.ok()) << planned.status().ToString();
+  for (const TrajectoryPose& pose : *planned) {
+    EXPECT_LT(TranslationDistance(cell.nominal_robot.BaseFromFlange(pose.q_serial),
+                                  pose.base_from_flange),
+              kIkToleranceMm);
+  }
 }
 
 TEST(Trajectory, DefaultPlanIsReachableAndVisible) {

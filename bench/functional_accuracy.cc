@@ -1,0 +1,221 @@
+// bench/functional_accuracy: what a calibrated TCP gives the user of a robot whose kinematic
+// model is off. A plain program printing a markdown table (BENCHMARKS.md, "Functional
+// accuracy").
+//
+// One trial: Simulate() the paper's calibration (6 translations, 6 tilts of 25 deg, the IRB 2400
+// with kinematic errors of the row's sizes, repeatability 0.02 mm / 0.002 deg), measure the
+// target's centres as their exact projections plus 0.03 px of scatter (the detector's on the
+// simulated images), calibrate with `paper`, `linear` and `ml` (CalibrateSamples, as `tcpcal
+// calibrate --compare`), and then, for each method's TCP and for the physical one, let the
+// simulated controller reorient the tool 30 times within 30 deg about that TCP
+// (sim/functional_accuracy.h: nominal IK, true FK, no repeatability noise) at the calibration
+// region and at a second region 300 mm away along the base's y axis. The table gives per method
+// the distance of its TCP from the physical one and the tip's wander (RMS and max of its
+// deviation from its mean position), medians over the trials, and how often the calibrated TCP
+// wanders less than the physical one.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/pipeline/calibration_methods.h"
+#include "tcpcal/robot/robot_error.h"
+#include "tcpcal/sim/functional_accuracy.h"
+#include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/units.h"
+
+namespace tcpcal {
+namespace {
+
+constexpr double kCentreSigmaPx = 0.03;
+constexpr double kSecondRegionMm = 300.0;
+constexpr TcpMethod kMethods[] = {TcpMethod::kPaper, TcpMethod::kLinear,
+                                  TcpMethod::kMaximumLikelihood};
+
+struct Setting {
+  double length_mm;
+  double angle_deg;
+};
+
+// One method's figures in one trial.
+struct Figures {
+  double distance_mm = 0.0;
+  double rms_a_mm = 0.0, max_a_mm = 0.0;  // the calibration region
+  double rms_b_mm = 0.0, max_b_mm = 0.0;  // 300 mm away
+  bool flagged = false;                   // the misfit test failed (ml)
+  // RMS over the poses of the 3-D fit residual |p_measured - p_predicted| (triangulated
+  // centres against the estimate's model), mm: a residual statistic to predict the wander by.
+  double residual_rms_mm = 0.0;
+};
+
+std::string FormatSetting(const Setting& s) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.1f mm / %.2f deg", s.length_mm, s.angle_deg);
+  return buffer;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Trial {
+  std::optional<Figures> truth;  // the physical TCP
+  std::optional<Figures> method[3];
+};
+
+Trial RunTrial(const Setting& setting, std::uint64_t seed) {
+  Trial t;
+  SimulationOptions o;
+  o.seed = seed;
+  o.render_images = false;
+  o.kinematic_errors = setting.length_mm > 0.0 || setting.angle_deg > 0.0;
+  o.kinematic_error_sizes.length_sigma_mm = setting.length_mm;
+  o.kinematic_error_sizes.twist_sigma_rad = setting.angle_deg * kDegToRad;
+  o.kinematic_error_sizes.joint_zero_sigma_rad = setting.angle_deg * kDegToRad;
+  const StatusOr<SimulatedDataset> ds = Simulate(o);
+  if (!ds.ok()) {
+    std::fprintf(stderr, "seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                 ds.status().ToString().c_str());
+    return t;
+  }
+  std::mt19937_64 rng(seed * 31337 + 5);
+  std::vector<PixelSample> pixels;
+  for (const SimulatedPose& p : ds->poses) {
+    PixelSample s;
+    s.id = p.id;
+    s.base_from_flange = p.base_from_flange;
+    s.kind = p.kind;
+    s.uv_left = p.gt_uv_left + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
+    s.uv_right = p.gt_uv_right + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
+    s.covariance_px2 = Eigen::Matrix4d::Identity() * kCentreSigmaPx * kCentreSigmaPx;
+    pixels.push_back(s);
+  }
+  NoiseModel noise;
+  noise.sigma_px = kCentreSigmaPx;
+  noise.robot_sigma_mm = o.repeatability.position_sigma_mm;
+  noise.robot_sigma_deg = o.repeatability.rotation_sigma_rad * kRadToDeg;
+  const std::vector<MethodResult> results =
+      CalibrateSamples(ds->cell.rig, pixels, {std::begin(kMethods), std::end(kMethods)}, noise);
+
+  const StatusOr<std::vector<PointSample>> points =
+      TriangulatePixelSamples(ds->cell.rig, pixels, noise);
+  if (!points.ok()) return t;
+  const SimulatedController robot(ds->cell.nominal_robot, SimulatedControllerOptionsOf(o));
+  const Rigid3& gt_tool = ds->cell.gt_flange_from_tool;
+  const Rigid3 start_a = ds->cell.start_base_from_flange;
+  Rigid3 start_b = start_a;
+  start_b.translation.y() += kSecondRegionMm;
+  const StatusOr<Joints> seed_b = SolveIk(ds->cell.nominal_robot, start_b, ds->cell.start_q_serial);
+  if (!seed_b.ok()) return t;
+  VerificationTrajectoryOptions reorient;
+  reorient.num_poses = 30;
+  reorient.max_tilt_rad = 30.0 * kDegToRad;
+  const auto figures = [&](const Eigen::Vector3d& tcp_mm) -> std::optional<Figures> {
+    const Rigid3 told = Rigid3::Translation(tcp_mm);
+    const StatusOr<TipWander> a =
+        SimulateTipWander(robot, start_a, ds->cell.start_q_serial, told, gt_tool, reorient);
+    const StatusOr<TipWander> b =
+        SimulateTipWander(robot, start_b, *seed_b, told, gt_tool, reorient);
+    if (!a.ok() || !b.ok()) return std::nullopt;
+    return Figures{.distance_mm = (tcp_mm - gt_tool.translation).norm(),
+                   .rms_a_mm = a->rms_mm,
+                   .max_a_mm = a->max_mm,
+                   .rms_b_mm = b->rms_mm,
+                   .max_b_mm = b->max_mm};
+  };
+  t.truth = figures(gt_tool.translation);
+  for (int m = 0; m < 3; ++m) {
+    if (!results[m].estimate.ok()) continue;
+    t.method[m] = figures(results[m].estimate->tcp_in_flange);
+    if (!t.method[m]) continue;
+    const TcpEstimate& e = *results[m].estimate;
+    t.method[m]->flagged = e.misfit_factor > 0.0;
+    double sum2 = 0.0;
+    for (const PointSample& p : *points) {
+      const Eigen::Vector3d predicted = e.sensor_from_base * (p.base_from_flange * e.tcp_in_flange);
+      sum2 += (p.p_in_sensor - predicted).squaredNorm();
+    }
+    t.method[m]->residual_rms_mm = std::sqrt(sum2 / points->size());
+  }
+  return t;
+}
+
+int Main(int argc, char** argv) {
+  int trials = 100;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--trials" && i + 1 < argc) {
+      trials = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--trials N]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (trials < 1) return 2;
+  const Setting settings[] = {{0.0, 0.0}, {0.1, 0.01}, {0.3, 0.03}, {1.0, 0.1}};
+  std::printf(
+      "%d trials per setting; paper design 6 + 6, centres exact + %.2f px, repeatability 0.02 mm "
+      "/ 0.002 deg; wander: 30 reorientations within 30 deg, medians over the trials\n\n",
+      trials, kCentreSigmaPx);
+  std::printf(
+      "| kinematic errors | TCP from | solved | distance to physical TCP | wander RMS | wander "
+      "max | wander RMS 300 mm away | wander max 300 mm away | wanders less than the physical "
+      "TCP (here / 300 mm away) | misfit flagged | 3-D fit residual RMS | residual / wander RMS "
+      "| within 1.5 x |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::uint64_t first_seed = 1;
+  for (const Setting& s : settings) {
+    std::vector<Trial> all;
+    for (int k = 0; k < trials; ++k) all.push_back(RunTrial(s, first_seed + k));
+    const std::string setting = s.length_mm > 0.0 ? FormatSetting(s) : "off";
+    for (int m = -1; m < 3; ++m) {
+      std::vector<double> distance, rms_a, max_a, rms_b, max_b, residual, ratio;
+      int within = 0;
+      int better_a = 0, better_b = 0, flagged = 0, compared = 0;
+      for (const Trial& t : all) {
+        const std::optional<Figures>& f = m < 0 ? t.truth : t.method[m];
+        if (!f) continue;
+        distance.push_back(f->distance_mm);
+        rms_a.push_back(f->rms_a_mm);
+        max_a.push_back(f->max_a_mm);
+        rms_b.push_back(f->rms_b_mm);
+        max_b.push_back(f->max_b_mm);
+        flagged += f->flagged ? 1 : 0;
+        residual.push_back(f->residual_rms_mm);
+        ratio.push_back(f->residual_rms_mm / f->rms_a_mm);
+        within += ratio.back() <= 1.5 && ratio.back() >= 1.0 / 1.5 ? 1 : 0;
+        if (m >= 0 && t.truth) {
+          ++compared;
+          better_a += f->rms_a_mm < t.truth->rms_a_mm ? 1 : 0;
+          better_b += f->rms_b_mm < t.truth->rms_b_mm ? 1 : 0;
+        }
+      }
+      const int n = static_cast<int>(distance.size());
+      std::printf("| %s | %s | %d / %d | %.4f mm | %.4f mm | %.4f mm | %.4f mm | %.4f mm | ",
+                  setting.c_str(), m < 0 ? "physical TCP" : TcpMethodName(kMethods[m]), n, trials,
+                  Median(distance), Median(rms_a), Median(max_a), Median(rms_b), Median(max_b));
+      if (m < 0) {
+        std::printf("- | - | - | - | - |\n");
+      } else {
+        std::printf("%d / %d, %d / %d | %d / %d | %.4f mm | %.3f | %d / %d |\n", better_a, compared,
+                    better_b, compared, flagged, n, Median(residual), Median(ratio), within, n);
+      }
+    }
+    std::fflush(stdout);
+    first_seed += 1000;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace tcpcal
+
+int main(int argc, char** argv) { return tcpcal::Main(argc, argv); }
