@@ -28,6 +28,7 @@
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/functional_accuracy.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -49,6 +50,7 @@ struct Figures {
   double rms_a_mm = 0.0, max_a_mm = 0.0;  // the calibration region
   double rms_b_mm = 0.0, max_b_mm = 0.0;  // 300 mm away
   bool flagged = false;                   // the misfit test failed (ml)
+  bool flagged_at_1_percent = false;      // chi2/dof beyond its 99 % quantile
   // RMS over the poses of the 3-D fit residual |p_measured - p_predicted| (triangulated
   // centres against the estimate's model), mm: a residual statistic to predict the wander by.
   double residual_rms_mm = 0.0;
@@ -139,6 +141,7 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
     if (!t.method[m]) continue;
     const TcpEstimate& e = *results[m].estimate;
     t.method[m]->flagged = e.misfit_factor > 0.0;
+    t.method[m]->flagged_at_1_percent = e.dof > 0 && ChiSquareCdf(e.chi2, e.dof) > 0.99;
     double sum2 = 0.0;
     for (const PointSample& p : *points) {
       const Eigen::Vector3d predicted = e.sensor_from_base * (p.base_from_flange * e.tcp_in_flange);
@@ -169,8 +172,9 @@ int Main(int argc, char** argv) {
   std::printf(
       "| kinematic errors | TCP from | solved | distance to physical TCP | wander RMS | wander "
       "max | wander RMS 300 mm away | wander max 300 mm away | wanders less than the physical "
-      "TCP (here / 300 mm away) | misfit flagged | 3-D fit residual RMS | residual / wander RMS "
-      "| within 1.5 x |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "TCP (here / 300 mm away) | misfit flagged (p < 0.001; p < 0.01) | 3-D fit residual RMS | "
+      "residual / wander RMS | within 1.5 x (all; flagged) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::uint64_t first_seed = 1;
   for (const Setting& s : settings) {
     std::vector<Trial> all;
@@ -178,7 +182,7 @@ int Main(int argc, char** argv) {
     const std::string setting = s.length_mm > 0.0 ? FormatSetting(s) : "off";
     for (int m = -1; m < 3; ++m) {
       std::vector<double> distance, rms_a, max_a, rms_b, max_b, residual, ratio;
-      int within = 0;
+      int within = 0, flagged_within = 0, flagged_1 = 0;
       int better_a = 0, better_b = 0, flagged = 0, compared = 0;
       for (const Trial& t : all) {
         const std::optional<Figures>& f = m < 0 ? t.truth : t.method[m];
@@ -191,7 +195,10 @@ int Main(int argc, char** argv) {
         flagged += f->flagged ? 1 : 0;
         residual.push_back(f->residual_rms_mm);
         ratio.push_back(f->residual_rms_mm / f->rms_a_mm);
-        within += ratio.back() <= 1.5 && ratio.back() >= 1.0 / 1.5 ? 1 : 0;
+        const bool close = ratio.back() <= 1.5 && ratio.back() >= 1.0 / 1.5;
+        within += close ? 1 : 0;
+        flagged_within += close && f->flagged ? 1 : 0;
+        flagged_1 += f->flagged_at_1_percent ? 1 : 0;
         if (m >= 0 && t.truth) {
           ++compared;
           better_a += f->rms_a_mm < t.truth->rms_a_mm ? 1 : 0;
@@ -205,8 +212,9 @@ int Main(int argc, char** argv) {
       if (m < 0) {
         std::printf("- | - | - | - | - |\n");
       } else {
-        std::printf("%d / %d, %d / %d | %d / %d | %.4f mm | %.3f | %d / %d |\n", better_a, compared,
-                    better_b, compared, flagged, n, Median(residual), Median(ratio), within, n);
+        std::printf("%d / %d, %d / %d | %d / %d; %d / %d | %.4f mm | %.3f | %d / %d; %d / %d |\n",
+                    better_a, compared, better_b, compared, flagged, n, flagged_1, n,
+                    Median(residual), Median(ratio), within, n, flagged_within, flagged);
       }
     }
     std::fflush(stdout);

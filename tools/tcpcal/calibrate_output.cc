@@ -108,6 +108,11 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
             << "sensor_from_base t_mm:      " << Vec(t, 3) << "\n"
             << "rms_" << e.residual_unit << ":                     " << FormatFixed(e.rms, 4)
             << " over " << e.poses_used.size() << " poses\n";
+  if (e.predicted_wander_mm) {
+    std::cout << "predicted_wander_mm:        " << FormatFixed(*e.predicted_wander_mm, 4)
+              << "  (RMS, reorienting about this TCP: the residuals exceed the noise model "
+              << FormatFixed(e.misfit_factor, 2) << " x; measure it with tcpcal verify)\n";
+  }
   if (!e.rejected_poses.empty()) {
     std::cout << "rejected poses:            ";
     for (const std::string& id : e.rejected_poses) std::cout << " " << id;

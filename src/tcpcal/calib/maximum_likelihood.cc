@@ -15,6 +15,7 @@
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
+#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/linear_algebra.h"
@@ -375,6 +376,23 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   for (const std::string& w : rejected_or->Warnings()) estimate.warnings.push_back(w);
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
   AddMisfitVerdict(options, *cov, &estimate);
+  if (estimate.misfit_factor > 0.0) {
+    std::vector<PointSample> used_points;
+    for (const PointSample& p : init_points) {
+      if (std::find(estimate.poses_used.begin(), estimate.poses_used.end(), p.id) !=
+          estimate.poses_used.end()) {
+        used_points.push_back(p);
+      }
+    }
+    if (!used_points.empty()) {
+      estimate.predicted_wander_mm =
+          PredictTipWanderMm(used_points, estimate.sensor_from_base, estimate.tcp_in_flange);
+      estimate.warnings.back() +=
+          "; predicted tip wander " + FormatSignificant(*estimate.predicted_wander_mm, 3) +
+          " mm RMS when the controller reorients about this TCP (the fit's 3-D residual; a "
+          "verification run measures it)";
+    }
+  }
   return estimate;
 }
 

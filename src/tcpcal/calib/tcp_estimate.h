@@ -61,6 +61,10 @@ struct TcpEstimate {
   // sqrt(chi2 / dof) when the residuals exceed the noise model (the final misfit test failed:
   // the covariance is then inflated by its square, maximum_likelihood.h); 0 when they do not.
   double misfit_factor = 0.0;
+  // With the misfit test failed (`ml`): the tip wander predicted for reorientations about this
+  // TCP, the RMS 3-D fit residual over the used poses (calib/tip_wander.h PredictTipWanderMm),
+  // mm; nullopt when the residuals fit the noise model.
+  std::optional<double> predicted_wander_mm;
   std::vector<PoseResidual> residuals;      // every pose, in input order
   std::vector<std::string> poses_used;      // ids
   std::vector<std::string> rejected_poses;  // ids, in order of rejection

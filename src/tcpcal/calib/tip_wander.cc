@@ -13,6 +13,17 @@ void TipWanderOptions::Check() const {
                    "tolerance_mm = " << tolerance_mm);
 }
 
+double PredictTipWanderMm(const std::vector<PointSample>& points, const Rigid3& sensor_from_base,
+                          const Eigen::Vector3d& tcp_in_flange) {
+  TCPCAL_CHECK(!points.empty());
+  double sum2 = 0.0;
+  for (const PointSample& p : points) {
+    const Eigen::Vector3d predicted = sensor_from_base * (p.base_from_flange * tcp_in_flange);
+    sum2 += (p.p_in_sensor - predicted).squaredNorm();
+  }
+  return std::sqrt(sum2 / static_cast<double>(points.size()));
+}
+
 StatusOr<TipWander> MeasureTipWander(const std::vector<TipPosition>& positions,
                                      const TipWanderOptions& options) {
   options.Check();

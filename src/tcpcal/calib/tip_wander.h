@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "tcpcal/calib/tcp_sample.h"
+#include "tcpcal/geometry/rigid3.h"
 #include "tcpcal/util/status.h"
 
 namespace tcpcal {
@@ -59,6 +61,19 @@ struct TipWander {
   // at pose v07 (RMS 0.1402 mm over 8 poses): beyond the tolerance 0.1000 mm".
   std::string verdict;
 };
+
+// The tip wander a calibration predicts when its residuals exceed the noise model: the RMS over
+// the poses of the 3-D fit residual |p_i - sensor_from_base * base_from_flange_i * tcp| (mm).
+// A robot whose kinematic model is off leaves, after the fit has absorbed what the TCP and the
+// sensor pose can, a systematic residual of about the size of the wander the calibrated TCP
+// shows when the controller reorients about it: measured in the simulator (bench/
+// functional_accuracy, BENCHMARKS.md "Functional accuracy"), residual / wander RMS has medians
+// 0.87-1.02 and lies within a factor 1.5 in 97-100 % of 100 robots per kinematic-error setting
+// of 0.1 mm / 0.01 deg to 1 mm / 0.1 deg. Measurement noise adds to it (with exact kinematics
+// the residual is the noise, ~3 x the wander): meaningful only when the misfit test fails.
+// CHECKs a non-empty set of points.
+double PredictTipWanderMm(const std::vector<PointSample>& points, const Rigid3& sensor_from_base,
+                          const Eigen::Vector3d& tcp_in_flange);
 
 // kDegenerate "... need at least 3 poses" for fewer than 3 positions; kInvalidArgument naming
 // the pose for a non-finite position or axis. CHECKs options.Check().

@@ -87,5 +87,12 @@ TEST(TipWander, RmsOfIsotropicScatterMatchesItsExpectation) {
   EXPECT_NEAR(sum / sets / expected, 1.0, 0.03);
 }
 
+TEST(TipWander, PredictedWanderIsTheFitResidualRms) {
+  PointSample a, b;
+  a.p_in_sensor = Eigen::Vector3d(1, 0, 0);  // both flanges at the identity: predicted = tcp
+  b.p_in_sensor = Eigen::Vector3d(0, 0, 3);
+  EXPECT_NEAR(PredictTipWanderMm({a, b}, Rigid3(), Eigen::Vector3d::Zero()), std::sqrt(5.0), 1e-12);
+}
+
 }  // namespace
 }  // namespace tcpcal

@@ -1,7 +1,13 @@
 #include "tcpcal/sim/functional_accuracy.h"
 
+#include <string>
+
 #include <gtest/gtest.h>
 
+#include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/calib/tip_wander.h"
+#include "tcpcal/robot/robot_error.h"
+#include "tcpcal/sim/simulation_request.h"
 #include "tcpcal/sim/testing/ik_tolerance.h"
 #include "tcpcal/sim/testing/simulate_or_die.h"
 #include "tcpcal/util/units.h"
@@ -12,7 +18,7 @@ namespace {
 using testing::kIkToleranceMm;
 using testing::SimulateOrDie;
 
-SimulationOptions Options(bool kinematic_errors) {
+SimulationOptions KinematicOptions(bool kinematic_errors) {
   SimulationOptions o;
   o.seed = 9;
   o.render_images = false;
@@ -24,7 +30,7 @@ SimulationOptions Options(bool kinematic_errors) {
 }
 
 TEST(FunctionalAccuracy, TheControllerIsTheSimulators) {
-  const SimulationOptions o = Options(true);
+  const SimulationOptions o = KinematicOptions(true);
   const SimulatedDataset ds = SimulateOrDie(o);
   const SimulatedController robot(ds.cell.nominal_robot, SimulatedControllerOptionsOf(o));
   for (int j = 0; j < kNumJoints; ++j) {
@@ -37,7 +43,7 @@ TEST(FunctionalAccuracy, TheControllerIsTheSimulators) {
 TEST(FunctionalAccuracy, ATcpErrorOnAPerfectRobotWandersAsTheRotatedError) {
   // No kinematic errors: told t while the tool is at g = t + e, pose j puts the tip at
   // start * (t + R_j e), so its deviations are start.rotation * (R_j e - mean R_j e).
-  const SimulationOptions o = Options(false);
+  const SimulationOptions o = KinematicOptions(false);
   const SimulatedDataset ds = SimulateOrDie(o);
   const SimulatedController robot(ds.cell.nominal_robot, SimulatedControllerOptionsOf(o));
   const Rigid3& gt = ds.cell.gt_flange_from_tool;
@@ -67,7 +73,7 @@ TEST(FunctionalAccuracy, ATcpErrorOnAPerfectRobotWandersAsTheRotatedError) {
 }
 
 TEST(FunctionalAccuracy, KinematicErrorsMakeEvenThePhysicalTcpWander) {
-  const SimulationOptions o = Options(true);
+  const SimulationOptions o = KinematicOptions(true);
   const SimulatedDataset ds = SimulateOrDie(o);
   const SimulatedController robot(ds.cell.nominal_robot, SimulatedControllerOptionsOf(o));
   const StatusOr<TipWander> w =
@@ -78,6 +84,111 @@ TEST(FunctionalAccuracy, KinematicErrorsMakeEvenThePhysicalTcpWander) {
   // study of the paper's design: 0.196 mm RMS with the physical TCP, median over robots); a
   // tenth of that is far outside what IK leaves.
   EXPECT_GT(w->rms_mm, 0.02);
+}
+
+TEST(FunctionalAccuracy, TheSimulatorTakesAnUncalibratedArm) {
+  // Kinematic errors of 1 mm / 0.1 deg (an uncalibrated arm) as a user asks for them: every one
+  // of 50 robots gives the calibration and the verification poses (IK on the nominal chain, the
+  // target in view).
+  for (int verify = 0; verify < 2; ++verify) {
+    for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+      SimulationRequest r;
+      r.seed = seed;
+      r.kinematic_errors = true;
+      r.kinematic_error_mm = 1.0;
+      r.kinematic_error_deg = 0.1;
+      r.verify = verify == 1;
+      SimulationOptions o = ToSimulationOptions(r, [](const std::string& f) { return f; });
+      o.render_images = false;
+      const StatusOr<SimulatedDataset> ds = Simulate(o);
+      ASSERT_TRUE(ds.ok()) << "seed " << seed << ": " << ds.status().ToString();
+      EXPECT_EQ(ds->poses.size(), verify == 1 ? 8u : 12u);
+    }
+  }
+}
+
+// The misfit test of `ml` and the tip wander it predicts (calib/tip_wander.h
+// PredictTipWanderMm), against the wander the calibrated TCP really shows.
+// The centres' scatter on the simulated images (docs/formats.md), declared as it is.
+constexpr double kCentreSigmaPx = 0.03;
+
+struct CalibratedRun {
+  TcpEstimate estimate;
+  double simulated_wander_mm = 0.0;  // RMS, 30 reorientations within 30 deg about the estimate
+};
+
+// The paper's 6 + 6 calibration of a robot with kinematic errors of the given sizes (0: none),
+// centres exact plus their scatter, `ml` with the noise model that produced them.
+CalibratedRun CalibrateSimulatedRobot(std::uint64_t seed, double length_mm, double angle_deg) {
+  SimulationOptions o;
+  o.seed = seed;
+  o.render_images = false;
+  o.kinematic_errors = length_mm > 0.0;
+  o.kinematic_error_sizes.length_sigma_mm = length_mm;
+  o.kinematic_error_sizes.twist_sigma_rad = angle_deg * kDegToRad;
+  o.kinematic_error_sizes.joint_zero_sigma_rad = angle_deg * kDegToRad;
+  const SimulatedDataset ds = SimulateOrDie(o);
+  std::mt19937_64 rng(seed + 77);
+  std::vector<PixelSample> pixels;
+  for (const SimulatedPose& p : ds.poses) {
+    PixelSample s;
+    s.id = p.id;
+    s.base_from_flange = p.base_from_flange;
+    s.kind = p.kind;
+    s.uv_left = p.gt_uv_left + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
+    s.uv_right = p.gt_uv_right + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
+    s.covariance_px2 = Eigen::Matrix4d::Identity() * kCentreSigmaPx * kCentreSigmaPx;
+    pixels.push_back(s);
+  }
+  NoiseModel noise;
+  noise.sigma_px = kCentreSigmaPx;
+  noise.robot_sigma_mm = o.repeatability.position_sigma_mm;
+  noise.robot_sigma_deg = o.repeatability.rotation_sigma_rad * kRadToDeg;
+  CalibratedRun run;
+  run.estimate = EstimateTcpMaximumLikelihood(ds.cell.rig, pixels, noise).value();
+  const SimulatedController robot(ds.cell.nominal_robot, SimulatedControllerOptionsOf(o));
+  VerificationTrajectoryOptions reorient;
+  reorient.num_poses = 30;
+  run.simulated_wander_mm =
+      SimulateTipWander(robot, ds.cell.start_base_from_flange, ds.cell.start_q_serial,
+                        Rigid3::Translation(run.estimate.tcp_in_flange),
+                        ds.cell.gt_flange_from_tool, reorient)
+          .value()
+          .rms_mm;
+  return run;
+}
+
+TEST(PredictedWander, FlagsKinematicErrorsAndPredictsTheWanderWithinAFactorOfOnePointFive) {
+  // 40 robots with 0.3 mm / 0.03 deg kinematic errors: the misfit test fails for at least 90 %
+  // (bench/functional_accuracy: 98 of 100), and where it does the predicted wander is within a
+  // factor 1.5 of the simulated one in at least 90 % (the bench: 100 of 100).
+  int flagged = 0, within = 0;
+  for (int k = 0; k < 40; ++k) {
+    const CalibratedRun run = CalibrateSimulatedRobot(500 + k, 0.3, 0.03);
+    if (run.estimate.misfit_factor == 0.0) {
+      EXPECT_FALSE(run.estimate.predicted_wander_mm.has_value());
+      continue;
+    }
+    ++flagged;
+    ASSERT_TRUE(run.estimate.predicted_wander_mm.has_value());
+    const double ratio = *run.estimate.predicted_wander_mm / run.simulated_wander_mm;
+    within += ratio >= 1.0 / 1.5 && ratio <= 1.5 ? 1 : 0;
+    EXPECT_NE(run.estimate.warnings.back().find("predicted tip wander"), std::string::npos);
+  }
+  EXPECT_GE(flagged, 36);
+  EXPECT_GE(within, 0.9 * flagged);
+}
+
+TEST(PredictedWander, APerfectRobotIsRarelyFlagged) {
+  // The test's significance is 1e-3: over 40 exact robots at most 2 false alarms (the bench: 0
+  // of 100), and none without a predicted wander.
+  int flagged = 0;
+  for (int k = 0; k < 40; ++k) {
+    const CalibratedRun run = CalibrateSimulatedRobot(900 + k, 0.0, 0.0);
+    flagged += run.estimate.misfit_factor > 0.0 ? 1 : 0;
+    EXPECT_EQ(run.estimate.predicted_wander_mm.has_value(), run.estimate.misfit_factor > 0.0);
+  }
+  EXPECT_LE(flagged, 2);
 }
 
 }  // namespace
