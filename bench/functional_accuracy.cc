@@ -29,6 +29,7 @@
 #include "tcpcal/sim/functional_accuracy.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -62,13 +63,6 @@ std::string FormatSetting(const Setting& s) {
   return buffer;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 struct Trial {
   std::optional<Figures> truth;  // the physical TCP
   std::optional<Figures> method[3];
@@ -90,17 +84,7 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
     return t;
   }
   std::mt19937_64 rng(seed * 31337 + 5);
-  std::vector<PixelSample> pixels;
-  for (const SimulatedPose& p : ds->poses) {
-    PixelSample s;
-    s.id = p.id;
-    s.base_from_flange = p.base_from_flange;
-    s.kind = p.kind;
-    s.uv_left = p.gt_uv_left + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-    s.uv_right = p.gt_uv_right + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-    s.covariance_px2 = Eigen::Matrix4d::Identity() * kCentreSigmaPx * kCentreSigmaPx;
-    pixels.push_back(s);
-  }
+  const std::vector<PixelSample> pixels = MeasuredCentres(*ds, kCentreSigmaPx, rng);
   NoiseModel noise;
   noise.sigma_px = kCentreSigmaPx;
   noise.robot_sigma_mm = o.repeatability.position_sigma_mm;
@@ -205,6 +189,7 @@ int Main(int argc, char** argv) {
           better_b += f->rms_b_mm < t.truth->rms_b_mm ? 1 : 0;
         }
       }
+      if (distance.empty()) continue;
       const int n = static_cast<int>(distance.size());
       std::printf("| %s | %s | %d / %d | %.4f mm | %.4f mm | %.4f mm | %.4f mm | %.4f mm | ",
                   setting.c_str(), m < 0 ? "physical TCP" : TcpMethodName(kMethods[m]), n, trials,

@@ -24,6 +24,7 @@
 #include "tcpcal/pipeline/tip_verification.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 
 namespace tcpcal {
@@ -41,12 +42,6 @@ struct Outcome {
   double true_max_mm = 0.0, measured_max_mm = 0.0;
   bool passed = false;
 };
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::optional<Outcome> Trial(const Row& row, std::uint64_t seed, bool centres) {
   std::mt19937_64 rng(seed * 104729 + 17);
@@ -71,18 +66,10 @@ std::optional<Outcome> Trial(const Row& row, std::uint64_t seed, bool centres) {
   std::vector<TipPosition> truth;
   std::vector<RobotPose> poses;
   std::vector<StereoImages> images;
+  if (centres) m.pixels = MeasuredCentres(*ds, 0.03, rng);
   for (const SimulatedPose& p : ds->poses) {
     truth.push_back({p.id, p.gt_tcp_in_sensor, std::nullopt});
-    if (centres) {
-      constexpr double kSigmaPx = 0.03;
-      PixelSample s;
-      s.id = p.id;
-      s.base_from_flange = p.base_from_flange;
-      s.uv_left = p.gt_uv_left + kSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-      s.uv_right = p.gt_uv_right + kSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-      s.covariance_px2 = Eigen::Matrix4d::Identity() * kSigmaPx * kSigmaPx;
-      m.pixels.push_back(s);
-    } else {
+    if (!centres) {
       RobotPose row;
       row.id = p.id;
       row.base_from_flange = p.base_from_flange;

@@ -15,16 +15,14 @@
 
 #include "cli_format.h"
 #include "history_flags.h"
+#include "measurement_input.h"
 #include "subcommand.h"
 #include "tcpcal/controller/tool_data.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
 #include "tcpcal/dataset/json_values.h"
-#include "tcpcal/dataset/measurement_file.h"
-#include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/pipeline/check.h"
 #include "tcpcal/pipeline/history_record.h"
-#include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/util/input_error.h"
 #include "tool_data_flags.h"
 
@@ -55,36 +53,20 @@ std::string Sci(double x) {
 
 // The check data, however they were given.
 CheckMeasurements LoadMeasurements(const CheckOptionsCli& cli, const CellFile& cell) {
+  if (cli.dataset_dir.empty() && !cli.observations_path.empty() && cli.points_path.empty() &&
+      !cell.rig) {
+    throw InputError("--observations: " + cli.cell_path +
+                     " has no stereo rig (it came from 3-D points): give --points");
+  }
+  MeasurementInput in =
+      LoadMeasurementInput("check", cli.dataset_dir, cli.poses_path, cli.pose_format,
+                           cli.observations_path, cli.points_path);
   CheckMeasurements m;
-  if (!cli.dataset_dir.empty()) {
-    if (!cli.poses_path.empty() || !cli.observations_path.empty() || !cli.points_path.empty())
-      throw InputError(
-          "check: give either a dataset folder DIR or --poses with --observations/--points, not "
-          "both");
-    ImageDatasetOptions options;
-    if (!cli.pose_format.empty()) options.pose_format = cli.pose_format;
-    m.images = LoadImageDataset(cli.dataset_dir, options);
-    m.notes = m.images->notes;
-    for (const std::string& s : m.images->SkippedPoses()) m.notes.push_back("skipped " + s);
-    return m;
-  }
-  if (cli.poses_path.empty() || cli.observations_path.empty() == cli.points_path.empty())
-    throw InputError(
-        "check: give a dataset folder DIR, or --poses FILE with exactly one of --observations "
-        "FILE and --points FILE");
-  const std::vector<RobotPose> poses = ReadPoseFile(
-      cli.poses_path,
-      ParsePoseFileFormat(cli.pose_format.empty() ? "abb" : cli.pose_format, "--pose-format"));
-  if (!cli.points_path.empty()) {
-    m.points =
-        JoinByPoseId(poses, ReadPointsCsv(cli.points_path), cli.points_path, &m.unmeasured_poses);
-  } else {
-    if (!cell.rig)
-      throw InputError("--observations: " + cli.cell_path +
-                       " has no stereo rig (it came from 3-D points): give --points");
-    m.pixels = JoinByPoseId(poses, ReadObservationsCsv(cli.observations_path),
-                            cli.observations_path, &m.unmeasured_poses);
-  }
+  m.images = std::move(in.images);
+  m.pixels = std::move(in.pixels);
+  m.points = std::move(in.points);
+  m.notes = std::move(in.notes);
+  m.unmeasured_poses = std::move(in.unmeasured_poses);
   return m;
 }
 

@@ -54,7 +54,8 @@ struct PlanCliOptions {
   bool verify = false;
   int verify_poses = 8;
   double verify_max_deg = 30.0;
-  std::string second_start;  // --verify: the second work point's start pose
+  std::string second_start;         // --verify: the second work point's start pose
+  bool verify_flags_given = false;  // --verify-poses or --verify-max-deg on the command line
   bool json = false;
 };
 
@@ -113,6 +114,8 @@ int RunPlan(const PlanCliOptions& o) {
   CalibrationPlanOptions plan_options = ToCalibrationPlanOptions(request, PlanFlagOf);
   plan_options.robot = robot_ptr;
   if (!o.second_start.empty() && !o.verify) throw InputError("--second-start: only with --verify");
+  if (o.verify_flags_given && !o.verify)
+    throw InputError("--verify-poses/--verify-max-deg: only with --verify");
   if (o.verify) {
     std::vector<Rigid3> starts = {ParseStart(o, robot_ptr)};
     if (!o.second_start.empty()) {
@@ -247,7 +250,10 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
                   "--verify: the start pose of a second work point (its poses w01..), in "
                   "--pose-format");
   cmd->add_flag("--json", o->json, "print the plan as JSON");
-  cmd->callback([o, &run] { run = [o] { return RunPlan(*o); }; });
+  cmd->callback([o, cmd, &run] {
+    o->verify_flags_given = cmd->count("--verify-poses") + cmd->count("--verify-max-deg") > 0;
+    run = [o] { return RunPlan(*o); };
+  });
 }
 
 TCPCAL_SUBCOMMAND("plan", RegisterPlan);

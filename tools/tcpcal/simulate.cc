@@ -47,6 +47,7 @@ struct SimulateOptions {
   bool verify = false;
   int verify_poses = 8;
   double verify_max_deg = 30.0;
+  bool verify_flags_given = false;  // --verify-poses or --verify-max-deg on the command line
   SceneFlags scene;
   bool json = false;
 };
@@ -98,6 +99,8 @@ SimulationOptions ToLibraryOptions(const SimulateOptions& o) {
   r.marker_diameter_mm = o.marker_diameter_mm;
   r.margin_px = o.margin_px;
   r.max_facing_deg = o.max_facing_deg;
+  if (o.verify_flags_given && !o.verify)
+    throw InputError("--verify-poses/--verify-max-deg: only with --verify");
   r.verify = o.verify;
   r.verify_poses = o.verify_poses;
   r.verify_max_deg = o.verify_max_deg;
@@ -220,6 +223,7 @@ void RegisterSimulate(CLI::App& app, RunFn& run) {
   cmd->add_flag("--json", o->json, "print a JSON summary");
   cmd->callback([o, cmd, &run] {
     NoteSceneFlagsGiven(*cmd, o->scene);
+    o->verify_flags_given = cmd->count("--verify-poses") + cmd->count("--verify-max-deg") > 0;
     run = [o] { return RunSimulate(*o); };
   });
 }

@@ -14,13 +14,12 @@
 
 #include "cli_format.h"
 #include "history_flags.h"
+#include "measurement_input.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/history.h"
 #include "tcpcal/dataset/json_values.h"
-#include "tcpcal/dataset/measurement_file.h"
-#include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/pipeline/history_record.h"
 #include "tcpcal/pipeline/tip_verification.h"
 #include "tcpcal/report/verification_report.h"
@@ -45,35 +44,17 @@ struct VerifyOptionsCli {
 };
 
 TipVerificationMeasurements LoadVerifyMeasurements(const VerifyOptionsCli& cli) {
+  MeasurementInput in =
+      LoadMeasurementInput("verify", cli.dataset_dir, cli.poses_path, cli.pose_format,
+                           cli.observations_path, cli.points_path);
   TipVerificationMeasurements m;
-  if (!cli.dataset_dir.empty()) {
-    if (!cli.poses_path.empty() || !cli.observations_path.empty() || !cli.points_path.empty())
-      throw InputError(
-          "verify: give either a dataset folder DIR or --poses with --observations/--points, "
-          "not both");
-    ImageDatasetOptions options;
-    if (!cli.pose_format.empty()) options.pose_format = cli.pose_format;
-    m.images = LoadImageDataset(cli.dataset_dir, options);
-    m.notes = m.images->notes;
-    for (const std::string& s : m.images->SkippedPoses()) m.notes.push_back("skipped " + s);
-    return m;
-  }
-  if (cli.poses_path.empty() || cli.observations_path.empty() == cli.points_path.empty())
-    throw InputError(
-        "verify: give a dataset folder DIR, or --poses FILE with exactly one of --observations "
-        "FILE and --points FILE");
-  const std::vector<RobotPose> poses = ReadPoseFile(
-      cli.poses_path,
-      ParsePoseFileFormat(cli.pose_format.empty() ? "abb" : cli.pose_format, "--pose-format"));
-  std::vector<std::string> unmeasured;
-  if (!cli.points_path.empty()) {
-    m.points = JoinByPoseId(poses, ReadPointsCsv(cli.points_path), cli.points_path, &unmeasured);
-  } else {
-    m.rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
-    m.pixels = JoinByPoseId(poses, ReadObservationsCsv(cli.observations_path),
-                            cli.observations_path, &unmeasured);
-  }
-  for (const std::string& id : unmeasured) m.notes.push_back("pose " + id + " has no measurement");
+  m.images = std::move(in.images);
+  m.pixels = std::move(in.pixels);
+  m.points = std::move(in.points);
+  m.notes = std::move(in.notes);
+  if (!m.pixels.empty()) m.rig = SelectStereoRig(cli.preset, cli.rig_path, cli.extrinsics_path);
+  for (const std::string& id : in.unmeasured_poses)
+    m.notes.push_back("pose " + id + " has no measurement");
   return m;
 }
 

@@ -75,6 +75,10 @@ TEST(VerifyCli, BadInputIsExitTwo) {
       Tcpcal("simulate --out " + ScratchDir("v2").string() + " --verify --verify-poses 2");
   EXPECT_EQ(poses.exit_code, 2) << Describe(poses);
   EXPECT_NE(poses.err.find("--verify-poses"), std::string::npos) << poses.err;
+  const Result without =
+      Tcpcal("simulate --out " + ScratchDir("v3").string() + " --verify-max-deg 20");
+  EXPECT_EQ(without.exit_code, 2) << Describe(without);
+  EXPECT_NE(without.err.find("only with --verify"), std::string::npos) << without.err;
 }
 
 TEST(VerifyCli, PlanWritesTheVerificationProgramsAtTwoWorkPoints) {

@@ -38,6 +38,22 @@ void SetServer(const std::string& server, const FieldName& name, RobotProgramOpt
   p->server_port = std::stoi(port);
 }
 
+// The plan's poses as poses.csv rows and program poses (with controller joints when a robot
+// planned them), appended.
+void AppendProgramPoses(const CalibrationPlan& plan, const SerialChain* robot,
+                        std::vector<RobotPose>* rows, std::vector<ProgramPose>* program_poses) {
+  for (const TrajectoryPose& pose : plan.poses) {
+    RobotPose row;
+    row.id = pose.id;
+    row.base_from_flange = pose.base_from_flange;
+    row.kind = pose.kind;
+    rows->push_back(row);
+    std::optional<Joints> q_controller;
+    if (robot) q_controller = robot->ControllerFromSerialJoints(pose.q_serial);
+    program_poses->push_back({pose.id, pose.base_from_flange, q_controller});
+  }
+}
+
 // poses.csv and the programs that visit `poses` from `start`.
 std::vector<std::pair<std::string, std::string>> ProgramFiles(const Rigid3& start,
                                                               const std::vector<RobotPose>& rows,
@@ -155,17 +171,7 @@ StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const 
     return Status(StatusCode::kDegenerate,
                   "this design cannot calibrate: " + sigma.status().message());
   out.sigma = *sigma;
-  for (const TrajectoryPose& pose : out.plan.poses) {
-    RobotPose row;
-    row.id = pose.id;
-    row.base_from_flange = pose.base_from_flange;
-    row.kind = pose.kind;
-    out.rows.push_back(row);
-    std::optional<Joints> q_controller;
-    if (plan_options.robot)
-      q_controller = plan_options.robot->ControllerFromSerialJoints(pose.q_serial);
-    out.program_poses.push_back({pose.id, pose.base_from_flange, q_controller});
-  }
+  AppendProgramPoses(out.plan, plan_options.robot, &out.rows, &out.program_poses);
   return out;
 }
 
@@ -183,17 +189,7 @@ StatusOr<VerificationProgram> PlanVerificationProgram(const StereoRig& rig,
       if (k == 0) return plan.status();
       return Status(plan.status().code(), "second work point: " + plan.status().message());
     }
-    for (const TrajectoryPose& pose : plan->poses) {
-      RobotPose row;
-      row.id = pose.id;
-      row.base_from_flange = pose.base_from_flange;
-      row.kind = pose.kind;
-      out.rows.push_back(row);
-      std::optional<Joints> q_controller;
-      if (plan_options.robot)
-        q_controller = plan_options.robot->ControllerFromSerialJoints(pose.q_serial);
-      out.program_poses.push_back({pose.id, pose.base_from_flange, q_controller});
-    }
+    AppendProgramPoses(*plan, plan_options.robot, &out.rows, &out.program_poses);
     out.work_points.push_back(std::move(plan).value());
   }
   return out;

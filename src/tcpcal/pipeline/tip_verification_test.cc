@@ -43,17 +43,7 @@ TipVerificationMeasurements Measured(const SimulatedDataset& ds, std::uint64_t s
   std::mt19937_64 rng(seed * 7919 + 3);
   TipVerificationMeasurements m;
   m.rig = ds.cell.rig;
-  for (const SimulatedPose& pose : ds.poses) {
-    PixelSample s;
-    s.id = pose.id;
-    s.base_from_flange = pose.base_from_flange;
-    s.uv_left =
-        pose.gt_uv_left + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-    s.uv_right =
-        pose.gt_uv_right + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-    s.covariance_px2 = Eigen::Matrix4d::Identity() * kCentreSigmaPx * kCentreSigmaPx;
-    m.pixels.push_back(s);
-  }
+  m.pixels = MeasuredCentres(ds, kCentreSigmaPx, rng);
   return m;
 }
 

@@ -44,18 +44,24 @@ TEST(HistoryReport, IsWellFormedWithAChartPerComponentAndTool) {
   EXPECT_NE(html.find("class=\"l fail\">fail"), std::string::npos);
 }
 
-// The band of a check is centred on its reference, TCP - deviation: for record 3, 0.15.
-TEST(HistoryReport, CheckBandIsCentredOnItsReference) {
-  const std::vector<HistoryRecord> rs = Records();
-  const std::string svg = SvgDriftChart({rs[0], rs[2]}, 0, {});
-  EXPECT_EQ(testing::XmlWellFormednessError(svg), "");
-  // Both records are judged against 0.15: the two reference lines are at the same height.
+// The y of every dashed reference line of a drift chart, in drawing order.
+std::vector<std::string> ReferenceLineHeights(const std::string& svg) {
   std::vector<std::string> y1;
   for (size_t at = svg.find("stroke-dasharray"); at != std::string::npos;
        at = svg.find("stroke-dasharray", at + 1)) {
     const size_t start = svg.rfind("y1=\"", at) + 4;
     y1.push_back(svg.substr(start, svg.find('"', start) - start));
   }
+  return y1;
+}
+
+// The band of a check is centred on its reference, TCP - deviation: for record 3, 0.15.
+TEST(HistoryReport, CheckBandIsCentredOnItsReference) {
+  const std::vector<HistoryRecord> rs = Records();
+  const std::string svg = SvgDriftChart({rs[0], rs[2]}, 0, {});
+  EXPECT_EQ(testing::XmlWellFormednessError(svg), "");
+  // Both records are judged against 0.15: the two reference lines are at the same height.
+  const std::vector<std::string> y1 = ReferenceLineHeights(svg);
   ASSERT_EQ(y1.size(), 2u);
   EXPECT_EQ(y1[0], y1[1]);
   EXPECT_NE(svg.find("fail: 0.9500"), std::string::npos);
@@ -72,12 +78,7 @@ TEST(HistoryReport, VerificationBandIsCentredOnItsOwnTcp) {
   verification.tolerance_mm = 0.1;
   const std::string svg = SvgDriftChart({calibration, verification}, 0, {});
   EXPECT_EQ(testing::XmlWellFormednessError(svg), "");
-  std::vector<std::string> y1;
-  for (size_t at = svg.find("stroke-dasharray"); at != std::string::npos;
-       at = svg.find("stroke-dasharray", at + 1)) {
-    const size_t start = svg.rfind("y1=\"", at) + 4;
-    y1.push_back(svg.substr(start, svg.find('"', start) - start));
-  }
+  const std::vector<std::string> y1 = ReferenceLineHeights(svg);
   ASSERT_EQ(y1.size(), 2u);
   EXPECT_EQ(y1[0], y1[1]);
   EXPECT_NE(svg.find("<circle"), std::string::npos);  // drawn as a check is

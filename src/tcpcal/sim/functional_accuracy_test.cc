@@ -129,17 +129,7 @@ CalibratedRun CalibrateSimulatedRobot(std::uint64_t seed, double length_mm, doub
   o.kinematic_error_sizes.joint_zero_sigma_rad = angle_deg * kDegToRad;
   const SimulatedDataset ds = SimulateOrDie(o);
   std::mt19937_64 rng(seed + 77);
-  std::vector<PixelSample> pixels;
-  for (const SimulatedPose& p : ds.poses) {
-    PixelSample s;
-    s.id = p.id;
-    s.base_from_flange = p.base_from_flange;
-    s.kind = p.kind;
-    s.uv_left = p.gt_uv_left + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-    s.uv_right = p.gt_uv_right + kCentreSigmaPx * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
-    s.covariance_px2 = Eigen::Matrix4d::Identity() * kCentreSigmaPx * kCentreSigmaPx;
-    pixels.push_back(s);
-  }
+  const std::vector<PixelSample> pixels = MeasuredCentres(ds, kCentreSigmaPx, rng);
   NoiseModel noise;
   noise.sigma_px = kCentreSigmaPx;
   noise.robot_sigma_mm = o.repeatability.position_sigma_mm;

@@ -36,6 +36,23 @@ Rigid3 BumpedFlangeFromTool(const SimulationOptions& options) {
                 reference.translation + options.bump_translation_mm);
 }
 
+std::vector<PixelSample> MeasuredCentres(const SimulatedDataset& dataset, double sigma_px,
+                                         std::mt19937_64& rng) {
+  TCPCAL_CHECK(std::isfinite(sigma_px) && sigma_px >= 0.0);
+  std::vector<PixelSample> pixels;
+  for (const SimulatedPose& p : dataset.poses) {
+    PixelSample s;
+    s.id = p.id;
+    s.base_from_flange = p.base_from_flange;
+    s.kind = p.kind;
+    s.uv_left = p.gt_uv_left + sigma_px * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
+    s.uv_right = p.gt_uv_right + sigma_px * Eigen::Vector2d(NormalDraw(rng), NormalDraw(rng));
+    s.covariance_px2 = Eigen::Matrix4d::Identity() * sigma_px * sigma_px;
+    pixels.push_back(s);
+  }
+  return pixels;
+}
+
 StatusOr<SimulatedDataset> Simulate(const SimulationOptions& options) {
   options.Check();
   StatusOr<Cell> cell = MakeCell(options.cell);

@@ -24,9 +24,11 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/cell.h"
 #include "tcpcal/sim/cluttered_scene.h"
@@ -125,6 +127,13 @@ struct SimulatedDataset {
 
 // options.cell.gt_flange_from_tool with the bump applied (identity bump: unchanged).
 Rigid3 BumpedFlangeFromTool(const SimulationOptions& options);
+
+// The TCP target's centres as a detector measures them, for solver tests and benchmarks without
+// images: per pose the exact projections plus N(0, sigma_px^2) per coordinate (NormalDraw from
+// rng: left u, v, then right u, v, pose by pose), with that covariance, the reported flange pose
+// and the kind. CHECKs sigma_px >= 0.
+std::vector<PixelSample> MeasuredCentres(const SimulatedDataset& dataset, double sigma_px,
+                                         std::mt19937_64& rng);
 
 // Builds the cell, plans the trajectory and simulates every pose (file comment). Fails, with
 // the pose and the reason, when the cell cannot be built (unknown rig preset, start joints out
