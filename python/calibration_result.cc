@@ -127,6 +127,14 @@ void BindCalibrationResult(py::module_& m) {
           "tcp_95_radius_mm", [](const C& c) { return c.estimate.tcp_95_radius_mm; },
           "radius of the ball holding 95 % of the TCP's 3-D error, mm")
       .def_property_readonly(
+          "predicted_wander_mm",
+          [](const C& c) -> py::object {
+            if (!c.estimate.predicted_wander_mm) return py::none();
+            return py::float_(*c.estimate.predicted_wander_mm);
+          },
+          "with the misfit (ml): the tip wander RMS predicted for reorientations about this TCP, "
+          "the fit's 3-D residual, mm; else None")
+      .def_property_readonly(
           "sensor_from_base", [](const C& c) { return ToArray(c.estimate.sensor_from_base); },
           "4x4 transform from the robot base frame to the sensor (left camera) frame, mm")
       .def_property_readonly("sensor_from_base_fixed",

@@ -24,9 +24,26 @@ def test_calibrate_dataset_matches_the_cli(dataset_dir, cli_dataset_result):
     result = tcpcal.calibrate_dataset(dataset_dir)
     assert_same_result(result, cli_dataset_result)
     assert result.method == "ml"
+    assert result.misfit_factor == 0.0 and cli_dataset_result["misfit_factor"] == 0.0
+    assert result.predicted_wander_mm is None and cli_dataset_result["predicted_wander_mm"] is None
     # The CLI lists one more warning: the ABB tooldata's placeholder load (tool data are a
     # separate call here).
     assert set(result.warnings) <= set(cli_dataset_result["warnings"])
+
+
+def test_the_misfit_and_the_predicted_wander_match_the_cli(work_dir):
+    # A robot whose kinematic model is off (0.3 mm / 0.03 deg): the residuals exceed the noise
+    # model, and both report the factor and the predicted tip wander.
+    out = work_dir / "kinematic41"
+    run_cli("simulate", "--out", out, "--seed", 41, "--kinematic-errors",
+            "--kinematic-error-mm", 0.3, "--kinematic-error-deg", 0.03)
+    _, text, _ = run_cli("calibrate", out, "--json")
+    cli_json = json.loads(text)
+    result = tcpcal.calibrate_dataset(out)
+    assert_same_result(result, cli_json)
+    assert cli_json["misfit_factor"] > 1.0
+    assert result.misfit_factor == pytest.approx(cli_json["misfit_factor"], rel=1e-12)
+    assert result.predicted_wander_mm == pytest.approx(cli_json["predicted_wander_mm"], rel=1e-12)
 
 
 def test_calibrate_from_image_arrays_matches_the_cli_on_the_folder(dataset_dir, dataset_images,

@@ -20,7 +20,7 @@ nlohmann::ordered_json EstimateJson(const TcpEstimate& e) {
   j[e.residual_unit == "px" ? "rms_px" : "rms_mm"] = e.rms;
   j["poses_used"] = e.poses_used.size();
   j["rejected_poses"] = e.rejected_poses;
-  j["misfit_factor"] = e.misfit_factor > 0.0 ? nlohmann::ordered_json(e.misfit_factor) : nullptr;
+  j["misfit_factor"] = e.misfit_factor;
   j["predicted_wander_mm"] =
       e.predicted_wander_mm ? nlohmann::ordered_json(*e.predicted_wander_mm) : nullptr;
   return j;
