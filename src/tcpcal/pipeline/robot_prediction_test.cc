@@ -176,11 +176,13 @@ struct ClutteredCell {
   DatasetCalibrationOptions options;
 };
 
-ClutteredCell WriteClutteredCell(uint64_t seed, double occlusion_fraction, const char* name) {
+ClutteredCell WriteClutteredCell(uint64_t seed, double occlusion_fraction, const char* name,
+                                 std::vector<ToolTarget> markers = {ToolTarget{}}) {
   SimulationOptions o;
   o.seed = seed;
   o.scene.kind = SceneKind::kCluttered;
   o.scene.occlusion_fraction = occlusion_fraction;
+  o.cell.markers = std::move(markers);
   ClutteredCell cell{SimulateOrDie(o), FreshTestDir(name), {}};
   WriteDataset(cell.sim, cell.dir);
   cell.options.noise.robot_sigma_mm = 0.02;
@@ -263,6 +265,25 @@ TEST(ApplyRobotPredictionTest, TwinsAtMostPosesAreResolvedByTheRobotsConsistency
       with->Result().tcp_in_flange - sim.cell.gt_flange_from_tool.translation;
   EXPECT_LT(error.norm(), 0.2) << error.transpose();
   std::filesystem::remove_all(dir);
+}
+
+// Seed 28 of the cluttered three-disk cell (bench/cluttered_scenes): at half the poses the TCP
+// disk has one pair that passes every check, but two distractors match a and b, lying as far
+// apart as a and b do, so the assignment naming a and b tied with the one naming the tip and
+// its neighbour, and the tip was left ambiguous even after the robot's consistency predicted it
+// there. An assignment naming the predicted target now wins; every pose is used, on target.
+TEST(ApplyRobotPredictionTest, APredictedTcpTargetIsNotOutvotedByTwoDistractors) {
+  ClutteredCell cell =
+      WriteClutteredCell(28, 0.0, "robot_prediction_three_disks", ThreeDiskToolTargets());
+  const StatusOr<DatasetCalibration> c = CalibrateDataset(cell.dir, cell.options);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->dataset.Samples().size(), 12u);
+  EXPECT_GE(c->robot_prediction.resolved.size(), 1u);
+  EXPECT_LT(WorstUsedCentreErrorPx(c->dataset, cell.sim), 1.0);
+  const Eigen::Vector3d error =
+      c->Result().tcp_in_flange - cell.sim.cell.gt_flange_from_tool.translation;
+  EXPECT_LT(error.norm(), 0.2) << error.transpose();
+  std::filesystem::remove_all(cell.dir);
 }
 
 }  // namespace

@@ -329,9 +329,16 @@ Assignment AssignByGeometry(const std::vector<ToolTarget>& targets,
                             const std::vector<std::vector<Eigen::Vector3d>>& points,
                             const StereoTargetOptions& options) {
   const size_t n = targets.size();
+  // A target the robot predicted (and whose pair passed inside the prediction) is worth more
+  // than any number of unpredicted ones: an assignment is ranked by how many predicted targets
+  // it names, then by how many targets. Without it a hidden target's two neighbours, matched to
+  // two distractors that happen to lie as far apart as they do, tie with the predicted TCP
+  // target and leave it ambiguous.
+  std::vector<bool> predicted(n);
+  for (size_t k = 0; k < n; ++k) predicted[k] = FindPrediction(options, targets[k].id) != nullptr;
   std::vector<int> current(n, -1);
   std::vector<std::vector<int>> best;
-  int best_count = -1;
+  std::pair<int, int> best_score = {-1, -1};
   constexpr int kMaxAssignments = 100000;
   int visited = 0;
   const auto consistent = [&](size_t k) {
@@ -349,24 +356,25 @@ Assignment AssignByGeometry(const std::vector<ToolTarget>& targets,
     }
     return true;
   };
-  std::function<void(size_t, int)> recurse = [&](size_t k, int count) {
+  std::function<void(size_t, int, int)> recurse = [&](size_t k, int named_predicted, int count) {
     if (++visited > kMaxAssignments) return;
     if (k == n) {
-      if (count > best_count) {
-        best_count = count;
+      const std::pair<int, int> score = {named_predicted, count};
+      if (score > best_score) {
+        best_score = score;
         best.clear();
       }
-      if (count == best_count) best.push_back(current);
+      if (score == best_score) best.push_back(current);
       return;
     }
     for (int c = 0; c < static_cast<int>(passing[k].size()); ++c) {
       current[k] = c;
-      if (consistent(k)) recurse(k + 1, count + 1);
+      if (consistent(k)) recurse(k + 1, named_predicted + (predicted[k] ? 1 : 0), count + 1);
     }
     current[k] = -1;
-    recurse(k + 1, count);
+    recurse(k + 1, named_predicted, count);
   };
-  recurse(0, 0);
+  recurse(0, 0, 0);
   Assignment out;
   out.chosen.assign(n, {-1, -1});
   out.ambiguous.assign(n, false);

@@ -40,7 +40,8 @@
 //     it is refused;
 //  5. tool geometry (several targets): the chosen pairs' 3-D distances must be the tool's
 //     (ToolTarget::p_in_tool) within max_tool_distance_mismatch_mm; among the assignments that
-//     are, the ones naming the most targets win, and a target they name differently is refused.
+//     are, the ones naming the most of the targets the robot predicted win, then those naming
+//     the most targets, and a target they name differently is refused.
 // A target with no pair left is not found; one with several that no evidence tells apart is
 // ambiguous and left out, never picked. Each camera gets a one-line account of its candidates
 // (CameraDetection::identification).
