@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 
+#include "tcpcal/dataset/pose_reading.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
@@ -78,6 +79,7 @@ const std::vector<FormatName>& FormatNames() {
       {"fanuc-text", {L::kText, PoseConvention::kFanuc}},
       {"yaskawa-text", {L::kText, PoseConvention::kYaskawa}},
       {"ur-text", {L::kText, PoseConvention::kUr}},
+      {"abb-xyzw", {L::kCsv, PoseConvention::kAbb, true}},
   };
   return kNames;
 }
@@ -222,6 +224,8 @@ std::vector<RobotPose> ParseCsv(std::string_view contents, const PoseFileFormat&
     } else {
       pose.base_from_flange =
           FromVendorPoseNumbers(format.convention, numbers, InputLocation(file, line, ""));
+      if (format.quaternion_xyzw)
+        pose.base_from_flange = QuaternionReadAsXyzw(pose.base_from_flange);
     }
     poses.push_back(std::move(pose));
   }
@@ -353,8 +357,10 @@ PoseFileFormat ParsePoseFileFormat(std::string_view name, const std::string& con
 
 std::string PoseFileFormatName(const PoseFileFormat& format) {
   for (const FormatName& entry : FormatNames()) {
-    if (entry.format.layout == format.layout && (format.layout == PoseFileFormat::Layout::kJoints ||
-                                                 entry.format.convention == format.convention)) {
+    if (entry.format.layout == format.layout &&
+        entry.format.quaternion_xyzw == format.quaternion_xyzw &&
+        (format.layout == PoseFileFormat::Layout::kJoints ||
+         entry.format.convention == format.convention)) {
       return entry.name;
     }
   }
@@ -394,7 +400,8 @@ std::vector<RobotPose> ReadPoseFile(const std::filesystem::path& path, const Pos
 Rigid3 ParsePoseString(std::string_view text, const PoseFileFormat& format,
                        const std::string& context, const PoseFileOptions& options) {
   if (format.layout != PoseFileFormat::Layout::kJoints) {
-    return ParseVendorPose(format.convention, text, context);
+    const Rigid3 pose = ParseVendorPose(format.convention, text, context);
+    return format.quaternion_xyzw ? QuaternionReadAsXyzw(pose) : pose;
   }
   if (options.robot == nullptr) ThrowInputError(context, 0, "", "joint angles need a robot model");
   // A newline would start a second row of the one-row file below.

@@ -4,6 +4,7 @@
 //
 //   format             file                                           numbers (units)
 //   abb                CSV id,x_mm,y_mm,z_mm,q1,q2,q3,q4[,kind]       mm, quaternion q1 = w
+//   abb-xyzw           the same columns, the quaternion as x, y, z, w  mm, quaternion q4 = w
 //   kuka               CSV id,x_mm,y_mm,z_mm,a_deg,b_deg,c_deg[,kind] mm, deg, Rz(A)Ry(B)Rx(C)
 //   fanuc              CSV id,x_mm,y_mm,z_mm,w_deg,p_deg,r_deg[,kind] mm, deg, Rz(R)Ry(P)Rx(W)
 //   yaskawa            CSV id,x_mm,y_mm,z_mm,rx_deg,ry_deg,rz_deg[,kind]
@@ -44,6 +45,9 @@ struct PoseFileFormat {
   };
   Layout layout = Layout::kCsv;
   PoseConvention convention = PoseConvention::kAbb;  // unused for kJoints
+  // `abb-xyzw` (kCsv, kAbb only): the columns q1..q4 hold the quaternion as x, y, z, w (the
+  // order of ROS, scipy and Eigen's coeffs()) instead of ABB's w, x, y, z.
+  bool quaternion_xyzw = false;
 };
 
 // "abb", "kuka", ..., "abb-text", ..., "joints", with the aliases "rapid" (abb-text), "krl"
