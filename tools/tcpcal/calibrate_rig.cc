@@ -84,6 +84,7 @@ nlohmann::json SummaryJson(const RigCalibrationSummary& summary, const std::stri
   }
   return {{"output", output},
           {"rms_px", summary.rms_px},
+          {"rms_grade", GradeRigRms(summary.rms_px).grade},
           {"residual_sigma_px", summary.residual_sigma_px},
           {"epipolar_rms_px", summary.epipolar_rms_px},
           {"epipolar_max_px", summary.epipolar_max_px},

@@ -205,6 +205,8 @@ std::string RigCalibrationSummary::BriefReport() const {
   os << "stereo rig from " << num_views_used << " of " << views.size() << " views: RMS " << rms_px
      << " px (residual sigma " << residual_sigma_px << " px per coordinate), epipolar RMS "
      << epipolar_rms_px << " px, max " << epipolar_max_px << " px\n";
+  const RigRmsGrade grade = GradeRigRms(rms_px);
+  os << "RMS grade: " << grade.grade << " (" << grade.meaning << ")\n";
   os << "initialisation (cv::calibrateCamera): left RMS " << left_initial_rms_px
      << " px, right RMS " << right_initial_rms_px << " px\n";
   const char* names[Camera::kNumParams] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
@@ -471,6 +473,20 @@ StatusOr<RigCalibrationSummary> CalibrateRig(const std::vector<StereoBoardView>&
   }
   if (epipolar_count > 0) summary.epipolar_rms_px = std::sqrt(epipolar_sum_sq / epipolar_count);
   return summary;
+}
+
+RigRmsGrade GradeRigRms(double rms_px) {
+  if (rms_px <= kGoodRigRmsPx) return {"good", "at most 0.1 px: sharp views of a flat board"};
+  if (rms_px <= kAcceptableRigRmsPx)
+    return {"acceptable",
+            "0.1-0.3 px: some blur or board unflatness; usable, sharper views do better"};
+  if (rms_px <= kPoorRigRmsPx)
+    return {"poor",
+            "0.3-1 px: blur, motion or a warped board; take the views again (focus, a rigid "
+            "flat board, the board still while grabbing)"};
+  return {"bad",
+          "above 1 px: check the board spec (count of inner corners, square size), that left "
+          "and right images are pairs, and the lens model (a free k3)"};
 }
 
 }  // namespace tcpcal

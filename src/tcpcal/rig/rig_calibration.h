@@ -93,11 +93,27 @@ struct RigCalibrationSummary {
 
   // The names of the dropped views.
   std::vector<std::string> DroppedViews() const;
-  // Several lines: RMS, epipolar error, parameters with sigmas, baseline, dropped views.
+  // Several lines: RMS and its grade, epipolar error, parameters with sigmas, baseline, dropped
+  // views.
   std::string BriefReport() const;
   // BriefReport plus the per-view error table.
   std::string FullReport() const;
 };
+
+// What a stereo rig calibration's RMS reprojection error says (rules of thumb for a printed or
+// etched board seen sharp; the TCP's sigma depends on the rig only through it):
+//   good        <= kGoodRigRmsPx: a flat board, sharp views, a lens the model fits
+//   acceptable  <= kAcceptableRigRmsPx: some blur or board unflatness; usable
+//   poor        <= kPoorRigRmsPx: blur, motion or a warped board: take the views again
+//   bad         above: a wrong board spec, mismatched pairs or a lens the model does not fit
+inline constexpr double kGoodRigRmsPx = 0.1;
+inline constexpr double kAcceptableRigRmsPx = 0.3;
+inline constexpr double kPoorRigRmsPx = 1.0;
+struct RigRmsGrade {
+  std::string grade;    // "good", "acceptable", "poor", "bad"
+  std::string meaning;  // what it says and, when not good, what to do
+};
+RigRmsGrade GradeRigRms(double rms_px);
 
 // Calibrates a stereo rig from views of `board`. Every view must hold board.NumPoints() points
 // per camera (CHECKed). Returns kDegenerate when fewer than options.min_views views are given or

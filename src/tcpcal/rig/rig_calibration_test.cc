@@ -159,6 +159,26 @@ TEST(RigCalibrationTest, ExactObservationsGiveTheTruthAndZeroResidual) {
   EXPECT_LT(result->left_initial_rms_px, 1e-4);
 }
 
+// The report grades the RMS on the documented scale, and each grade says what to do.
+TEST(RigCalibrationTest, RmsIsGradedOnTheDocumentedScale) {
+  EXPECT_EQ(GradeRigRms(0.03).grade, "good");
+  EXPECT_EQ(GradeRigRms(kGoodRigRmsPx).grade, "good");
+  EXPECT_EQ(GradeRigRms(0.2).grade, "acceptable");
+  EXPECT_EQ(GradeRigRms(0.5).grade, "poor");
+  EXPECT_NE(GradeRigRms(0.5).meaning.find("take the views again"), std::string::npos);
+  EXPECT_EQ(GradeRigRms(2.0).grade, "bad");
+  EXPECT_NE(GradeRigRms(2.0).meaning.find("board spec"), std::string::npos);
+  const StereoRig gt = PaperRig();
+  const BoardSpec board = AcceptanceBoard();
+  std::mt19937_64 rng(1);
+  const StatusOr<RigCalibrationSummary> result =
+      CalibrateRig(SyntheticViews(gt, board, BoardPoses(gt, board, 8, rng), 0.0, rng), board,
+                   kImageSize, kImageSize);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_NE(result->BriefReport().find("RMS grade: good"), std::string::npos)
+      << result->BriefReport();
+}
+
 // The reported covariance against the spread over Monte-Carlo trials: the normalised squared
 // error e^T C^-1 e over the 16 intrinsics and 6 extrinsic parameters (k3 is held) averages 22
 // when C is right; its mean over 20 trials has a standard deviation of sqrt(2 * 22 / 20) = 1.5.
