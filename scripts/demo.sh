@@ -10,5 +10,6 @@ echo
 echo "== tcpcal rig show --preset paper-2015"
 "$tcpcal" rig show --preset paper-2015
 echo
-echo "== tcpcal demo"
-"$tcpcal" demo
+echo "== tcpcal demo --out /tmp/demo1"
+# The folder the README shows; a second run into it replaces the dataset and the report.
+"$tcpcal" demo --out /tmp/demo1

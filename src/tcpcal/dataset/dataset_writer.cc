@@ -74,6 +74,43 @@ bool IsOurTemporary(const std::string& name) {
   return name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos;
 }
 
+// The first bytes of a file (fewer when it is shorter), for recognising what wrote it.
+std::string FileHead(const fs::path& path, size_t bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return "";
+  std::string head(bytes, '\0');
+  head.resize(std::fread(head.data(), 1, bytes, f));
+  std::fclose(f);
+  return head;
+}
+
+}  // namespace
+
+bool IsTcpcalOutput(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  const std::string ext = path.extension().string();
+  if (ext == ".json") {
+    const ordered_json j = ordered_json::parse(ReadFileToString(path), nullptr, false);
+    if (!j.is_object()) return false;
+    if (j.contains("tcpcal_version")) return true;  // tool.json
+    return j.contains("format") && j["format"].is_string() &&
+           j["format"].get<std::string>().rfind("tcpcal-", 0) == 0 &&
+           j["format"] != kDatasetFormatName;  // cell.json
+  }
+  if (ext == ".html") {
+    return FileHead(path, 4096).find("<meta name=\"generator\" content=\"tcpcal\"/>") !=
+           std::string::npos;
+  }
+  if (ext == ".sqlite") {
+    return path.filename().string().find("tcpcal") != std::string::npos &&
+           FileHead(path, 16) == std::string("SQLite format 3\0", 16);
+  }
+  return false;
+}
+
+namespace {
+
 // Refuses a folder we did not write (file comment of WriteDataset).
 void CheckWritableDatasetFolder(const fs::path& dir) {
   std::error_code ec;
@@ -114,6 +151,7 @@ void CheckWritableDatasetFolder(const fs::path& dir) {
       }
       continue;
     }
+    if (IsTcpcalOutput(entry.path())) continue;  // kept as it is
     if (top.count(name) == 0 || !entry.is_regular_file()) {
       throw InputError(entry.path().string() +
                        ": not written by tcpcal; the dataset folder must hold only dataset "

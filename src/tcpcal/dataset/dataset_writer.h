@@ -30,11 +30,18 @@ std::string FormatDatasetJson(const SimulatedDataset& dataset);
 
 // Writes the folder. `dir` is created when missing; an existing non-empty `dir` must hold a
 // previous tcpcal dataset (a dataset.json whose format is kDatasetFormatName) and nothing but
-// the files listed above: its files are replaced and images of ids no longer present removed,
-// so the folder then holds exactly the new dataset. Every file is written atomically
-// (WriteFileAtomically); dataset.json is written last. Throws InputError naming the folder or
-// file: not a folder, not empty and not a tcpcal dataset, a foreign file inside, or an I/O
-// failure. CHECKs that every pose has both images (render_images was on).
+// the files listed above and tcpcal's own outputs (IsTcpcalOutput: a calibration's tool.json,
+// report.html, cell.json or history written into the folder, which are kept as they are): its
+// dataset files are replaced and images of ids no longer present removed. Every file is written
+// atomically (WriteFileAtomically); dataset.json is written last. Throws InputError naming the
+// folder or file: not a folder, not empty and not a tcpcal dataset, a foreign file inside, or an
+// I/O failure. CHECKs that every pose has both images (render_images was on).
 void WriteDataset(const SimulatedDataset& dataset, const std::filesystem::path& dir);
+
+// A file tcpcal wrote as an output (recognised by its contents, whatever its name): JSON with a
+// `tcpcal_version` key (tool.json) or a `format` "tcpcal-..." other than the dataset's
+// (cell.json); HTML with tcpcal's generator tag (the reports); an SQLite database whose name
+// contains "tcpcal" (the history).
+bool IsTcpcalOutput(const std::filesystem::path& path);
 
 }  // namespace tcpcal

@@ -131,7 +131,7 @@ std::string HistoryReportHtml(const std::vector<HistoryRecord>& records,
   }
   std::string html =
       "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head>"
-      "<meta charset=\"utf-8\"/><title>" +
+      "<meta charset=\"utf-8\"/><meta name=\"generator\" content=\"tcpcal\"/><title>" +
       EscapeHtml(options.title) +
       "</title><style>body{font-family:sans-serif;margin:24px;max-width:920px}"
       "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;padding:2px "
