@@ -2,8 +2,11 @@
 // views for `tcpcal calibrate-rig` or a check that the target is seen. Each pair is written as
 // DIR/left/NNN.png and DIR/right/NNN.png (existing files are never overwritten) with a live
 // quality line: saturation, and with a rig (--rig/--preset) whether the circular target is
-// found, where, and how far from the image centre. `--list` prints the cameras Aravis sees.
-// Exit 0; 2 bad input (a camera not found lists the cameras seen); 1 when a grab failed.
+// found, where, and how far from the image centre. With --poses FILE the pairs are named by the
+// pose file's ids instead (DIR/left/<id>.png, the dataset folder's layout), one pair per pose
+// not yet captured: the operator-triggered route to a dataset. `--list` prints the cameras
+// Aravis sees. Exit 0; 1 when a grab failed, or --list found no camera; 2 bad input (a camera
+// not found lists the cameras seen).
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +16,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "camera_flags.h"
 #include "rig_flags.h"
@@ -21,6 +25,7 @@
 #include "tcpcal/capture/frame_quality.h"
 #include "tcpcal/capture/gige_camera.h"
 #include "tcpcal/capture/prompt_stop.h"
+#include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/vision/image_file.h"
 
@@ -36,7 +41,29 @@ struct CaptureOptionsCli {
   double interval_s = 0.0;  // 0: press Enter before each pair (stdin a terminal), else 1 s
   std::string preset, rig_path;
   bool list = false;
+  std::string poses_path;  // name the pairs by this pose file's ids (abb CSV)
 };
+
+// The file names of the pairs to grab: <id>.png for the poses of --poses whose images are not
+// there yet (in the file's order), else the next free NNN.png numbers.
+std::vector<std::string> PairNames(const CaptureOptionsCli& o) {
+  std::vector<std::string> names;
+  const auto taken = [&](const std::string& name) {
+    return fs::exists(fs::path(o.out_dir) / "left" / name) ||
+           fs::exists(fs::path(o.out_dir) / "right" / name);
+  };
+  if (!o.poses_path.empty()) {
+    for (const RobotPose& pose : ReadPoseFile(o.poses_path, PoseFileFormat{}))
+      if (!taken(pose.id + ".png")) names.push_back(pose.id + ".png");
+    return names;
+  }
+  for (int next = 1; static_cast<int>(names.size()) < o.count; ++next) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%03d.png", next);
+    if (!taken(name)) names.push_back(name);
+  }
+  return names;
+}
 
 std::string Saturation(const cv::Mat& image) {
   char buffer[64];
@@ -53,10 +80,15 @@ int RunCapture(const CaptureOptionsCli& o) {
       std::cout << c.device_id << "  " << c.protocol << "  address " << c.address << "  serial "
                 << c.serial << "  model " << c.model << "\n";
     }
-    return 0;
+    return cameras.empty() ? 1 : 0;
   }
   if (o.out_dir.empty()) throw InputError("--out is required (or --list)");
   if (o.count < 1) throw InputError("--count: must be >= 1");
+  const std::vector<std::string> names = PairNames(o);
+  if (names.empty()) {
+    std::cout << "every pose of " << o.poses_path << " has its images in " << o.out_dir << "\n";
+    return 0;
+  }
   CheckPositive("--interval-s", o.interval_s, true);
   std::optional<StereoRig> rig;
   if (!o.preset.empty() || !o.rig_path.empty()) rig = SelectStereoRig(o.preset, o.rig_path);
@@ -66,23 +98,18 @@ int RunCapture(const CaptureOptionsCli& o) {
   std::cout << "cameras: " << cameras.value()->Describe() << "\n";
   for (const char* side : {"left", "right"}) fs::create_directories(fs::path(o.out_dir) / side);
   const bool interactive = o.interval_s == 0.0 && isatty(STDIN_FILENO) != 0;
-  int next = 1;
   int failures = 0;
   // A stop signal ends the loop before the next pair; the pairs written are kept, and the
   // process exits within kPromptStopDeadline_s even in a grab from a camera that has gone.
   PromptStop::SetExit(0);
   PromptStop::Install(nullptr);
-  for (int k = 0; k < o.count && !PromptStop::Requested(); ++k) {
-    char name[16];
-    while (true) {
-      std::snprintf(name, sizeof(name), "%03d.png", next);
-      if (!fs::exists(fs::path(o.out_dir) / "left" / name) &&
-          !fs::exists(fs::path(o.out_dir) / "right" / name))
-        break;
-      ++next;
-    }
+  const int count = static_cast<int>(names.size());
+  for (int k = 0; k < count && !PromptStop::Requested(); ++k) {
+    const std::string& name = names[k];
     if (interactive) {
-      std::cout << "press Enter to grab pair " << (k + 1) << " of " << o.count << std::flush;
+      std::cout << "press Enter to grab pair " << (k + 1) << " of " << count
+                << (o.poses_path.empty() ? "" : " (pose " + name.substr(0, name.size() - 4) + ")")
+                << std::flush;
       std::string line;
       if (!std::getline(std::cin, line)) break;
     } else if (k > 0) {
@@ -106,7 +133,6 @@ int RunCapture(const CaptureOptionsCli& o) {
       std::cout << "left: " << Saturation(frame.value().left)
                 << " | right: " << Saturation(frame.value().right) << "\n";
     }
-    ++next;
   }
   return failures == 0 ? 0 : 1;
 }
@@ -126,7 +152,12 @@ void RegisterCapture(CLI::App& app, RunFn& run) {
   auto* preset = cmd->add_option("--preset", o->preset, "rig for the target check: paper-2015");
   auto* rig = cmd->add_option("--rig", o->rig_path, "rig for the target check");
   preset->excludes(rig);
-  cmd->add_flag("--list", o->list, "list the cameras Aravis sees and exit");
+  cmd->add_option("--poses", o->poses_path,
+                  "name the pairs by this pose file's ids (poses.csv of tcpcal plan: "
+                  "DIR/left/<id>.png, a dataset's layout), one per pose not yet captured "
+                  "(--count is then ignored)");
+  cmd->add_flag("--list", o->list,
+                "list the cameras Aravis sees and exit (exit 1 when there is none)");
   cmd->callback([o, &run] { run = [o] { return RunCapture(*o); }; });
 }
 

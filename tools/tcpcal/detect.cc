@@ -3,6 +3,7 @@
 // large that bias is. Per-file failures are reported and the other files still processed;
 // the exit status is 2 if any file failed.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -215,9 +216,15 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     j["chosen_candidate"] = k;
     j["corrected_center_px"] = candidates[k]["corrected_center_px"];
     j["bias_px"] = candidates[k]["bias_px"];
-    text << "  --normal-in-camera picks pose " << k + 1 << "\n";
+    const auto off_deg = [&](int i) {
+      const double c = (*poses)[i].normal_in_cam.dot(s.normal_in_cam->normalized());
+      return FormatFixed(std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg, 1);
+    };
+    text << "  the answer is pose " << k + 1 << ": its normal is " << off_deg(k)
+         << " deg from --normal-in-camera (pose " << 2 - k << ": " << off_deg(1 - k) << " deg)\n";
   } else {
-    text << "  (two poses fit the ellipse; --normal-in-camera picks one)\n";
+    text << "  no answer: both poses fit one ellipse equally; --normal-in-camera NX,NY,NZ picks "
+            "one, calibrate takes the pose both cameras agree on (docs/vision.md)\n";
   }
   if (cli.tilt_deg && (*poses)[0].center_in_cam) {
     const Eigen::Vector3d c = *(*poses)[0].center_in_cam;

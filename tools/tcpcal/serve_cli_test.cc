@@ -41,9 +41,11 @@ TEST(ServeCli, BadFlags) {
   EXPECT_NE(r.err.find("--count: must be >= 1"), std::string::npos) << Describe(r);
 }
 
-TEST(ServeCli, CaptureListExitsZero) {
+// Exit 0 when Aravis sees a camera, 1 when it sees none (a script can test for cameras).
+TEST(ServeCli, CaptureListExitsOneWithoutACamera) {
   const Result r = Tcpcal("capture --list");
-  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+  const bool none = r.out.find("no camera found") != std::string::npos;
+  EXPECT_EQ(r.exit_code, none ? 1 : 0) << Describe(r);
 }
 
 TEST(ServeCli, PlanWritesSocketClients) {
