@@ -18,6 +18,7 @@
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/controller/robot_program.h"
 #include "tcpcal/controller/vendor_pose.h"
+#include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/pipeline/calibration_program.h"
 #include "tcpcal/robot/irb2400.h"
@@ -44,8 +45,8 @@ struct PlanCliOptions {
   double margin_px = 20.0;
   double max_facing_deg = 60.0;
   double sigma_px = 0.1;
-  double robot_sigma_mm = 0.02;
-  double robot_sigma_deg = 0.0;
+  double robot_sigma_mm = kDefaultRobotSigmaMm;
+  double robot_sigma_deg = kDefaultRobotSigmaDeg;
   std::string out_dir;
   std::string name = "tcpcal_calib";
   std::string capture = "operator";
@@ -53,6 +54,8 @@ struct PlanCliOptions {
   double speed_mm_s = 100.0;
   double settle_s = 0.5;
   bool json = false;
+  bool force = false;     // plan a design outside the useful range (ReviewCalibrationProgram)
+  std::string cell_path;  // a check or re-calibration design: the sensor pose is known
 };
 
 // The start pose, in the vendor format of --pose-format (one pose of any layout's convention,
@@ -92,6 +95,7 @@ CalibrationProgramRequest PlanRequest(const PlanCliOptions& o) {
   r.server = o.server;
   r.speed_mm_s = o.speed_mm_s;
   r.settle_s = o.settle_s;
+  r.sensor_from_base_known = !o.cell_path.empty();
   return r;
 }
 
@@ -102,7 +106,11 @@ int RunPlan(const PlanCliOptions& o) {
     robot = Irb2400();
   }
   const SerialChain* robot_ptr = robot ? &*robot : nullptr;
-  const StereoRig rig = SelectStereoRig(o.preset, o.rig_path, o.extrinsics_path);
+  const std::optional<CellFile> cell =
+      o.cell_path.empty() ? std::nullopt : std::optional<CellFile>(ReadCellFile(o.cell_path));
+  const bool cell_rig = cell && cell->rig && o.preset.empty() && o.rig_path.empty();
+  const StereoRig rig =
+      cell_rig ? *cell->rig : SelectStereoRig(o.preset, o.rig_path, o.extrinsics_path);
   const CalibrationProgramRequest request = PlanRequest(o);
   CalibrationPlanOptions plan_options = ToCalibrationPlanOptions(request, PlanFlagOf);
   plan_options.robot = robot_ptr;
@@ -111,11 +119,24 @@ int RunPlan(const PlanCliOptions& o) {
   // Every failure comes from the user's start pose, rig or design: bad input, exit 2.
   const StatusOr<CalibrationProgram> program =
       PlanCalibrationProgram(rig, start, plan_options, sigma_options);
-  if (!program.ok()) throw InputError("plan: " + program.status().message());
+  if (!program.ok()) {
+    const bool tilts_only = o.translations == 0 && o.cell_path.empty();
+    throw InputError("plan: " + program.status().message() +
+                     (tilts_only ? " (--translations 6, or --cell cell.json)" : ""));
+  }
   const CalibrationPlan* plan = &program->plan;
   const DesignSigma* sigma = &program->sigma;
   const RobotProgramOptions program_options =
       ToRobotProgramOptions(request, CalibrationProgramHeader(request, rig.name), PlanFlagOf);
+  const std::vector<ProgramConcern> concerns =
+      ReviewCalibrationProgram(rig, *program, plan_options.marker);
+  for (const ProgramConcern& c : concerns)
+    std::cerr << "tcpcal: plan: warning: " << c.what << ": " << c.fix << "\n";
+  if (!concerns.empty() && !o.force) {
+    std::cerr << "tcpcal: plan: nothing written: the design is outside the range a calibration "
+                 "is useful in (above); change it, or pass --force to plan it anyway\n";
+    return 1;
+  }
 
   std::vector<std::pair<std::string, std::string>> files;
   if (!o.out_dir.empty()) {
@@ -170,7 +191,7 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
       "--robot), the TCP sigma the design gives, poses.csv and RAPID/KRL/URScript programs");
   cmd->add_option("--start", o->start,
                   "start flange pose (tool0 in the base) in --pose-format, e.g. "
-                  "'[[1042,0,1395],[0.38,0,0.92,0]]' (abb) or '0,10,0,0,45,0' (joints, deg)")
+                  "'[[1038,0,1384],[0.382683,0,0.92388,0]]' (abb) or '0,10,0,0,45,0' (joints, deg)")
       ->required();
   cmd->add_option("--pose-format", o->pose_format,
                   "format of --start: abb, kuka, fanuc, yaskawa, ur, or joints (with --robot)")
@@ -186,6 +207,10 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
       ->delimiter(',')
       ->required();
   cmd->add_option("--robot", o->robot, "check reachability with this robot's kinematics: irb2400");
+  cmd->add_option("--cell", o->cell_path,
+                  "plan a check or re-calibration against this stored cell.json (its sensor pose "
+                  "known: tilts alone suffice, e.g. --translations 0 --orientations 3; its rig "
+                  "unless --preset/--rig)");
   cmd->add_option("--translations", o->translations, "number of pure translations N")
       ->capture_default_str();
   cmd->add_option("--step-mm", o->step_mm, "translation step S, mm")->capture_default_str();
@@ -224,6 +249,9 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
   cmd->add_option("--settle-s", o->settle_s, "wait after each stop before the capture, s")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the plan as JSON");
+  cmd->add_flag("--force", o->force,
+                "plan and write a design whose target is too small or too large in the images, "
+                "or whose predicted 95 % radius is above 0.5 mm (otherwise: warnings, exit 1)");
   cmd->callback([o, &run] { run = [o] { return RunPlan(*o); }; });
 }
 

@@ -40,6 +40,12 @@ struct PixelSample {
   std::optional<Eigen::Matrix4d> covariance_px2;
 };
 
+// The robot repeatability every command assumes unless told otherwise (calibrate, check, serve,
+// plan; 1 sigma per base axis): a fair model of an industrial arm of the IRB 2400's class, whose
+// datasheet ISO 9283 pose repeatability of 0.06-0.07 mm is about 3.6 sigma per axis.
+inline constexpr double kDefaultRobotSigmaMm = 0.02;
+inline constexpr double kDefaultRobotSigmaDeg = 0.002;
+
 // Everything the noise model needs to know that the samples do not carry themselves.
 struct NoiseModel {
   // Pixel noise of a target centre, per coordinate (px), for samples without a covariance.

@@ -1,5 +1,6 @@
 #include "tcpcal/pipeline/calibration_program.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <optional>
@@ -87,7 +88,8 @@ DesignSigmaOptions ToDesignSigmaOptions(const CalibrationProgramRequest& r, cons
                "must be >= 0 deg");
   return {.sigma_px = r.sigma_px,
           .robot_sigma_mm = r.robot_sigma_mm,
-          .robot_sigma_deg = r.robot_sigma_deg};
+          .robot_sigma_deg = r.robot_sigma_deg,
+          .sensor_from_base_known = r.sensor_from_base_known};
 }
 
 RobotProgramOptions ToRobotProgramOptions(const CalibrationProgramRequest& r,
@@ -133,9 +135,21 @@ StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const 
   StatusOr<DesignSigma> sigma = PredictDesignSigma(
       rig, flanges, out.plan.assumed_sensor_from_base,
       plan_options.trajectory.nominal_flange_from_tool.translation, sigma_options);
-  if (!sigma.ok())
+  if (!sigma.ok()) {
+    bool any_translation = false;
+    for (const TrajectoryPose& pose : out.plan.poses)
+      any_translation = any_translation || pose.kind == PoseKind::kTranslation;
+    // The design of a check or re-calibration, planned as a first calibration: the fix is the
+    // stored cell, not more tilts.
+    const std::string fix =
+        !any_translation && !sigma_options.sensor_from_base_known
+            ? ": tilts alone cannot tell where the sensor is; add pure translations for a first "
+              "calibration, or plan a check or re-calibration against the stored cell of an "
+              "earlier one (its sensor pose known)"
+            : "";
     return Status(StatusCode::kDegenerate,
-                  "this design cannot calibrate: " + sigma.status().message());
+                  "this design cannot calibrate: " + sigma.status().message() + fix);
+  }
   out.sigma = *sigma;
   for (const TrajectoryPose& pose : out.plan.poses) {
     RobotPose row;
@@ -158,6 +172,51 @@ std::vector<std::pair<std::string, std::string>> CalibrationProgramFiles(
           {options.name + ".mod", FormatRapidModule(start, program.program_poses, options)},
           {options.name + ".src", FormatKrlProgram(start, program.program_poses, options)},
           {options.name + ".script", FormatUrScript(start, program.program_poses, options)}};
+}
+
+std::vector<ProgramConcern> ReviewCalibrationProgram(const StereoRig& rig,
+                                                     const CalibrationProgram& program,
+                                                     const ToolTarget& marker) {
+  std::vector<ProgramConcern> concerns;
+  const Eigen::Vector3d p_in_left = program.plan.tcp_in_sensor_at_start;
+  const Eigen::Vector3d p_in_right = rig.right_from_left * p_in_left;
+  const std::string target = "the " + FormatSignificant(marker.diameter_mm, 3) + " mm target is ";
+  for (int k = 0; k < 2; ++k) {
+    const Camera& camera = k == 0 ? rig.left : rig.right;
+    const double depth_mm = (k == 0 ? p_in_left : p_in_right).z();
+    if (!(depth_mm > 0.0)) continue;
+    const double f_px = 0.5 * (camera.fx + camera.fy);
+    const double across_px = f_px * marker.diameter_mm / depth_mm;
+    const std::string where = " across in the " + std::string(k == 0 ? "left" : "right") +
+                              " image at " + FormatFixed(depth_mm, 0) + " mm";
+    if (across_px < kMinUsefulTargetDiameterPx) {
+      const double needed_mm = kMinUsefulTargetDiameterPx * depth_mm / f_px;
+      concerns.push_back(
+          {target + FormatFixed(across_px, 1) + " px" + where + ", below the " +
+               FormatFixed(kMinUsefulTargetDiameterPx, 0) + " px its centre needs",
+           "a larger target (at least " + FormatFixed(std::ceil(needed_mm), 0) +
+               " mm here), a longer lens, or the cameras closer (at most " +
+               FormatFixed(f_px * marker.diameter_mm / kMinUsefulTargetDiameterPx, 0) +
+               " mm for this target)"});
+    } else if (camera.HasImageSize() &&
+               across_px > kMaxUsefulTargetImageFraction * std::min(camera.width, camera.height)) {
+      concerns.push_back({target + FormatFixed(across_px, 0) + " px" + where + ", more than " +
+                              FormatSignificant(kMaxUsefulTargetImageFraction, 2) +
+                              " of the image's shorter side",
+                          "a smaller target, a shorter lens, or the cameras farther away"});
+    }
+  }
+  if (program.sigma.tcp_95_radius_mm > kMaxUsefulTcp95RadiusMm) {
+    concerns.push_back(
+        {"the predicted 95 % radius is " + FormatFixed(program.sigma.tcp_95_radius_mm, 3) +
+             " mm, above the " + FormatFixed(kMaxUsefulTcp95RadiusMm, 1) +
+             " mm a careful manual 4-point calibration reaches",
+         concerns.empty()
+             ? "more or larger tilts and translations, or a rig with a longer baseline "
+               "or a closer working distance"
+             : "the fixes above (the target's image size limits the precision)"});
+  }
+  return concerns;
 }
 
 }  // namespace tcpcal

@@ -26,10 +26,34 @@ struct CalibrationProgram {
 
 // PlanCalibration then PredictDesignSigma at the nominal TCP. The planner's status when it
 // fails (the start pose, rig or design: all the user's); kDegenerate "this design cannot
-// calibrate: ..." when the design's sigma cannot be predicted.
+// calibrate: ..." when the design's sigma cannot be predicted, naming the fix for tilts alone
+// without a known sensor pose (translations, or the stored cell).
 StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const Rigid3& start,
                                                     const CalibrationPlanOptions& plan_options,
                                                     const DesignSigmaOptions& sigma_options);
+
+// The range in which a planned design is worth running; outside it `tcpcal plan` warns and
+// writes nothing unless forced. The target must be at least kMinUsefulTargetDiameterPx across in
+// both images (the detector refuses a smaller blob, min_diameter_px in docs/vision.md; 8 px is
+// also the photogrammetric rule for a sub-pixel centre) and at most kMaxUsefulTargetImageFraction of the image's shorter side (a
+// tilt then pushes its outline out); the predicted 95 % radius at most kMaxUsefulTcp95RadiusMm,
+// the error a careful manual 4-point calibration reaches (0.13 mm mean, 0.38 mm max, 0.5 mm
+// accepted in practice).
+inline constexpr double kMinUsefulTargetDiameterPx = 8.0;
+inline constexpr double kMaxUsefulTargetImageFraction = 0.5;
+inline constexpr double kMaxUsefulTcp95RadiusMm = 0.5;
+
+// One reason a design is outside that range, with the fix that matches it.
+struct ProgramConcern {
+  std::string what;  // "the 6 mm target is 2.4 px across in the left image at 1354 mm"
+  std::string fix;   // "a longer lens, the cameras closer, or a larger target (>= 21 mm)"
+};
+
+// The concerns about a planned program (empty: a useful design), for the target's image size at
+// the start (each camera: fx * diameter / depth) and the predicted 95 % radius.
+std::vector<ProgramConcern> ReviewCalibrationProgram(const StereoRig& rig,
+                                                     const CalibrationProgram& program,
+                                                     const ToolTarget& marker);
 
 // `tcpcal plan`'s settings as a user gives them (mm, degrees, counts, names; the flags of the CLI
 // and the keyword arguments of tcpcal.plan), checked and turned into the options above by the
@@ -42,12 +66,15 @@ struct CalibrationProgramRequest {
   double tilt_deg = 25.0;       // in (0, 90)
   std::vector<double> tcp_mm;   // the nominal TCP in the flange frame, X, Y, Z mm, finite
   std::string marker = "disk";  // disk or sphere
-  double marker_diameter_mm = 0.0;  // >= 0; 0: 6 mm for a disk, 10 mm for a sphere
-  double margin_px = 20.0;          // >= 0
-  double max_facing_deg = 60.0;     // in (0, 90]
-  double sigma_px = 0.1;            // > 0, the predicted sigma's noise model
-  double robot_sigma_mm = 0.02;     // >= 0
-  double robot_sigma_deg = 0.0;     // >= 0
+  double marker_diameter_mm = 0.0;                 // >= 0; 0: 6 mm for a disk, 10 mm for a sphere
+  double margin_px = 20.0;                         // >= 0
+  double max_facing_deg = 60.0;                    // in (0, 90]
+  double sigma_px = 0.1;                           // > 0, the predicted sigma's noise model
+  double robot_sigma_mm = kDefaultRobotSigmaMm;    // >= 0
+  double robot_sigma_deg = kDefaultRobotSigmaDeg;  // >= 0
+  // A check or re-calibration against a stored cell (cell.json): sensor_from_base is known and
+  // only the TCP is estimated, so tilts alone suffice (3 of them, no translations).
+  bool sensor_from_base_known = false;
   // The programs: NAME (a letter, then letters, digits or '_', at most 24), how each pose's
   // capture is signalled (operator, handshake or socket), with socket the server HOST:PORT
   // (empty: the default), the speed (> 0 mm/s) and settling time (>= 0 s).
