@@ -21,6 +21,7 @@
 #include "calibrate_input.h"
 #include "calibrate_output.h"
 #include "cli_format.h"
+#include "explain.h"
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/controller/tool_data.h"
@@ -192,7 +193,7 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
   cmd->add_option("--poses", o->poses_path, "poses.csv: id,x_mm,y_mm,z_mm,q1,q2,q3,q4[,kind]");
   cmd->add_option("--pose-format", o->pose_format,
                   "pose file format (default abb, or dataset.json's): abb, kuka, fanuc, yaskawa, "
-                  "ur, joints, abb-text, kuka-text, fanuc-text, yaskawa-text, ur-text");
+                  "ur, joints, abb-text, kuka-text, fanuc-text, yaskawa-text, ur-text, abb-xyzw");
   cmd->add_option("--robot", o->robot,
                   "robot model for --pose-format joints (the controller's joint values): irb2400");
   cmd->add_option("--observations", o->observations_path,
@@ -246,7 +247,16 @@ void RegisterCalibrate(CLI::App& app, RunFn& run) {
                   "append a record to this SQLite history (default with --cell: "
                   "tcpcal-history.sqlite beside the cell file)");
   cmd->add_flag("--json", o->json, "print JSON (keys in docs/cli.md)");
-  cmd->callback([o, &run] { run = [o] { return RunCalibrate(*o); }; });
+  cmd->add_flag("--explain", o->explain, "end with one line on each figure printed");
+  cmd->callback([o, &run] {
+    run = [o] {
+      const int code = RunCalibrate(*o);
+      if (o->explain && !o->json)
+        std::cout << Glossary({"tcp_mm", "tcp_sigma_mm", "tcp_95_radius_mm", "sensor_from_base",
+                               "rms_px", "misfit", "chi2/dof"});
+      return code;
+    };
+  });
 }
 
 }  // namespace

@@ -92,12 +92,19 @@ CalibrationRun RunOnDataset(const CalibrateOptionsCli& cli) {
     run.recalibration = std::move(r.recalibration);
     calibration = std::move(r.calibration);
   } else {
-    calibration = CalibrateDataset(cli.dataset_dir, options);
+    options.Check();
+    ImageDataset dataset = LoadImageDataset(cli.dataset_dir, options.dataset);
+    // Kept for a failed solve, whose likely cause may be a misread pose file (Finish).
+    run.rig = dataset.rig;
+    run.pixels = dataset.Samples();
+    run.pose_format = dataset.pose_format;
+    calibration = CalibrateImageDataset(std::move(dataset), options);
   }
   if (!calibration.ok()) {
     run.results.push_back({options.methods.front(), calibration.status()});
     return run;
   }
+  run.pixels.clear();
   run.rig = calibration->dataset.rig;
   run.results = calibration->results;
   for (const std::string& n : calibration->dataset.notes) run.notes.push_back(n);
@@ -132,8 +139,9 @@ CalibrationRun RunOnFiles(const CalibrateOptionsCli& cli) {
   pose_options.robot = RobotByName(cli.robot);
   const std::vector<RobotPose> poses = ReadPoseFile(cli.poses_path, format, pose_options);
   CalibrationRun run;
+  run.pose_format = PoseFileFormatName(format);
   std::vector<std::string> skipped;
-  std::vector<PointSample> points;
+  std::vector<PointSample>& points = run.points;
   if (have_obs) {
     const bool cell_rig = cli.cell && cli.cell->rig;
     if (cli.preset.empty() && cli.rig_path.empty() && !cell_rig)

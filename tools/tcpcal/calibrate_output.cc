@@ -9,9 +9,11 @@
 #include <opencv2/core/utility.hpp>
 
 #include "calibrate_json.h"
+#include "calibrate_verdict.h"
 #include "cli_format.h"
 #include "history_flags.h"
 #include "tcpcal/controller/tool_data.h"
+#include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/pipeline/calibration_methods.h"
 #include "tcpcal/report/dataset_report.h"
@@ -23,18 +25,6 @@ namespace tcpcal::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The quality gate (pipeline/calibration_methods.h TcpSigmaGate) as the outputs word it.
-std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpEstimate& e) {
-  const std::optional<SigmaGate> gate = TcpSigmaGate(e, cli.max_sigma_mm);
-  if (!gate) return std::nullopt;
-  QualityGateResult out;
-  out.passed = gate->passed;
-  out.criterion = "max TCP sigma <= " + FormatFixed(gate->limit_mm, 4) + " mm";
-  out.detail = "largest sigma " + FormatFixed(gate->largest_mm, 4) + " mm (" +
-               std::string(1, "xyz"[gate->axis]) + ")";
-  return out;
-}
 
 nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& e,
                                   const std::vector<std::string>& warnings,
@@ -77,7 +67,7 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
 void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
                   const std::vector<std::string>& warnings,
                   const std::optional<QualityGateResult>& gate, const ToolData& tool_data,
-                  const std::optional<ToolFrameView>& frame) {
+                  const std::optional<ToolFrameView>& frame, const std::string& heading) {
   const Eigen::Quaterniond q = CanonicalQuaternion(e.sensor_from_base.rotation);
   const Eigen::Vector3d& t = e.sensor_from_base.translation;
   if (run.results.size() > 1) {
@@ -119,7 +109,7 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
       std::printf("  %-34s %s\n", (row.key + ":").c_str(), row.value.c_str());
   }
   for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
-  std::cout << "\ntool data:\n" << ToolDataText(tool_data);
+  std::cout << "\n" << heading << "\n" << ToolDataText(tool_data);
   if (gate) {
     std::cout << "\nquality gate " << (gate->passed ? "PASSED" : "FAILED") << ": "
               << gate->criterion << "; " << gate->detail << "\n";
@@ -211,7 +201,8 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
     const StatusCode code = first.estimate.status().code();
     const bool refused = code == StatusCode::kDegenerate || code == StatusCode::kInvalidArgument;
     std::cerr << "tcpcal: calibration " << (refused ? "refused" : "failed") << ": "
-              << first.estimate.status().ToString() << "\n";
+              << first.estimate.status().ToString() << "\n"
+              << BetterReadingsText(run, cli);
     // A design or dataset that cannot determine the TCP is bad input (exit 2); anything else
     // is a failed run.
     return refused ? 2 : 1;
@@ -231,13 +222,26 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
         "the ABB tooldata's load (1 kg at the flange) is a placeholder: pass the tool's current "
         "tooldata with --abb-tooldata to keep its load, or give --mass-kg and --cog-mm");
   const std::optional<QualityGateResult> gate = Gate(cli, e);
+  const MisfitVerdict misfit = JudgeRunMisfit(run, cli);
+  const bool gross = misfit.level == MisfitLevel::kGross;
   const std::optional<ToolFrameView> frame = FrameView(run, cli);
+  const ToolDataOptions tool_options = ToToolDataOptions(cli.tool);
   const Rigid3 flange_from_tool =
-      frame ? frame->user.flange_from_tool : Rigid3::Translation(e.tcp_in_flange);
-  const ToolData tool_data = FormatToolData(flange_from_tool, ToToolDataOptions(cli.tool));
+      frame ? frame->user.flange_from_tool : ToolFrameForTcp(e.tcp_in_flange, tool_options);
+  const bool kept_orientation = !frame && RotationDistance(flange_from_tool, Rigid3()) > 0.0;
+  if (kept_orientation)
+    warnings.push_back("the tool's orientation " +
+                       QuaternionWxyzJson(flange_from_tool.rotation).dump() +
+                       " (q_wxyz) is kept from --abb-tooldata in every controller's tool data: "
+                       "one target calibrates the TCP's position, not the tool's axes");
+  const ToolData tool_data = FormatToolData(flange_from_tool, tool_options);
   // Before ResultJson: a failed disk axis is one of the warnings tool.json lists.
   const std::optional<NormalAxisEstimate> disk_axis = DiskAxis(run, &warnings);
   nlohmann::ordered_json j = ResultJson(run, e, warnings, gate, tool_data);
+  if (kept_orientation)
+    j["flange_from_tool"]["rotation_wxyz"] = QuaternionWxyzJson(flange_from_tool.rotation);
+  if (gross) j["status"] = "failed";
+  j["misfit"] = MisfitJson(misfit, run);
   if (disk_axis) j["disk_axis"] = DiskAxisJson(*disk_axis);
   if (frame) {
     j["tool_frame"] = ToolFrameJson(*frame);
@@ -246,7 +250,7 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   if (cli.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    PrintSummary(run, e, warnings, gate, tool_data, frame);
+    PrintSummary(run, e, warnings, gate, tool_data, frame, ToolDataHeading(cli.tool, tool_data));
     if (disk_axis) {
       std::cout << "\ndisk normal as the tool axis (valid if the disk is square to the tool):\n"
                 << "  axis in the flange:  " << Vec(disk_axis->axis_in_flange, 6) << " +- "
@@ -255,6 +259,9 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
                 << disk_axis->poses << " poses, scatter "
                 << FormatFixed(disk_axis->scatter_rms_deg, 4) << " deg RMS)\n";
     }
+    if (gross)
+      std::cout << "\nresult FAILED: " << GrossMisfitLine(misfit) << "\n"
+                << MisfitCausesText(misfit, run);
   }
   if (!cli.out_path.empty()) {
     WriteFileAtomically(cli.out_path, j.dump(2) + "\n");
@@ -263,6 +270,9 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   if (!cli.report_path.empty()) {
     CalibrationReport report = BuildReport(run, cli, warnings, gate, tool_data);
     if (frame) report.tool_frame = ToolFrameRows(*frame);
+    if (gross)
+      report.warnings.insert(report.warnings.begin(), "result FAILED: " + GrossMisfitLine(misfit) +
+                                                          "; " + MisfitCausesText(misfit, run));
     if (disk_axis) {
       report.tool_frame.push_back(
           {"disk normal as the tool axis (valid if the disk is square to the tool)",
@@ -272,12 +282,15 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
     WriteCalibrationReport(cli.report_path, report);
     if (!cli.json) std::cout << "wrote " << cli.report_path << "\n";
   }
+  if (gross)
+    std::cerr << "tcpcal: calibration failed: " << GrossMisfitLine(misfit)
+              << " (results written, marked failed)\n";
   if (gate && !gate->passed) {
     std::cerr << "tcpcal: quality gate failed: " << gate->criterion << "; " << gate->detail
               << " (results written, marked failed)\n";
     return 1;
   }
-  return 0;
+  return gross ? 1 : 0;
 }
 
 }  // namespace tcpcal::cli

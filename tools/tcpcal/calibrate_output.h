@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tcpcal/calib/cramer_rao_bound.h"
+#include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/dataset/cell_file.h"
 #include "tcpcal/pipeline/dataset_calibration.h"
@@ -30,12 +31,13 @@ struct CalibrateOptionsCli {
   bool compare = false;
   double sigma_px = NoiseModel{}.sigma_px;
   double point_sigma_mm = NoiseModel{}.point_sigma_mm;
-  double robot_sigma_mm = 0.02;
-  double robot_sigma_deg = 0.002;
+  double robot_sigma_mm = kDefaultRobotSigmaMm;
+  double robot_sigma_deg = kDefaultRobotSigmaDeg;
   double max_sigma_mm = 0.0;  // 0: no quality gate
   std::string out_path, report_path;
   ToolDataFlags tool;
   bool json = false;
+  bool explain = false;          // end the summary with a line on each figure (explain.h)
   std::string cell_path;         // --cell: written when missing, re-calibrated against when present
   std::string tool_name;         // empty: the cell file's, or "tool" for a new cell
   std::string history_path;      // --history; default beside the cell file
@@ -49,10 +51,12 @@ struct CalibrateOptionsCli {
 struct CalibrationRun {
   std::optional<StereoRig> rig;              // pixel forms
   std::vector<PixelSample> pixels;           // --observations
+  std::vector<PointSample> points;           // --points
   std::vector<std::string> notes;            // skipped poses etc., printed as warnings
   std::vector<MethodResult> results;         // the chosen method first
   std::optional<DatasetCalibration> images;  // DIR form
   std::string source;                        // the folder or the measurement file
+  std::string pose_format;                   // the PoseFileFormat name the poses were read in
   std::vector<std::pair<std::string, std::string>> skipped;  // id, reason
   // Re-calibration only: the fit without rejection and the moved-cell test, and the
   // measurements as points for cell.json's cross covariance (pipeline/recalibration.h).
@@ -63,8 +67,8 @@ struct CalibrationRun {
 const ToolFrameEstimate* RunToolFrame(const CalibrationRun& run);
 
 // Prints the result (or why there is none), writes --out and --report; the exit code: 0 ok,
-// 1 the quality gate failed (outputs written, marked failed) or the calibration failed, 2 a
-// design or dataset that cannot determine the TCP.
+// 1 the quality gate failed or the misfit is gross (pipeline/misfit_verdict.h; outputs written,
+// marked failed) or the calibration failed, 2 a design or dataset that cannot determine the TCP.
 int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli);
 
 }  // namespace tcpcal::cli

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli_format.h"
+#include "explain.h"
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/controller/tool_data.h"
@@ -45,6 +46,7 @@ struct CheckOptionsCli {
   std::string history_path;  // --history; default beside the cell file
   ToolDataFlags tool;
   bool json = false;
+  bool explain = false;
 };
 
 std::string Sci(double x) {
@@ -264,7 +266,15 @@ void RegisterCheck(CLI::App& app, RunFn& run) {
                   "beside the cell file)");
   AddToolDataFlags(cmd, o->tool);
   cmd->add_flag("--json", o->json, "print JSON (keys in docs/cli.md)");
-  cmd->callback([o, &run] { run = [o] { return RunCheck(*o); }; });
+  cmd->add_flag("--explain", o->explain, "end with one line on each figure printed");
+  cmd->callback([o, &run] {
+    run = [o] {
+      const int code = RunCheck(*o);
+      if (o->explain && !o->json)
+        std::cout << Glossary({"tcp_mm", "p", "chi2/dof", "detectable_mm", "digest"});
+      return code;
+    };
+  });
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli_format.h"
+#include "explain.h"
 #include "history_flags.h"
 #include "subcommand.h"
 #include "tcpcal/dataset/history.h"
@@ -27,6 +28,7 @@ struct HistoryOptionsCli {
   std::string report_path;
   double tolerance_mm = HistoryReportOptions{}.tolerance_mm;
   bool json = false;
+  bool explain = false;
 };
 
 int RunHistory(const HistoryOptionsCli& cli) {
@@ -99,7 +101,14 @@ void RegisterHistory(CLI::App& app, RunFn& run) {
                   "band half-width for records without their own tolerance (calibrations), mm")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the records as a JSON array");
-  cmd->callback([o, &run] { run = [o] { return RunHistory(*o); }; });
+  cmd->add_flag("--explain", o->explain, "end with one line on each column printed");
+  cmd->callback([o, &run] {
+    run = [o] {
+      const int code = RunHistory(*o);
+      if (o->explain && !o->json) std::cout << Glossary({"tcp_mm", "tcp_sigma_mm", "digest"});
+      return code;
+    };
+  });
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "tcpcal/util/input_error.h"
+
 namespace tcpcal::cli {
 
 void AddToolDataFlags(CLI::App* cmd, ToolDataFlags& f) {
@@ -15,6 +17,9 @@ void AddToolDataFlags(CLI::App* cmd, ToolDataFlags& f) {
       ->expected(3)
       ->delimiter(',')
       ->capture_default_str();
+  cmd->add_option("--tool-number", f.tool_number,
+                  "the tool number to write for KUKA (TOOL_DATA[N]), Fanuc (UTOOL N) and Yaskawa "
+                  "(tool N) at once, 1..10: choose a free one (the defaults are 1, 1 and 0)");
   cmd->add_option("--kuka-tool", f.kuka_tool, "KUKA TOOL_DATA number (1..16)")
       ->capture_default_str();
   cmd->add_flag("--kuka-x-forward", f.kuka_x_forward,
@@ -46,7 +51,30 @@ ToolDataOptions ToToolDataOptions(const ToolDataFlags& f) {
   r.kuka_x_forward = f.kuka_x_forward;
   r.fanuc_utool = f.fanuc_utool;
   r.yaskawa_tool = f.yaskawa_tool;
+  if (f.tool_number != 0) {
+    if (f.tool_number < 1 || f.tool_number > 10)
+      throw InputError(
+          "--tool-number: expected 1..10 (the numbers KUKA, Fanuc and Yaskawa all "
+          "have), got " +
+          std::to_string(f.tool_number));
+    const ToolDataFlags defaults;
+    if (f.kuka_tool == defaults.kuka_tool) r.kuka_tool = f.tool_number;
+    if (f.fanuc_utool == defaults.fanuc_utool) r.fanuc_utool = f.tool_number;
+    if (f.yaskawa_tool == defaults.yaskawa_tool) r.yaskawa_tool = f.tool_number;
+  }
   return tcpcal::ToToolDataOptions(r, ToolDataFlagOf);
+}
+
+std::string ToolDataHeading(const ToolDataFlags& f, const ToolData& d) {
+  const ToolDataFlags defaults;
+  if (f.tool_number != 0 || f.kuka_tool != defaults.kuka_tool ||
+      f.fanuc_utool != defaults.fanuc_utool || f.yaskawa_tool != defaults.yaskawa_tool)
+    return "tool data:";
+  const std::string kuka = d.kuka.substr(0, d.kuka.find('='));
+  return "tool data (the default slots " + kuka + ", UTOOL " +
+         std::to_string(d.fanuc_utool_number) + ", Yaskawa tool " +
+         std::to_string(d.yaskawa_tool_number) +
+         ": pasting overwrites the tool stored there; --tool-number N writes another):";
 }
 
 std::vector<std::pair<std::string, std::string>> ToolDataSnippets(const ToolData& d) {

@@ -38,7 +38,9 @@ int RunToolData(const ToolDataCliOptions& o) {
     for (double v : o.tcp_mm) {
       if (!std::isfinite(v)) throw InputError("--tcp-mm: must be finite");
     }
-    flange_from_tool = Rigid3::Translation(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]));
+    // With an existing ABB tooldata its orientation is kept (a bent tool keeps its angle).
+    flange_from_tool = ToolFrameForTcp(Eigen::Vector3d(o.tcp_mm[0], o.tcp_mm[1], o.tcp_mm[2]),
+                                       ToToolDataOptions(o.flags));
   }
   const ToolData data = FormatToolData(flange_from_tool, ToToolDataOptions(o.flags));
   if (o.json) {

@@ -160,6 +160,13 @@ void ToolDataOptions::Check() const {
                    "yaskawa_tool_number=" << yaskawa_tool_number);
 }
 
+Rigid3 ToolFrameForTcp(const Eigen::Vector3d& tcp_in_flange_mm, const ToolDataOptions& options) {
+  if (options.abb_existing_tooldata.empty()) return Rigid3::Translation(tcp_in_flange_mm);
+  const Rigid3 existing =
+      ParseVendorPose(PoseConvention::kAbb, options.abb_existing_tooldata, "ABB tooldata");
+  return Rigid3(existing.rotation.normalized(), tcp_in_flange_mm);
+}
+
 ToolData FormatToolData(const Rigid3& flange_from_tool, const ToolDataOptions& options) {
   options.Check();
   if (!IsRapidIdentifier(options.abb_name)) {

@@ -89,6 +89,12 @@ struct ToolData {
 // identifier. CHECKs options.Check().
 ToolData FormatToolData(const Rigid3& flange_from_tool, const ToolDataOptions& options = {});
 
+// The tool frame to write for a calibrated TCP alone (one target gives the position, not the
+// orientation): the rotation of the existing ABB tooldata's tframe when options hold one, so
+// that a bent torch keeps its angle, else the flange's axes. Throws InputError (prefixed "ABB
+// tooldata: ") when the existing tooldata does not parse.
+Rigid3 ToolFrameForTcp(const Eigen::Vector3d& tcp_in_flange_mm, const ToolDataOptions& options);
+
 // The same as a JSON object for tool.json:
 //   {"abb": "...", "kuka": "...", "fanuc": {"utool": 1, "text": "..."},
 //    "yaskawa": {"tool": 0, "text": "..."}, "ur": "set_tcp(...)"}

@@ -1,0 +1,84 @@
+// The one scale on which a calibration's final residuals are judged against its noise model,
+// and what a gross misfit is most likely caused by. docs/solvers.md, "The misfit scale".
+//
+// The figure is f = sqrt(chi2 / dof) of the chosen method's final fit (1 when the residuals are
+// the size the noise model predicts):
+//   consistent  chi2 within its 1 - kMisfitProbability quantile (calib/maximum_likelihood.h):
+//               nothing to say.
+//   moderate    beyond it, f <= kGrossMisfitFactor: what a robot's kinematic error over the
+//               calibration's small workspace, or an optimistic noise model, gives. The solver's
+//               warning names the factor and (ml) inflates the sigmas by it; the result stands.
+//   gross       f > kGrossMisfitFactor: beyond any kinematic error of a working robot; the
+//               result is marked failed (the CLI exits 1) with the likely causes ranked, the
+//               other plausible readings of the pose file tried first (dataset/pose_reading.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/calib/tcp_sample.h"
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/dataset/pose_file.h"
+
+namespace tcpcal {
+
+// Above this f the misfit is gross. Measured on the simulated paper-2015 cell with the default
+// noise model (robot repeatability 0.02 mm / 0.002 deg; docs/solvers.md, seeds 1-8): clean data
+// f = 0.9-1.0; kinematic errors of 0.3 mm / 0.03 deg per joint parameter (about an uncalibrated
+// arm's) f = 2.4-4.3, of 1 mm / 0.1 deg f = 4.5-20; the quaternions written x, y, z, w f = 46
+// (14.6 px RMS, seeds 1-5).
+inline constexpr double kGrossMisfitFactor = 25.0;
+// Another reading of the pose file is named as the cause when its RMS residual is at least this
+// many times smaller than the declared reading's (both fitted by the linear method on every pose).
+inline constexpr double kReadingImprovementToName = 10.0;
+
+enum class MisfitLevel { kConsistent, kModerate, kGross };
+const char* MisfitLevelName(MisfitLevel level);  // "consistent", "moderate", "gross"
+
+struct MisfitCause {
+  std::string cause;  // what is likely wrong, with the evidence
+  std::string fix;    // what to do about it (empty when `pose_format` is the fix)
+  // When the fix is to read the pose file with this format.
+  std::optional<PoseFileFormat> pose_format;
+  // For another reading of the pose file: the declared reading's RMS over this one's (>= 1).
+  double improvement = 0.0;
+};
+
+struct MisfitVerdict {
+  MisfitLevel level = MisfitLevel::kConsistent;
+  double factor = 0.0;  // f = sqrt(chi2 / dof); 0 without residual dof
+  double gross_limit = kGrossMisfitFactor;
+  double rms = 0.0;         // the fit's RMS residual component
+  std::string unit = "px";  // of rms
+  // Gross only: the likely causes, most likely first.
+  std::vector<MisfitCause> causes;
+};
+
+// What the verdict may re-solve: the samples the estimate was fitted to (pixels with their rig,
+// or points) and the pose file's declared format, whose other readings are tried.
+struct MisfitInputs {
+  const StereoRig* rig = nullptr;
+  const std::vector<PixelSample>* pixels = nullptr;  // with rig
+  const std::vector<PointSample>* points = nullptr;  // instead of pixels
+  std::optional<PoseFileFormat> pose_format;         // nullopt: no other reading tried
+  NoiseModel noise;
+};
+
+// The level of `estimate`'s fit on the scale above and, when gross, the ranked causes: another
+// reading of the pose file that fits kReadingImprovementToName times better; then, when the
+// translations fit and the orientation poses do not, the orientations' causes (a convention other
+// than the declared one, a tool or work object active when the poses were recorded, a target that
+// moved on the tool), else the pairing's (poses and images of different runs, the wrong rig
+// file); the noise model last.
+MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& inputs);
+
+// The other readings of the pose file (dataset/pose_reading.h) that fit at least
+// kReadingImprovementToName times better than the declared one, best first; empty without a
+// pose format or samples. JudgeMisfit's first causes, and on their own the likely cause of a
+// solve that failed: a pose file misread makes the robust start exclude the poses it turned, and
+// the design left is then refused with a fix (more tilts) that is not the cause.
+std::vector<MisfitCause> BetterPoseReadings(const MisfitInputs& inputs);
+
+}  // namespace tcpcal
