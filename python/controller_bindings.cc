@@ -229,9 +229,10 @@ void BindController(py::module_& m) {
         py::arg("translations") = 6, py::arg("step_mm") = 15.0, py::arg("orientations") = 6,
         py::arg("tilt_deg") = 25.0, py::arg("marker") = "disk", py::arg("marker_diameter_mm") = 0.0,
         py::arg("margin_px") = 20.0, py::arg("max_facing_deg") = 60.0, py::arg("sigma_px") = 0.1,
-        py::arg("robot_sigma_mm") = 0.02, py::arg("robot_sigma_deg") = 0.0,
-        py::arg("name") = "tcpcal_calib", py::arg("capture") = "operator", py::arg("server") = "",
-        py::arg("speed_mm_s") = 100.0, py::arg("settle_s") = 0.5);
+        py::arg("robot_sigma_mm") = kDefaultRobotSigmaMm,
+        py::arg("robot_sigma_deg") = kDefaultRobotSigmaDeg, py::arg("name") = "tcpcal_calib",
+        py::arg("capture") = "operator", py::arg("server") = "", py::arg("speed_mm_s") = 100.0,
+        py::arg("settle_s") = 0.5);
 }
 
 }  // namespace tcpcal::python

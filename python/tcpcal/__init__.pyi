@@ -184,7 +184,7 @@ def plan(rig: StereoRig, start: str, *, pose_format: str = "abb", tcp_mm: ArrayL
          robot: Optional[str] = None, translations: int = 6, step_mm: float = 15.0,
          orientations: int = 6, tilt_deg: float = 25.0, marker: str = "disk",
          marker_diameter_mm: float = 0.0, margin_px: float = 20.0, max_facing_deg: float = 60.0,
-         sigma_px: float = 0.1, robot_sigma_mm: float = 0.02, robot_sigma_deg: float = 0.0,
+         sigma_px: float = 0.1, robot_sigma_mm: float = 0.02, robot_sigma_deg: float = 0.002,
          name: str = "tcpcal_calib", capture: str = "operator", server: str = "",
          speed_mm_s: float = 100.0,
          settle_s: float = 0.5) -> dict[str, Any]: ...

@@ -270,8 +270,7 @@ void RegisterCheck(CLI::App& app, RunFn& run) {
   cmd->callback([o, &run] {
     run = [o] {
       const int code = RunCheck(*o);
-      if (o->explain && !o->json)
-        std::cout << Glossary({"tcp_mm", "p", "chi2/dof", "detectable_mm", "digest"});
+      if (o->explain && !o->json) std::cout << Glossary({"tcp_mm", "p"});
       return code;
     };
   });

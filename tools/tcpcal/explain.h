@@ -38,9 +38,6 @@ inline std::string Glossary(std::initializer_list<const char*> terms) {
       {"digest",
        "16 hex digits identifying the input files (FNV-1a 64 of their bytes): equal digests, "
        "the same data"},
-      {"detectable_mm",
-       "the smallest TCP shift the check's poses can tell from noise (95 % radius of the "
-       "deviation's noise)"},
   };
   std::string text = "\nwhat the figures mean:\n";
   for (const char* term : terms) {

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/controller/robot_program.h"
 #include "tcpcal/dataset/pose_file.h"
@@ -35,10 +36,10 @@ StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const 
 // The range in which a planned design is worth running; outside it `tcpcal plan` warns and
 // writes nothing unless forced. The target must be at least kMinUsefulTargetDiameterPx across in
 // both images (the detector refuses a smaller blob, min_diameter_px in docs/vision.md; 8 px is
-// also the photogrammetric rule for a sub-pixel centre) and at most kMaxUsefulTargetImageFraction of the image's shorter side (a
-// tilt then pushes its outline out); the predicted 95 % radius at most kMaxUsefulTcp95RadiusMm,
-// the error a careful manual 4-point calibration reaches (0.13 mm mean, 0.38 mm max, 0.5 mm
-// accepted in practice).
+// also the photogrammetric rule for a sub-pixel centre) and at most kMaxUsefulTargetImageFraction
+// of the image's shorter side (a tilt then pushes its outline out); the predicted 95 % radius at
+// most kMaxUsefulTcp95RadiusMm, the error a careful manual 4-point calibration reaches (0.13 mm
+// mean, 0.38 mm max, 0.5 mm accepted in practice).
 inline constexpr double kMinUsefulTargetDiameterPx = 8.0;
 inline constexpr double kMaxUsefulTargetImageFraction = 0.5;
 inline constexpr double kMaxUsefulTcp95RadiusMm = 0.5;

@@ -125,6 +125,7 @@ p.note { color: var(--muted); font-size: 12.5px; margin: 6px 0; }
 .facts { margin: 12px 0 0; color: var(--muted); }
 .facts b { color: var(--ink); }
 table { border-collapse: collapse; width: 100%; margin: 6px 0; font-size: 12.5px; }
+.wide { overflow-x: auto; }
 th, td { padding: 5px 8px; border-bottom: 1px solid var(--line); text-align: left;
   vertical-align: top; }
 th { background: var(--panel); font-weight: 600; }
@@ -482,7 +483,9 @@ std::string RenderCalibrationReportHtml(const CalibrationReport& report) {
 
   // Method comparison.
   if (report.estimates.size() > 1) {
-    o << "<h2>Method comparison</h2><table>";
+    // Eleven columns: at 1280 px they are wider than the page's column, so the table scrolls
+    // inside its own box instead of spilling over the margin.
+    o << "<h2>Method comparison</h2><div class=\"wide\"><table>";
     std::vector<std::string> head = {
         "method",           "X (mm)", "Y (mm)",           "Z (mm)",       "&#963; X, Y, Z (mm)",
         "95 % radius (mm)", "RMS",    "reproj. RMS (px)", "3-D RMS (mm)", "used / rej."};
@@ -519,7 +522,8 @@ std::string RenderCalibrationReportHtml(const CalibrationReport& report) {
       }
       h.Row(row, numeric, i == 0 ? "primary" : "");
     }
-    o << "</table><p class=\"note\">&#963; is each method's own first-order standard deviation. "
+    o << "</table></div><p class=\"note\">&#963; is each method's own first-order standard "
+         "deviation. "
          "Reprojection and 3-D RMS are recomputed here for every method with the same model, "
          "over the poses that method used.</p>\n";
   }

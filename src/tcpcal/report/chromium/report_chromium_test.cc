@@ -1,8 +1,9 @@
 // The report renders in headless Chromium: a report of the simulated paper-2015 cell (12 poses,
 // --compare) goes through scripts/check-report.sh, which fails on a Chromium error, an empty or
 // truncated DOM, console errors or remote references, and takes the screenshot
-// <build>/report-example/report.png. docs/report-screenshot.png is that file:
-//   ctest -L chromium && cp <build>/report-example/report.png docs/report-screenshot.png
+// <build>/report-example/report.png. The test then puts it into the source tree as
+// docs/report-screenshot.png (the README's picture), so that the picture is always the report
+// of the code under test: a change that alters the report shows up in `git status`.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -44,6 +45,11 @@ TEST(ReportChromiumTest, SimulatedReportRendersWithoutErrors) {
   ASSERT_TRUE(WIFEXITED(status)) << command;
   EXPECT_EQ(WEXITSTATUS(status), 0) << command;
   EXPECT_GT(std::filesystem::file_size(png), 10000u);
+  const std::filesystem::path readme_picture =
+      std::filesystem::path(TCPCAL_SOURCE_DIR) / "docs" / "report-screenshot.png";
+  if (WEXITSTATUS(status) == 0 && std::filesystem::exists(png)) {
+    WriteFileAtomically(readme_picture, ReadFileToString(png));
+  }
   // The check really fails on a broken page: an unterminated script logs a console error.
   const std::filesystem::path broken = dir / "broken.html";
   WriteFileAtomically(broken, "<!DOCTYPE html><html><body><script>f(</script></body></html>");
