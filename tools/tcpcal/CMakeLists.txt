@@ -24,7 +24,7 @@ if(TCPCAL_BUILD_TESTS)
   tcpcal_unity(cli_test)
   target_compile_options(cli_test PRIVATE ${TCPCAL_WARNINGS})
   target_compile_definitions(cli_test PRIVATE TCPCAL_CLI="$<TARGET_FILE:tcpcal_cli>"
-    TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}" TCPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen GTest::gtest
     GTest::gtest_main)
   add_dependencies(cli_test tcpcal_cli)
