@@ -10,6 +10,7 @@
 // An HTML comment right before a block steers it:
 //   <!-- docs-test: skip WHY -->      not run (cameras, board images: hardware the test lacks)
 //   <!-- docs-test: setup COMMAND --> run COMMAND first, in the same folder (several allowed)
+//   <!-- docs-test: file PATH -->     (before a block of another kind) write its text to PATH
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -38,6 +39,9 @@ struct DocBlock {
   bool skip = false;
   std::vector<std::string> setup;
   std::vector<DocCommand> commands;
+  // A block of another kind marked "file PATH": its text is written to PATH (a template the
+  // document's later commands use); no commands.
+  std::string file_path, file_contents;
 };
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -54,7 +58,18 @@ std::vector<DocBlock> ConsoleBlocks(const std::string& markdown) {
   const std::vector<std::string> lines = Lines(markdown);
   std::vector<DocBlock> blocks;
   const std::regex marker("^<!-- docs-test: (skip|setup)(.*) -->$");
+  const std::regex file_marker("^<!-- docs-test: file (.+) -->$");
   for (size_t i = 0; i < lines.size(); ++i) {
+    std::smatch file;
+    if (i > 0 && lines[i].rfind("```", 0) == 0 && lines[i] != "```" &&
+        std::regex_match(lines[i - 1], file, file_marker)) {
+      DocBlock block;
+      block.line = static_cast<int>(i) + 1;
+      block.file_path = file[1];
+      for (++i; i < lines.size() && lines[i] != "```"; ++i) block.file_contents += lines[i] + "\n";
+      blocks.push_back(block);
+      continue;
+    }
     if (lines[i] != "```console") continue;
     DocBlock block;
     block.line = static_cast<int>(i) + 1;
@@ -138,6 +153,12 @@ void ExpectConsoleBlocksHold(const std::string& doc) {
   int blocks_run = 0;
   for (const DocBlock& block : ConsoleBlocks(markdown)) {
     if (block.skip) continue;
+    if (!block.file_path.empty()) {
+      const fs::path path = fs::path(dir) / moved(block.file_path);
+      fs::create_directories(path.parent_path());
+      WriteAll(path, block.file_contents);
+      continue;
+    }
     ++blocks_run;
     for (const std::string& setup : block.setup) {
       const Run r = RunShell(moved(setup), dir, bin);
@@ -211,6 +232,11 @@ TEST(DocsConsoleBlocks, ParserReadsCommandsOutputsAndMarkers) {
   EXPECT_EQ(blocks[1].commands[0].command, "tcpcal a    --b");
   EXPECT_EQ(blocks[1].commands[0].expected.size(), 3u);
   EXPECT_EQ(Masked("19:38:18 pose 1 at 2026-12-14T06:08:01Z"), "<time> pose 1 at <utc>");
+  const std::vector<DocBlock> file =
+      ConsoleBlocks("<!-- docs-test: file /tmp/a/b.json -->\n```json\n{\"k\": 1}\n```\n");
+  ASSERT_EQ(file.size(), 1u);
+  EXPECT_EQ(file[0].file_path, "/tmp/a/b.json");
+  EXPECT_EQ(file[0].file_contents, "{\"k\": 1}\n");
 }
 
 }  // namespace
