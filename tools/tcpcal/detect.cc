@@ -216,12 +216,14 @@ bool DetectOne(const std::string& path, const DetectOptionsCli& cli, const Setup
     j["chosen_candidate"] = k;
     j["corrected_center_px"] = candidates[k]["corrected_center_px"];
     j["bias_px"] = candidates[k]["bias_px"];
-    const auto off_deg = [&](int i) {
+    const auto off_deg = [&](int i) {  // under 10 deg apart the normal hardly tells them apart
       const double c = (*poses)[i].normal_in_cam.dot(s.normal_in_cam->normalized());
-      return FormatFixed(std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg, 1);
+      return std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg;
     };
-    text << "  the answer is pose " << k + 1 << ": its normal is " << off_deg(k)
-         << " deg from --normal-in-camera (pose " << 2 - k << ": " << off_deg(1 - k) << " deg)\n";
+    text << "  the answer is pose " << k + 1 << ": its normal is " << FormatFixed(off_deg(k), 1)
+         << " deg from --normal-in-camera (pose " << 2 - k << ": " << FormatFixed(off_deg(1 - k), 1)
+         << (off_deg(1 - k) - off_deg(k) < 10.0 ? " deg), a weak choice: give it more exactly\n"
+                                                : " deg)\n");
   } else {
     text << "  no answer: both poses fit one ellipse equally; --normal-in-camera NX,NY,NZ picks "
             "one, calibrate takes the pose both cameras agree on (docs/vision.md)\n";
@@ -252,10 +254,8 @@ int RunDetect(const DetectOptionsCli& cli) {
     records.push_back(record);
     if (!cli.json) std::cout << text.str();
   }
-  if (cli.json) {
-    const nlohmann::json j = {{"images", records}, {"failed", failed}};
-    std::cout << j.dump(2) << "\n";
-  }
+  if (cli.json)
+    std::cout << nlohmann::json{{"images", records}, {"failed", failed}}.dump(2) << "\n";
   if (failed > 0) {
     std::cerr << "tcpcal: detect: " << failed << " of " << cli.images.size() << " images failed\n";
     return 2;
@@ -283,8 +283,7 @@ void RegisterDetect(CLI::App& app, RunFn& run) {
   cmd->add_option("--tilt-deg", options->tilt_deg,
                   "also predict the bias of the disk tilted by this angle from the line of sight");
   cmd->add_option("--normal-in-camera", options->normal,
-                  "approximate disk normal NX,NY,NZ in the camera frame: picks one of the two "
-                  "poses");
+                  "approximate disk normal NX,NY,NZ in the camera frame: picks one of two poses");
   cmd->add_flag("--dark", options->dark, "dark target on a light background");
   cmd->add_flag("--sphere", options->sphere, "the target is a sphere (its outline)");
   cmd->add_flag("--adaptive", options->adaptive, "adaptive instead of Otsu threshold");

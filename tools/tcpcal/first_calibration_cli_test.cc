@@ -266,6 +266,8 @@ TEST(CliFirstCalibration, DetectSaysWhichCandidateIsTheAnswerAndWhy) {
       chosen.out, std::regex("the answer is pose [12]: its normal is [0-9.]+ deg from "
                              "--normal-in-camera \\(pose [12]: [0-9.]+ deg\\)")))
       << Describe(chosen);
+  // "Towards the camera" is a vague normal for a disk seen 37 deg obliquely: the output says so.
+  EXPECT_NE(chosen.out.find("a weak choice"), std::string::npos) << Describe(chosen);
 }
 
 TEST(CliFirstCalibration, ToolNumberChoosesTheSlotsAndTheDefaultsAreNamed) {
