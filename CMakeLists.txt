@@ -23,11 +23,29 @@ option(TCPCAL_REQUIRE_TESTS "Fail the configure when the test tools are missing"
 # to use when editing one file again and again.
 option(TCPCAL_UNITY_BUILD "Compile the libraries and the CLI in unity batches" ON)
 set(TCPCAL_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit")
+option(TCPCAL_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh) and only them" OFF)
+if(TCPCAL_FUZZ)
+  # A separate build (build-fuzz) of the layers the parsers live in, every object instrumented
+  # for coverage and checked by ASan + UBSan; no tests, no CLI, no benchmarks (docs/fuzzing.md).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TCPCAL_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(TCPCAL_BUILD_TESTS OFF)
+  set(TCPCAL_BUILD_BENCH OFF)
+  # The same checks as TCPCAL_SANITIZE below, and for the same reasons without alignment and null.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=alignment,null
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings are errors for our own code only (third-party headers come in as SYSTEM).
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
-set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
-if(TCPCAL_UNITY_BUILD)
+set(TCPCAL_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND TCPCAL_WARNINGS -Wno-restrict)  # clang has no such warning and rejects the flag
+endif()
+if(TCPCAL_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # In a unity file every source is an included file, so GCC takes a class defined in a .cc that
   # holds a member of an anonymous-namespace type (a pimpl's Impl) for one defined in a header.
   list(APPEND TCPCAL_WARNINGS -Wno-subobject-linkage)
@@ -79,12 +97,20 @@ include(cmake/TcpcalHelpers.cmake)
 # Layers, bottom to top (docs/architecture.md). Each links only the ones below it.
 set(TCPCAL_LAYERS util geometry camera robot tool vision rig calib sim plan controller dataset pipeline
     report capture)
+if(TCPCAL_FUZZ)
+  # The parsers' layers and what they link (dataset is the highest).
+  set(TCPCAL_LAYERS util geometry camera robot tool vision rig calib sim controller dataset)
+endif()
 foreach(layer IN LISTS TCPCAL_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/tcpcal/${layer}/CMakeLists.txt)
     add_subdirectory(src/tcpcal/${layer})
   endif()
 endforeach()
 
+if(TCPCAL_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(tools/tcpcal)
 # The Python module `tcpcal` (python/, docs/python.md) is built with the tests: `make test` builds
 # and tests it, `make demo` does not need it.

@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 
-.PHONY: deps test-deps configure build demo test bench format format-check clean
+.PHONY: deps test-deps configure build demo test bench fuzz format format-check clean
 
 # `make demo` installs and builds only what the demo needs (the CLI, no tests); `make test`
 # installs the test tools too and builds everything.
@@ -30,6 +30,12 @@ test: build
 bench: build
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target benchmarks
 	@bash scripts/bench.sh $(BUILD_DIR)
+
+# Every fuzz target of fuzz/ for 5 minutes each, in build-fuzz (CI runs them 20 s each;
+# docs/fuzzing.md).
+FUZZ_SECONDS ?= 300
+fuzz: test-deps
+	@JOBS=$(JOBS) bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

@@ -18,6 +18,7 @@ if [ "${1:-}" = "--test" ]; then
     clang-format libgtest-dev libgmock-dev googletest libbenchmark-dev
     chromium  # the report's rendering check
     pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
+    clang-14 libfuzzer-14-dev libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
   )
 fi
 
