@@ -1,6 +1,8 @@
 #include "tcpcal/camera/stereo_rig.h"
 
 #include <cmath>
+#include <cstddef>
+#include <exception>
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
@@ -88,6 +90,10 @@ class RigFile {
       }
     } catch (const cv::Exception& e) {
       throw InputError(name_ + ": malformed file: " + CvMessage(e));
+    } catch (const std::exception& e) {
+      // OpenCV 4.6's YAML parser lets a std::length_error out for an empty key in a nested map
+      // ("   : x"), where it reports a cv::Exception for the same key at the top level.
+      throw InputError(name_ + ": malformed file: OpenCV's reader failed (" + e.what() + ")");
     }
   }
 
@@ -111,6 +117,7 @@ class RigFile {
         mat.at<double>(i++, 0) = static_cast<double>(element);
       }
     } else {
+      CheckMatrixHeader(key, node);
       try {
         node >> mat;
       } catch (const cv::Exception& e) {
@@ -170,6 +177,29 @@ class RigFile {
 
  private:
   cv::FileNode Node(const std::string& key) const { return fs_[key]; }
+
+  // OpenCV reads an !!opencv-matrix's rows and cols without checking them (a string such as
+  // "(3" reads as INT_MAX) and allocates rows x cols before it looks at the data, so a corrupt
+  // header would ask for gigabytes: rows and cols must be positive whole numbers whose product
+  // is the number of data entries (one channel; the data is in the file, so its size is bounded).
+  void CheckMatrixHeader(const std::string& key, const cv::FileNode& node) const {
+    if (!node.isMap()) Fail(key, "not a matrix (expected !!opencv-matrix or a list of numbers)");
+    for (const char* field : {"rows", "cols"}) {
+      const cv::FileNode n = node[field];
+      if (!n.isInt() || static_cast<int>(n) < 1) {
+        Fail(key, std::string("not a matrix: ") + field + " is not a positive whole number");
+      }
+    }
+    const cv::FileNode data = node["data"];
+    if (!data.isSeq()) Fail(key, "not a matrix: no data list");
+    const std::size_t rows = static_cast<std::size_t>(static_cast<int>(node["rows"]));
+    const std::size_t cols = static_cast<std::size_t>(static_cast<int>(node["cols"]));
+    if (data.size() != rows * cols) {
+      Fail(key, "not a matrix: data holds " + std::to_string(data.size()) +
+                    " numbers, rows x cols = " + std::to_string(rows) + "x" + std::to_string(cols) +
+                    " needs " + std::to_string(rows * cols));
+    }
+  }
 
   int CheckedSize(const std::string& key, double value) const {
     if (!(value >= 1.0 && value == std::floor(value))) {

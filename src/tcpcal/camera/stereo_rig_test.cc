@@ -264,6 +264,10 @@ TEST(StereoRigTest, BadFilesNameTheFileAndTheKey) {
   const fs::path malformed = dir.Write("malformed.yml", "%YAML:1.0\nM1: [1, 2\nD1: {\n");
   EXPECT_THAT(LoadError(malformed), HasSubstr("malformed.yml: malformed"));
   EXPECT_THAT(LoadError(malformed), HasSubstr("malformed.yml("));  // with the line
+  // OpenCV's parser throws std::length_error here, not a cv::Exception (found by fuzz_rig_yaml).
+  const fs::path empty_key =
+      dir.Write("empty_key.yml", "%YAML:1.0\n---\nR: !!opencv-matrix\n   rows: 3\n   :t dd\n");
+  EXPECT_THAT(LoadError(empty_key), HasSubstr("empty_key.yml: malformed file"));
 
   std::string no_m2 = OneFile();
   no_m2.replace(no_m2.find("M2:"), 3, "X2:");
@@ -359,6 +363,35 @@ TEST(StereoRigTest, AbsurdNumbersAreRefusedWithTheLimit) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("extr.yml: field T: entry 0 = 1e+308 mm"));
   }
+}
+
+// A matrix header that does not match its data is refused before OpenCV allocates rows x cols
+// (a "cols" that is a string read as INT_MAX: 48 GiB asked for; found by fuzz_rig_yaml).
+TEST(StereoRigTest, MatrixHeadersAreCheckedAgainstTheirData) {
+  const TempDir dir;
+  const std::string r_header = "rows: 3\n   cols: 3\n   dt: d\n   data: [ 0.866025,";
+  EXPECT_THAT(LoadError(dir.Write("str.yml", Replaced(OneFile(), r_header,
+                                                      "rows: 3\n   cols:(3\n   dt: d\n"
+                                                      "   data: [ 0.866025,"))),
+              HasSubstr("str.yml: field R: not a matrix: cols is not a positive whole number"));
+  EXPECT_THAT(LoadError(dir.Write("zero.yml", Replaced(OneFile(), r_header,
+                                                       "rows: 0\n   cols: 3\n   dt: d\n"
+                                                       "   data: [ 0.866025,"))),
+              HasSubstr("zero.yml: field R: not a matrix: rows is not a positive whole number"));
+  EXPECT_THAT(LoadError(dir.Write("big.yml", Replaced(OneFile(), r_header,
+                                                      "rows: 3\n   cols: 2000000000\n   dt: d\n"
+                                                      "   data: [ 0.866025,"))),
+              HasSubstr("big.yml: field R: not a matrix: data holds 9 numbers, rows x cols = "
+                        "3x2000000000 needs 6000000000"));
+  EXPECT_THAT(
+      LoadError(dir.Write("nodata.yml", Replaced(OneFile(), "   data: [ -100., 0.5, 20. ]", ""))),
+      HasSubstr("nodata.yml: field T: not a matrix: no data list"));
+  EXPECT_THAT(LoadError(dir.Write("scalar.yml", Replaced(OneFile(),
+                                                         "T: !!opencv-matrix\n   rows: 3\n"
+                                                         "   cols: 1\n   dt: d\n"
+                                                         "   data: [ -100., 0.5, 20. ]",
+                                                         "T: 7"))),
+              HasSubstr("scalar.yml: field T: not a matrix (expected !!opencv-matrix"));
 }
 
 TEST(StereoRigTest, SaveToUnwritablePathThrowsInputError) {
