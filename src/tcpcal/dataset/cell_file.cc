@@ -237,12 +237,7 @@ std::string FormatCellJson(const CellFile& cell) {
 }
 
 CellFile ParseCellJson(const std::string& text, const std::string& file) {
-  ordered_json j;
-  try {
-    j = ordered_json::parse(text);
-  } catch (const ordered_json::parse_error& e) {
-    throw InputError(file + ": not JSON: " + e.what());
-  }
+  ordered_json j = ParseOrderedJsonText(text, file);
   const Reader r(file);
   if (r.String(r.At(j, "", "format"), "format") != "tcpcal-cell")
     r.Fail("format", "expected \"tcpcal-cell\"");

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -174,6 +175,20 @@ TEST(CellFile, MalformedFilesNameTheKey) {
       },
       InputError);
   EXPECT_THROW(ParseCellJson("{not json", "cell.json"), InputError);
+  // A number beyond a double is nlohmann's out_of_range, not a parse_error (found by
+  // fuzz_cell_json): an InputError naming the line.
+  std::string overflow = FormatCellJson(SampleCell());
+  const size_t version = overflow.find("\"version\": 1,");
+  overflow.replace(version, std::string("\"version\": 1,").size(), "\"version\": 1e406,");
+  const int line =
+      1 + static_cast<int>(std::count(overflow.begin(), overflow.begin() + version, '\n'));
+  try {
+    ParseCellJson(overflow, "cell.json");
+    ADD_FAILURE() << "1e406 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cell.json:" + std::to_string(line) +
+                                         ": the number 1e406 is beyond the range of a double");
+  }
   EXPECT_THROW(ReadCellFile("/nonexistent/cell.json"), InputError);
 }
 

@@ -79,12 +79,7 @@ DatasetManifest ReadDatasetManifest(const fs::path& path) {
 
 DatasetManifest ParseDatasetManifest(std::string_view contents, const std::string& file) {
   DatasetManifest out;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(contents);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file + ": not valid JSON: " + e.what());
-  }
+  nlohmann::json j = ParseJsonText(contents, file);
   if (!j.is_object()) throw InputError(file + ": expected a JSON object");
   try {
     if (j.contains("version")) {

@@ -53,5 +53,15 @@ TEST(DatasetManifest, TargetNumbersAreBounded) {
   EXPECT_THAT(ErrorOf("{"), HasSubstr("not valid JSON"));
 }
 
+// nlohmann throws a number beyond a double as out_of_range, not parse_error: it must still be
+// an InputError, with the line (found by fuzz_dataset_manifest).
+TEST(DatasetManifest, NumberBeyondADoubleIsAnInputErrorWithItsLine) {
+  EXPECT_EQ(ErrorOf("{\"version\": 1,\n \"targets\": 1e400}"),
+            "dataset.json:2: the number 1e400 is beyond the range of a double");
+  EXPECT_EQ(ErrorOf("222222222222222222222e2222pos'f2(,"),
+            "dataset.json:1: the number 222222222222222222222e2222 is beyond the range of a "
+            "double");
+}
+
 }  // namespace
 }  // namespace tcpcal
