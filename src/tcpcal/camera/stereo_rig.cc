@@ -95,6 +95,13 @@ class RigFile {
       // ("   : x"), where it reports a cv::Exception for the same key at the top level.
       throw InputError(name_ + ": malformed file: OpenCV's reader failed (" + e.what() + ")");
     }
+    // FileStorage's operator[] asserts that the top level is a map (a cv::Exception from every
+    // key looked up), so a file whose top level is a list or a value is refused here, once.
+    const cv::FileNode root = fs_.root();
+    if (!root.isMap() && !root.isNone()) {
+      throw InputError(name_ + ": expected keys (M1, D1, ...) at the top level, not a " +
+                       (root.isSeq() ? "list" : "single value"));
+    }
   }
 
   const std::string& name() const { return name_; }

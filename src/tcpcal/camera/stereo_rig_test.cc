@@ -268,6 +268,10 @@ TEST(StereoRigTest, BadFilesNameTheFileAndTheKey) {
   const fs::path empty_key =
       dir.Write("empty_key.yml", "%YAML:1.0\n---\nR: !!opencv-matrix\n   rows: 3\n   :t dd\n");
   EXPECT_THAT(LoadError(empty_key), HasSubstr("empty_key.yml: malformed file"));
+  // A top level that is not a map made every key's lookup a cv::Exception (fuzz_rig_yaml).
+  EXPECT_EQ(
+      LoadError(dir.Write("list.yml", "%YAML:1.0\n- 1\n- 2\n")),
+      (dir / "list.yml").string() + ": expected keys (M1, D1, ...) at the top level, not a list");
 
   std::string no_m2 = OneFile();
   no_m2.replace(no_m2.find("M2:"), 3, "X2:");
