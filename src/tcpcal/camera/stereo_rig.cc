@@ -6,10 +6,12 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/input_limits.h"
+#include "tcpcal/util/text.h"
 
 namespace tcpcal {
 namespace {
@@ -76,6 +78,44 @@ std::string CvMessage(const cv::Exception& e) {
   return e.code == cv::Error::StsParseError && !e.func.empty() ? e.func : e.err;
 }
 
+// OpenCV 4.6's YAML parser loops for ever on two layouts (found by fuzz_rig_yaml): a top-level
+// map that ends before the file does, because its first key is indented or follows "---" on
+// the same line and a later line is indented less, or because of a document end "...", when a
+// "-" comes after it (the parser skips three characters and never consumes the "-"). A YAML rig
+// file (OpenCV reads a file as YAML when it starts with "%YAML") is one document whose
+// top-level keys start in the first column, as OpenCV and tcpcal write it: anything else is
+// refused before OpenCV reads it.
+void CheckRigYamlLayout(std::string_view text, const std::string& file) {
+  if (text.substr(0, 5) != "%YAML") return;
+  bool in_map = false;
+  int line_number = 0;
+  for (const std::string_view line : SplitLines(text)) {
+    ++line_number;
+    const size_t first = line.find_first_not_of(' ');
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (!in_map && line[first] == '%') continue;  // a directive: OpenCV skips the line
+    if (line.substr(0, 3) == "...") {
+      ThrowInputError(file, line_number, "",
+                      "a YAML document end '...': a rig file is one YAML document");
+    }
+    if (in_map) continue;
+    if (line.substr(0, 3) == "---") {
+      const std::string_view rest = Trim(line.substr(3));
+      if (!rest.empty() && rest[0] != '#') {
+        ThrowInputError(file, line_number, "",
+                        "the first key must be on the line after '---', in the first column");
+      }
+      continue;
+    }
+    if (first != 0) {
+      ThrowInputError(file, line_number, "",
+                      "the top-level keys must start in the first column (M1: ..., not '  M1: "
+                      "...')");
+    }
+    in_map = true;
+  }
+}
+
 // One opened FileStorage and its file name, for reading keys with messages that name both.
 class RigFile {
  public:
@@ -84,6 +124,7 @@ class RigFile {
     if (!std::filesystem::is_regular_file(path, ec)) {
       throw InputError(name_ + ": cannot open for reading (no such file)");
     }
+    CheckRigYamlLayout(ReadFileToString(path), name_);
     try {
       if (!fs_.open(name_, cv::FileStorage::READ)) {
         throw InputError(name_ + ": cannot open as an OpenCV FileStorage file (YAML/XML/JSON)");

@@ -369,6 +369,26 @@ TEST(StereoRigTest, AbsurdNumbersAreRefusedWithTheLimit) {
   }
 }
 
+// Layouts on which OpenCV 4.6's YAML parser loops for ever (found by fuzz_rig_yaml) are refused
+// with the line; the same keys in the first column read as ever.
+TEST(StereoRigTest, YamlLayoutsOpenCvCannotEndAreRefused) {
+  const TempDir dir;
+  EXPECT_EQ(LoadError(dir.Write("indented.yml", "%YAML:1.0\n a: 1\nb: -\n")),
+            (dir / "indented.yml").string() +
+                ":2: the top-level keys must start in the first column (M1: ..., not '  M1: ...')");
+  EXPECT_EQ(LoadError(dir.Write("same_line.yml", "%YAML:1.0\n--- a: 1\nb: -\n")),
+            (dir / "same_line.yml").string() +
+                ":2: the first key must be on the line after '---', in the first column");
+  EXPECT_EQ(LoadError(dir.Write("end.yml", "%YAML:1.0\na:\n  b: 1\n...\n-\n")),
+            (dir / "end.yml").string() +
+                ":4: a YAML document end '...': a rig file is one YAML "
+                "document");
+  // Comments, blank lines, directives and "---" before the first key are fine.
+  EXPECT_EQ(LoadError(dir.Write("fine.yml", "%YAML:1.0\n# a comment\n\n---  # rig\n" +
+                                                OneFile().substr(OneFile().find("M1:")))),
+            "no InputError");
+}
+
 // A matrix header that does not match its data is refused before OpenCV allocates rows x cols
 // (a "cols" that is a string read as INT_MAX: 48 GiB asked for; found by fuzz_rig_yaml).
 TEST(StereoRigTest, MatrixHeadersAreCheckedAgainstTheirData) {
