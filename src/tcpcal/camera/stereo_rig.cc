@@ -1,13 +1,17 @@
 #include "tcpcal/camera/stereo_rig.h"
 
 #include <cmath>
+#include <cstddef>
+#include <exception>
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/input_limits.h"
+#include "tcpcal/util/text.h"
 
 namespace tcpcal {
 namespace {
@@ -74,6 +78,44 @@ std::string CvMessage(const cv::Exception& e) {
   return e.code == cv::Error::StsParseError && !e.func.empty() ? e.func : e.err;
 }
 
+// OpenCV 4.6's YAML parser loops for ever on two layouts (found by fuzz_rig_yaml): a top-level
+// map that ends before the file does, because its first key is indented or follows "---" on
+// the same line and a later line is indented less, or because of a document end "...", when a
+// "-" comes after it (the parser skips three characters and never consumes the "-"). A YAML rig
+// file (OpenCV reads a file as YAML when it starts with "%YAML") is one document whose
+// top-level keys start in the first column, as OpenCV and tcpcal write it: anything else is
+// refused before OpenCV reads it.
+void CheckRigYamlLayout(std::string_view text, const std::string& file) {
+  if (text.substr(0, 5) != "%YAML") return;
+  bool in_map = false;
+  int line_number = 0;
+  for (const std::string_view line : SplitLines(text)) {
+    ++line_number;
+    const size_t first = line.find_first_not_of(' ');
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (!in_map && line[first] == '%') continue;  // a directive: OpenCV skips the line
+    if (line.substr(0, 3) == "...") {
+      ThrowInputError(file, line_number, "",
+                      "a YAML document end '...': a rig file is one YAML document");
+    }
+    if (in_map) continue;
+    if (line.substr(0, 3) == "---") {
+      const std::string_view rest = Trim(line.substr(3));
+      if (!rest.empty() && rest[0] != '#') {
+        ThrowInputError(file, line_number, "",
+                        "the first key must be on the line after '---', in the first column");
+      }
+      continue;
+    }
+    if (first != 0) {
+      ThrowInputError(file, line_number, "",
+                      "the top-level keys must start in the first column (M1: ..., not '  M1: "
+                      "...')");
+    }
+    in_map = true;
+  }
+}
+
 // One opened FileStorage and its file name, for reading keys with messages that name both.
 class RigFile {
  public:
@@ -82,12 +124,24 @@ class RigFile {
     if (!std::filesystem::is_regular_file(path, ec)) {
       throw InputError(name_ + ": cannot open for reading (no such file)");
     }
+    CheckRigYamlLayout(ReadFileToString(path), name_);
     try {
       if (!fs_.open(name_, cv::FileStorage::READ)) {
         throw InputError(name_ + ": cannot open as an OpenCV FileStorage file (YAML/XML/JSON)");
       }
     } catch (const cv::Exception& e) {
       throw InputError(name_ + ": malformed file: " + CvMessage(e));
+    } catch (const std::exception& e) {
+      // OpenCV 4.6's YAML parser lets a std::length_error out for an empty key in a nested map
+      // ("   : x"), where it reports a cv::Exception for the same key at the top level.
+      throw InputError(name_ + ": malformed file: OpenCV's reader failed (" + e.what() + ")");
+    }
+    // FileStorage's operator[] asserts that the top level is a map (a cv::Exception from every
+    // key looked up), so a file whose top level is a list or a value is refused here, once.
+    const cv::FileNode root = fs_.root();
+    if (!root.isMap() && !root.isNone()) {
+      throw InputError(name_ + ": expected keys (M1, D1, ...) at the top level, not a " +
+                       (root.isSeq() ? "list" : "single value"));
     }
   }
 
@@ -111,6 +165,7 @@ class RigFile {
         mat.at<double>(i++, 0) = static_cast<double>(element);
       }
     } else {
+      CheckMatrixHeader(key, node);
       try {
         node >> mat;
       } catch (const cv::Exception& e) {
@@ -170,6 +225,29 @@ class RigFile {
 
  private:
   cv::FileNode Node(const std::string& key) const { return fs_[key]; }
+
+  // OpenCV reads an !!opencv-matrix's rows and cols without checking them (a string such as
+  // "(3" reads as INT_MAX) and allocates rows x cols before it looks at the data, so a corrupt
+  // header would ask for gigabytes: rows and cols must be positive whole numbers whose product
+  // is the number of data entries (one channel; the data is in the file, so its size is bounded).
+  void CheckMatrixHeader(const std::string& key, const cv::FileNode& node) const {
+    if (!node.isMap()) Fail(key, "not a matrix (expected !!opencv-matrix or a list of numbers)");
+    for (const char* field : {"rows", "cols"}) {
+      const cv::FileNode n = node[field];
+      if (!n.isInt() || static_cast<int>(n) < 1) {
+        Fail(key, std::string("not a matrix: ") + field + " is not a positive whole number");
+      }
+    }
+    const cv::FileNode data = node["data"];
+    if (!data.isSeq()) Fail(key, "not a matrix: no data list");
+    const std::size_t rows = static_cast<std::size_t>(static_cast<int>(node["rows"]));
+    const std::size_t cols = static_cast<std::size_t>(static_cast<int>(node["cols"]));
+    if (data.size() != rows * cols) {
+      Fail(key, "not a matrix: data holds " + std::to_string(data.size()) +
+                    " numbers, rows x cols = " + std::to_string(rows) + "x" + std::to_string(cols) +
+                    " needs " + std::to_string(rows * cols));
+    }
+  }
 
   int CheckedSize(const std::string& key, double value) const {
     if (!(value >= 1.0 && value == std::floor(value))) {
