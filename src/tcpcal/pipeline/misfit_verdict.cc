@@ -34,6 +34,9 @@ std::optional<double> LinearRms(const std::vector<Sample>& samples, const Stereo
   TcpCalibrationOptions options;
   options.method = TcpMethod::kLinear;
   options.noise = noise;
+  // Every pose, as the reading is: the robust start would leave out the poses a wrong reading
+  // spoils (every tilt, for exchanged angles) and compare what is left.
+  options.linear.robust_start.enabled = false;
   StatusOr<TcpEstimate> fit = Status(StatusCode::kNotFound, "");
   if constexpr (std::is_same_v<Sample, PixelSample>) {
     fit = CalibrateTcp(*rig, copy, options);
