@@ -62,6 +62,9 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
   j["input"] = run.source;
   j["created_utc"] = UtcTimestamp();
   j["tcpcal_version"] = TCPCAL_VERSION;
+  // tool.json's format version: tcpcal writes the file and never reads it back, but a program
+  // that reads it can tell a layout it knows (docs/formats.md).
+  j["format_version"] = 1;
   return j;
 }
 

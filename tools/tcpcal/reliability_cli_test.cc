@@ -62,6 +62,7 @@ TEST(CliReliability, ATypoOf200MmInAPoseRowIsNamedAndExcludedByEveryMethod) {
     const Result r = Tcpcal("calibrate " + dir.string() + " --json --method " + method);
     ASSERT_EQ(r.exit_code, 0) << Describe(r);
     const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("format_version"), 1);  // tool.json's layout, for the programs reading it
     ASSERT_EQ(j.at("rejected_poses").size(), 1u) << r.out;
     EXPECT_EQ(j.at("rejected_poses")[0], id);
     bool named = false;
