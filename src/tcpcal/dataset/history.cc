@@ -94,6 +94,11 @@ HistoryDb::HistoryDb(const fs::path& path) : path_(path) {
            std::to_string(kHistorySchemaVersion) + "')");
       Exec("COMMIT");
       version = SchemaVersion();
+      // A meta table of another layout (a database tcpcal did not write) can ignore the row.
+      if (!version)
+        throw InputError(path.string() +
+                         ": history database: no schema version even after writing one (not a "
+                         "tcpcal history database?)");
     }
     // Every older schema is read (there is one so far); a newer one came from a newer tcpcal,
     // whose rows this build could misread or, worse, write in the old layout.

@@ -122,6 +122,22 @@ std::string OpenError(const fs::path& path) {
   return "";
 }
 
+TEST(History, AMetaTableThatRefusesTheVersionRowIsInputError) {
+  // Found by fuzz_history_db: a database whose meta table ignores the schema_version row
+  // (here a CHECK constraint) left the version unread, and the reader used it regardless.
+  const fs::path path = TempDb("meta_layout");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL, "
+                         "CHECK (key <> 'schema_version'))",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  EXPECT_THAT(OpenError(path), ::testing::HasSubstr("no schema version even after writing one"));
+  fs::remove(path);
+}
+
 TEST(History, NewerSchemaIsRefusedOlderIsRead) {
   const fs::path path = TempDb("version");
   {
