@@ -26,6 +26,19 @@ nlohmann::ordered_json EstimateJson(const TcpEstimate& e) {
   return j;
 }
 
+nlohmann::ordered_json CompareJson(const std::vector<MethodResult>& results) {
+  nlohmann::ordered_json compare = nlohmann::ordered_json::array();
+  for (const MethodResult& r : results) {
+    if (r.estimate.ok()) {
+      compare.push_back(EstimateJson(*r.estimate));
+    } else {
+      compare.push_back(
+          {{"method", TcpMethodName(r.method)}, {"error", r.estimate.status().message()}});
+    }
+  }
+  return compare;
+}
+
 nlohmann::ordered_json DetectionJson(const ImageDataset& dataset) {
   const auto number = [](double x) {
     return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);

@@ -6,6 +6,7 @@
 
 #include "tcpcal/calib/normal_axis.h"
 #include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/pipeline/calibration_methods.h"
 #include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/pipeline/robot_prediction.h"
 
@@ -14,6 +15,9 @@ namespace tcpcal::cli {
 // method, tcp_mm, tcp_sigma_mm, tcp_95_radius_mm, sensor_from_base, rms_px (or rms_mm),
 // poses_used, rejected_poses.
 nlohmann::ordered_json EstimateJson(const TcpEstimate& e);
+
+// `compare` (--compare): each method's estimate keys, or its `method` and `error`.
+nlohmann::ordered_json CompareJson(const std::vector<MethodResult>& results);
 
 // Per pose, target and camera: how many candidates the detector saw and accepted, the evidence
 // that chose the target, and the image-quality signals (docs/cli.md, `detection`).

@@ -47,18 +47,7 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
     j["detection"] = DetectionJson(run.images->dataset);
     j["robot_prediction"] = RobotPredictionJson(run.images->robot_prediction);
   }
-  if (run.results.size() > 1) {
-    nlohmann::ordered_json compare = nlohmann::ordered_json::array();
-    for (const MethodResult& r : run.results) {
-      if (r.estimate.ok()) {
-        compare.push_back(EstimateJson(*r.estimate));
-      } else {
-        compare.push_back(
-            {{"method", TcpMethodName(r.method)}, {"error", r.estimate.status().message()}});
-      }
-    }
-    j["compare"] = compare;
-  }
+  if (run.results.size() > 1) j["compare"] = CompareJson(run.results);
   j["input"] = run.source;
   j["created_utc"] = UtcTimestamp();
   j["tcpcal_version"] = TCPCAL_VERSION;
