@@ -46,6 +46,7 @@ ToolFrameView MakeToolFrameView(const ToolFrameEstimate& frame,
   view.declared_flange_from_tool = frame.flange_from_tool;
   view.axis_in_tool = frame.axis_in_tool;
   view.axis_sigma_deg = frame.axis_sigma_deg;
+  view.excluded_sightings = frame.excluded_sightings;
   view.user =
       InUserAxes(frame.flange_from_tool, frame.flange_from_tool_covariance, *tool_from_user);
   if (frame.observability == ToolFrameObservability::kAxis)
@@ -114,6 +115,10 @@ nlohmann::ordered_json ToolFrameJson(const ToolFrameView& view) {
   for (const ToolTarget& t : view.targets)
     targets.push_back({{"id", t.id}, {"position_in_tool_mm", VectorJson(t.p_in_tool)}});
   j["targets"] = targets;
+  nlohmann::ordered_json excluded = nlohmann::ordered_json::array();
+  for (const auto& [pose_id, target_id] : view.excluded_sightings)
+    excluded.push_back({{"pose", pose_id}, {"target", target_id}});
+  j["excluded_sightings"] = excluded;
   return j;
 }
 

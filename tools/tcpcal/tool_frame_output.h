@@ -5,6 +5,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tcpcal/calib/tool_frame.h"
@@ -21,6 +22,8 @@ struct ToolFrameView {
   Rigid3 declared_flange_from_tool;  // in the frame the targets are declared in
   Eigen::Vector3d axis_in_tool = Eigen::Vector3d::UnitZ();  // declared frame
   double axis_sigma_deg = 0.0;
+  // (pose id, target id) of the sightings the solve left out (ToolFrameEstimate).
+  std::vector<std::pair<std::string, std::string>> excluded_sightings;
 };
 
 // Throws InputError (exit 2) for a convention that names an unknown target etc.

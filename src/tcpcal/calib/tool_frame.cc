@@ -6,12 +6,14 @@
 #include <ceres/problem.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "tcpcal/calib/ceres_solve.h"
 #include "tcpcal/calib/cramer_rao_bound.h"
@@ -476,10 +478,57 @@ bool Contains(const std::vector<std::string>& ids, const std::string& id) {
   return std::find(ids.begin(), ids.end(), id) != ids.end();
 }
 
+// The sightings the consensus of each target other than the most seen one left out
+// (sighting_consensus.h), as (pose id, target id), with one warning each (or per target).
+struct SightingExclusions {
+  std::vector<std::pair<std::string, std::string>> excluded;
+  std::vector<std::string> warnings;
+  bool Contains(const std::string& pose_id, const std::string& target_id) const {
+    return std::find(excluded.begin(), excluded.end(), std::make_pair(pose_id, target_id)) !=
+           excluded.end();
+  }
+};
+
+// Records what the consensus of `target`'s `points` left out.
+void Record(const ToolTarget& target, const std::vector<PointSample>& points,
+            const TargetConsensus& consensus, SightingExclusions* out) {
+  if (points.empty()) return;
+  if (!consensus.placed) {
+    out->warnings.push_back("target " + target.id +
+                            " left out of the tool frame: " + consensus.why_not +
+                            " (look-alikes picked in its place, or a target that moved on the "
+                            "tool)");
+  }
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!consensus.excluded[i]) continue;
+    out->excluded.emplace_back(points[i].id, target.id);
+    if (!consensus.placed) continue;
+    out->warnings.push_back(
+        "pose " + points[i].id + ": target " + target.id + " left out of the tool frame: it puts " +
+        "the target " + FormatFixed(consensus.distance_mm[i], 1) + " mm from where " +
+        std::to_string(consensus.support) +
+        " other poses agree it is on the flange (a look-alike picked in its place)");
+  }
+}
+
+// The samples without the excluded sightings, and without a pose left with none.
+std::vector<ToolPixelSample> WithoutSightings(const std::vector<ToolPixelSample>& samples,
+                                              const SightingExclusions& exclusions) {
+  std::vector<ToolPixelSample> out;
+  for (ToolPixelSample sample : samples) {
+    std::erase_if(sample.targets, [&](const TargetPixels& t) {
+      return exclusions.Contains(sample.id, t.target_id);
+    });
+    if (!sample.targets.empty()) out.push_back(std::move(sample));
+  }
+  return out;
+}
+
 StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>& targets,
                             const std::vector<ToolPixelSample>& samples, const NoiseModel& noise,
                             const ToolFrameOptions& options, ToolFrameObservability observability,
-                            const TargetLine& line, RobustStart* start) {
+                            const TargetLine& line, RobustStart* start,
+                            SightingExclusions* exclusions) {
   Params init;
   size_t best = 0, best_count = 0;
   for (size_t k = 0; k < targets.size(); ++k) {
@@ -506,22 +555,31 @@ StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>&
                              start->excluded_ids);
     init.sensor_from_base = first->sensor_from_base;
   }
-  const Rigid3 base_from_sensor = init.sensor_from_base.Inverse();
-  std::vector<Eigen::Vector3d> in_tool, in_flange;
+  // The most seen target's poses were judged whole by the robust start; every other target's
+  // sightings are judged against one another and the tool's geometry at the cell just found.
+  std::vector<TargetSightings> sightings;
   for (const ToolTarget& target : targets) {
     std::vector<PixelSample> pixels;
     for (const PixelSample& p : SamplesOfTarget(samples, target.id))
       if (!Contains(start->excluded_ids, p.id)) pixels.push_back(p);
-    if (pixels.empty()) continue;
-    const StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
-    if (!points.ok())
-      return Status(points.status().code(),
-                    "target '" + target.id + "': " + points.status().message());
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (const PointSample& p : *points)
-      sum += p.base_from_flange.Inverse() * (base_from_sensor * p.p_in_sensor);
-    in_tool.push_back(target.p_in_tool);
-    in_flange.push_back(sum / static_cast<double>(points->size()));
+    TargetSightings seen{target.id, target.p_in_tool, {}};
+    if (!pixels.empty()) {
+      StatusOr<std::vector<PointSample>> points = TriangulatePixelSamples(rig, pixels, noise);
+      if (!points.ok())
+        return Status(points.status().code(),
+                      "target '" + target.id + "': " + points.status().message());
+      seen.points = std::move(*points);
+    }
+    sightings.push_back(std::move(seen));
+  }
+  const std::vector<TargetConsensus> consensus =
+      FindSightingConsensus(sightings, best, init.sensor_from_base, options.sightings);
+  std::vector<Eigen::Vector3d> in_tool, in_flange;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    if (k != best) Record(targets[k], sightings[k].points, consensus[k], exclusions);
+    if (!consensus[k].placed) continue;
+    in_tool.push_back(targets[k].p_in_tool);
+    in_flange.push_back(consensus[k].p_in_flange);
   }
   if (in_tool.size() < 2)
     return Degenerate("only one of the targets was seen: the tool frame needs at least two");
@@ -576,6 +634,7 @@ void ToolFrameOptions::Check() const {
   TCPCAL_CHECK(outlier_probability > 0.0 && outlier_probability < 1.0);
   TCPCAL_CHECK(min_poses >= 3 && min_poses_known_cell >= 1);
   TCPCAL_CHECK(max_reweightings >= 1 && max_iterations >= 1);
+  sightings.Check();
   initialisation.Check();
 }
 
@@ -640,8 +699,8 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   const StatusOr<ToolFrameObservability> observability = ClassifyTargets(targets, options);
   if (!observability.ok()) return observability.status();
   const TargetLine line = FitLine(targets);
-  StatusOr<std::vector<PoseData>> poses = Organise(targets, samples, noise);
-  if (!poses.ok()) return poses.status();
+  const StatusOr<std::vector<PoseData>> valid = Organise(targets, samples, noise);
+  if (!valid.ok()) return valid.status();
   const bool known = options.known_sensor_from_base.has_value();
   const int min_poses = known ? options.min_poses_known_cell : options.min_poses;
   if (static_cast<int>(samples.size()) < min_poses)
@@ -649,10 +708,14 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
                       std::to_string(min_poses));
 
   RobustStart start;
+  SightingExclusions exclusions;
   StatusOr<Params> init =
-      Initialise(rig, targets, samples, noise, options, *observability, line, &start);
+      Initialise(rig, targets, samples, noise, options, *observability, line, &start, &exclusions);
   if (!init.ok()) return init.status();
   Params current = *init;
+  StatusOr<std::vector<PoseData>> poses =
+      Organise(targets, WithoutSightings(samples, exclusions), noise);
+  if (!poses.ok()) return poses.status();
   const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
                                line.direction);
   const std::vector<PoseData>& data = solver.poses();
@@ -745,7 +808,9 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   out.rms_px = std::sqrt(sum_sq / (4.0 * std::max(out.observations, 1)));
   out.dof = 4 * out.observations - solver.NumFree();
   out.rejected_poses = rejected;
+  out.warnings.insert(out.warnings.begin(), exclusions.warnings.begin(), exclusions.warnings.end());
   out.warnings.insert(out.warnings.begin(), start.warnings.begin(), start.warnings.end());
+  out.excluded_sightings = exclusions.excluded;
   for (const std::string& w : rejected_or->Warnings()) out.warnings.push_back(w);
   return out;
 }

@@ -29,9 +29,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/calib/sighting_consensus.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tool_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -69,6 +71,9 @@ struct ToolFrameOptions {
   // Re-calibration with a known cell (held fixed; its 6x6 covariance propagated).
   std::optional<Rigid3> known_sensor_from_base;
   std::optional<Matrix6d> known_sensor_from_base_covariance;
+  // The check of every target but the most seen one across the poses, at the first cell: a
+  // sighting far from where the others put the target on the flange is left out.
+  SightingConsensusOptions sightings;
   // The per-target TCP solves that initialise the joint one (their own outlier rejection is
   // off: the joint solve does it with all targets together).
   MaximumLikelihoodOptions initialisation;
@@ -100,6 +105,9 @@ struct ToolFrameEstimate {
   std::vector<PoseResidual> residuals;
   std::vector<std::string> poses_used;
   std::vector<std::string> rejected_poses;
+  // Sightings the consensus of their target left out, (pose id, target id)
+  // (sighting_consensus.h).
+  std::vector<std::pair<std::string, std::string>> excluded_sightings;
   std::vector<std::string> warnings;
 
   // One paragraph: frame, TCP with sigma, axis sigma, RMS, poses, rejections, warnings.

@@ -168,6 +168,24 @@ double WorstUsedCentreErrorPx(const ImageDataset& ds, const SimulatedDataset& si
   return worst;
 }
 
+// The same over every target of every pose: the worst used centre's distance from its own
+// target's true projection.
+double WorstUsedTargetErrorPx(const ImageDataset& ds, const SimulatedDataset& sim) {
+  double worst = 0.0;
+  for (const DatasetPose& pose : ds.poses) {
+    for (const SimulatedPose& truth : sim.poses) {
+      if (truth.id != pose.pose.id) continue;
+      for (size_t k = 0; k < pose.targets.size() && k < truth.gt_targets.size(); ++k) {
+        const TargetDetection& t = pose.targets[k];
+        if (!t.used()) continue;
+        worst = std::max(worst, (t.left.center_px - truth.gt_targets[k].gt_uv_left).norm());
+        worst = std::max(worst, (t.right.center_px - truth.gt_targets[k].gt_uv_right).norm());
+      }
+    }
+  }
+  return worst;
+}
+
 // A cluttered cell of the given seed written to a fresh folder, and the calibration options of
 // bench/cluttered_scenes (its robot noise).
 struct ClutteredCell {
@@ -283,6 +301,29 @@ TEST(ApplyRobotPredictionTest, APredictedTcpTargetIsNotOutvotedByTwoDistractors)
   const Eigen::Vector3d error =
       c->Result().tcp_in_flange - cell.sim.cell.gt_flange_from_tool.translation;
   EXPECT_LT(error.norm(), 0.2) << error.transpose();
+  std::filesystem::remove_all(cell.dir);
+}
+
+// Seed 16 of the cluttered three-disk cell (bench/cluttered_scenes): a round part on the tool,
+// 21.7 mm from the tip where the 8 mm target b is 20 mm from it, passes every check of the poses
+// where b is hidden, and was picked as b at 4 of the 6 poses that named b: the first tool-frame
+// solve did not converge, so no target but the tip was predicted and the wrong picks stayed.
+// The sightings' consensus leaves them out (the part is 38 mm from a, b 20 mm), the frame
+// predicts b, and every used centre of every target is on its target.
+TEST(ApplyRobotPredictionTest, ALookAlikeOnTheToolPickedAsASecondTargetIsLeftOut) {
+  ClutteredCell cell =
+      WriteClutteredCell(16, 0.0, "robot_prediction_look_alike", ThreeDiskToolTargets());
+  const StatusOr<DatasetCalibration> c = CalibrateDataset(cell.dir, cell.options);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  const RobotPredictionSummary& summary = c->robot_prediction;
+  EXPECT_TRUE(summary.tool_frame_note.empty()) << summary.tool_frame_note;
+  EXPECT_GE(summary.contradicted.size(), 3u);
+  EXPECT_LT(WorstUsedTargetErrorPx(c->dataset, cell.sim), 1.0);
+  ASSERT_TRUE(c->tool_frame.has_value());
+  ASSERT_TRUE(c->tool_frame->ok()) << c->tool_frame->status().ToString();
+  const double angle_deg =
+      ToolAxisAngleDeg((*c->tool_frame)->flange_from_tool, cell.sim.cell.gt_flange_from_tool);
+  EXPECT_LT(angle_deg, 0.3);
   std::filesystem::remove_all(cell.dir);
 }
 
