@@ -19,7 +19,9 @@
 #include "tcpcal/rig/board_spec.h"
 #include "tcpcal/rig/stereo_board_views.h"
 #include "tcpcal/sim/board.h"
+#include "tcpcal/sim/board_views.h"
 #include "tcpcal/sim/renderer.h"
+#include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/image_file.h"
@@ -35,71 +37,19 @@ namespace fs = std::filesystem;
 // ~90 x 70 mm field of view of the paper's 12 mm lenses at 165 mm.
 BoardSpec AcceptanceBoard() { return ParseBoardSpec("chessboard:9x6:6"); }
 
-// Paper margin around the outer squares, mm: the quiet zone the detector needs.
-constexpr double kPaperMarginMm = 4.0;
+// The simulator's board for a spec (4 mm of paper around the pattern).
+Board SimBoard(const BoardSpec& spec) { return BoardFromSpec(spec); }
 
-// The simulator's board for a BoardSpec, with a paper margin of kPaperMarginMm.
-Board SimBoard(const BoardSpec& spec) {
-  Board board;
-  board.type = spec.type == BoardSpec::Type::kChessboard         ? BoardType::kChessboard
-               : spec.type == BoardSpec::Type::kSymmetricCircles ? BoardType::kSymmetricCircles
-                                                                 : BoardType::kAsymmetricCircles;
-  board.cols = spec.cols;
-  board.rows = spec.rows;
-  board.spacing_mm = spec.pitch_mm;
-  board.dot_diameter_mm = 0.5 * spec.pitch_mm;
-  board.margin_mm = kPaperMarginMm;
-  return board;
-}
-
-// Whether the whole paper sheet is inside the image with a margin, seen from the camera.
-bool BoardInView(const Camera& camera, const Rigid3& camera_from_board, const BoardSpec& board,
-                 double margin_px) {
-  const double s = board.pitch_mm, m = kPaperMarginMm;
-  for (double x : {-s - m, board.cols * s + m}) {
-    for (double y : {-s - m, board.rows * s + m}) {
-      const std::optional<Eigen::Vector2d> uv =
-          camera.Project(camera_from_board * Eigen::Vector3d(x, y, 0));
-      if (!uv || !camera.IsInImage(*uv, margin_px)) return false;
-    }
-  }
-  return true;
-}
-
-// Board poses around the point ~165 mm in front of the left camera where the optical axes
-// meet: turned towards the bisector of the two axes, tilted 20-40 degrees about a random in-plane
-// axis, rolled a little, shifted within the common field of view; only poses whose whole sheet
-// is in both images are kept.
+// Board poses about 165 mm in front of the left camera, where the optical axes meet
+// (sim/board_views.h: tilted 20-40 degrees, the whole sheet in both images).
 std::vector<Rigid3> BoardPoses(const StereoRig& rig, const BoardSpec& board, int count,
                                std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const Eigen::Vector3d right_axis_in_left =
-      rig.right_from_left.rotation.inverse() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d bisector = (Eigen::Vector3d::UnitZ() + right_axis_in_left).normalized();
-  // OpenCV's board frame: seen face-on, x runs right and y down the image, so z points away
-  // from the camera (the detectors order points that way; the opposite face is their mirror).
-  const Eigen::Quaterniond facing = RotationBetween(Eigen::Vector3d::UnitZ(), bisector);
-  const Eigen::Vector3d centre_in_board(0.5 * (board.cols - 1) * board.pitch_mm,
-                                        0.5 * (board.rows - 1) * board.pitch_mm, 0.0);
-  std::vector<Rigid3> poses;
-  while (static_cast<int>(poses.size()) < count) {
-    const double tilt_rad = (20.0 + 20.0 * std::abs(uniform(rng))) * kDegToRad;
-    const double tilt_axis_angle = M_PI * uniform(rng);
-    const double roll_rad = 0.3 * uniform(rng);
-    const Eigen::Vector3d tilt_axis(std::cos(tilt_axis_angle), std::sin(tilt_axis_angle), 0.0);
-    const Eigen::Quaterniond rotation =
-        (facing * Eigen::Quaterniond(Eigen::AngleAxisd(tilt_rad, tilt_axis)) *
-         Eigen::Quaterniond(Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ())))
-            .normalized();
-    const Eigen::Vector3d centre_in_left(8.0 * uniform(rng), 6.0 * uniform(rng),
-                                         165.0 + 12.0 * uniform(rng));
-    const Rigid3 left_from_board(rotation, centre_in_left - rotation * centre_in_board);
-    if (BoardInView(rig.left, left_from_board, board, 10.0) &&
-        BoardInView(rig.right, rig.right_from_left * left_from_board, board, 10.0)) {
-      poses.push_back(left_from_board);
-    }
-  }
-  return poses;
+  BoardPoseOptions options;
+  options.num_views = count;
+  options.distance_mm = 165.0;
+  StatusOr<std::vector<Rigid3>> poses = GenerateBoardPoses(rig, SimBoard(board), options, rng);
+  TCPCAL_CHECK_MSG(poses.ok(), poses.status().ToString());
+  return *std::move(poses);
 }
 
 // Views of exact projections plus Gaussian noise of sigma_px per coordinate: the model the
@@ -393,16 +343,15 @@ TEST(RigCalibrationRenderedTest, PaperRigFromTwelveRenderedStereoPairs) {
   fs::create_directories(dir / "left");
   fs::create_directories(dir / "right");
   std::vector<fs::path> left_files, right_files;
+  const std::vector<StereoBoardImages> images =
+      RenderStereoBoardViews(gt, SimBoard(board), gt_left_from_board, options, 0.0, rng);
   for (int i = 0; i < kNumPairs; ++i) {
-    const Rigid3 right_from_board = gt.right_from_left * gt_left_from_board[i];
-    const cv::Mat left = RenderBoard(gt.left, SimBoard(board), gt_left_from_board[i], options, rng);
-    const cv::Mat right = RenderBoard(gt.right, SimBoard(board), right_from_board, options, rng);
     char name[32];
     std::snprintf(name, sizeof(name), "%02d.png", i + 1);
     left_files.push_back(dir / "left" / (std::string("left") + name));
     right_files.push_back(dir / "right" / (std::string("right") + name));
-    WritePng(left_files.back(), left);
-    WritePng(right_files.back(), right);
+    WritePng(left_files.back(), images[i].left);
+    WritePng(right_files.back(), images[i].right);
   }
   // Three bad files, each to be named: an unreadable image, a view without the board, and a
   // left image with no right partner.

@@ -90,6 +90,13 @@ std::vector<Eigen::Vector3d> BoardObjectPoints(const Board& board) {
   return points;
 }
 
+std::array<Eigen::Vector3d, 4> BoardSheetCorners(const Board& board) {
+  board.Check();
+  const PlaneRect paper = PaperRect(board);
+  return {Eigen::Vector3d(paper.x0, paper.y0, 0.0), Eigen::Vector3d(paper.x1, paper.y0, 0.0),
+          Eigen::Vector3d(paper.x1, paper.y1, 0.0), Eigen::Vector3d(paper.x0, paper.y1, 0.0)};
+}
+
 std::optional<ScenePrimitive> MakeBoardPrimitive(const Camera& camera, const Board& board,
                                                  const Rigid3& camera_from_board,
                                                  const RenderOptions& options) {

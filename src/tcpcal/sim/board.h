@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <random>
@@ -54,6 +55,11 @@ struct Board {
 // cv::findChessboardCorners / cv::findCirclesGrid report for a board seen upright (see the
 // frame above); board_test.cc detects rendered boards and checks it.
 std::vector<Eigen::Vector3d> BoardObjectPoints(const Board& board);
+
+// The corners of the paper sheet in the board frame (mm, z = 0): the pattern's extent (one
+// square beyond the inner corners of a chessboard, the outermost dot centres of a circle grid)
+// plus margin_mm on every side, in the order (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+std::array<Eigen::Vector3d, 4> BoardSheetCorners(const Board& board);
 
 // The board as a scene primitive (its outline, the chessboard lines or dot outlines as edges;
 // colour by the board-plane point each ray hits). nullopt when the board is seen from behind
