@@ -1,5 +1,6 @@
-// tcpcal rig show | save: what a stereo rig is and sees (intrinsics, baseline, the angle between
-// the optical axes, where they pass closest, the field of view there), and writing a rig file.
+// tcpcal rig show | save | design: what a stereo rig is and sees (intrinsics, baseline, the angle
+// between the optical axes, where they pass closest, the field of view there), writing a rig file,
+// and designing one (rig_design_command.cc).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "cli_format.h"
+#include "rig_design_command.h"
 #include "rig_flags.h"
 #include "subcommand.h"
 #include "tcpcal/camera/stereo_geometry.h"
@@ -150,7 +152,8 @@ int RunRigShow(const RigShowOptions& options) {
 }
 
 void RegisterRig(CLI::App& app, RunFn& run) {
-  CLI::App* rig = app.add_subcommand("rig", "Stereo rig: show what it is and sees, save it");
+  CLI::App* rig =
+      app.add_subcommand("rig", "Stereo rig: design one, show what it is and sees, save it");
   rig->require_subcommand(1);
 
   auto show_options = std::make_shared<RigShowOptions>();
@@ -175,6 +178,8 @@ void RegisterRig(CLI::App& app, RunFn& run) {
       return 0;
     };
   });
+
+  AddRigDesign(*rig, run);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/plan/calibration_plan.h"
 #include "tcpcal/plan/design_sigma.h"
+#include "tcpcal/rig/rig_design.h"
 #include "tcpcal/util/field_name.h"
 #include "tcpcal/util/status.h"
 
@@ -34,14 +35,11 @@ StatusOr<CalibrationProgram> PlanCalibrationProgram(const StereoRig& rig, const 
                                                     const DesignSigmaOptions& sigma_options);
 
 // The range in which a planned design is worth running; outside it `tcpcal plan` warns and
-// writes nothing unless forced. The target must be at least kMinUsefulTargetDiameterPx across in
-// both images (the detector refuses a smaller blob, min_diameter_px in docs/vision.md; 8 px is
-// also the photogrammetric rule for a sub-pixel centre) and at most kMaxUsefulTargetImageFraction
-// of the image's shorter side (a tilt then pushes its outline out); the predicted 95 % radius at
-// most kMaxUsefulTcp95RadiusMm, the error a careful manual 4-point calibration reaches (0.13 mm
-// mean, 0.38 mm max, 0.5 mm accepted in practice).
-inline constexpr double kMinUsefulTargetDiameterPx = 8.0;
-inline constexpr double kMaxUsefulTargetImageFraction = 0.5;
+// writes nothing unless forced. The target's image diameter must be in the useful range of
+// rig/rig_design.h (kMinUsefulTargetDiameterPx, kMaxUsefulTargetImageFraction: what
+// `tcpcal rig design` checks before the parts are bought) in both images; the predicted 95 %
+// radius at most kMaxUsefulTcp95RadiusMm, the error a careful manual 4-point calibration reaches
+// (0.13 mm mean, 0.38 mm max, 0.5 mm accepted in practice).
 inline constexpr double kMaxUsefulTcp95RadiusMm = 0.5;
 
 // One reason a design is outside that range, with the fix that matches it.
