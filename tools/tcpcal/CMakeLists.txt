@@ -20,6 +20,8 @@ target_link_libraries(tcpcal_cli PRIVATE ${layer_targets} CLI11::CLI11 nlohmann_
 
 if(TCPCAL_BUILD_TESTS)
   file(GLOB cli_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+  # capture_cli_test.cc has a binary of its own (below).
+  list(FILTER cli_test_sources EXCLUDE REGEX "capture_cli_test\\.cc$")
   add_executable(cli_test ${cli_test_sources})
   tcpcal_unity(cli_test)
   target_compile_options(cli_test PRIVATE ${TCPCAL_WARNINGS})
@@ -30,4 +32,24 @@ if(TCPCAL_BUILD_TESTS)
   add_dependencies(cli_test tcpcal_cli)
   gtest_discover_tests(cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
     PROPERTIES LABELS cli)
+endif()
+
+if(TCPCAL_BUILD_TESTS AND TARGET capture_test)
+  # `tcpcal capture` against two Aravis fake GigE Vision cameras: they run in the test process
+  # (with the loopback aliases linked in), tcpcal in a child process with the same aliases
+  # preloaded from this module, so its discovery sees them on 127.0.0.2 and up.
+  set(capture_testing ${PROJECT_SOURCE_DIR}/src/tcpcal/capture/testing)
+  add_library(tcpcal_loopback_aliases MODULE ${capture_testing}/loopback_aliases.cc)
+  target_link_libraries(tcpcal_loopback_aliases PRIVATE ${CMAKE_DL_LIBS})
+  add_executable(capture_cli_test capture_cli_test.cc ${capture_testing}/fake_gige_cell.cc
+    ${capture_testing}/loopback_aliases.cc)
+  target_compile_options(capture_cli_test PRIVATE ${TCPCAL_WARNINGS})
+  target_compile_definitions(capture_cli_test PRIVATE TCPCAL_CLI="$<TARGET_FILE:tcpcal_cli>"
+    TCPCAL_BINARY_DIR="${PROJECT_BINARY_DIR}" TCPCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TCPCAL_LOOPBACK_ALIASES="$<TARGET_FILE:tcpcal_loopback_aliases>")
+  target_link_libraries(capture_cli_test PRIVATE tcpcal_capture GTest::gtest GTest::gtest_main
+    ${CMAKE_DL_LIBS})
+  add_dependencies(capture_cli_test tcpcal_cli tcpcal_loopback_aliases)
+  gtest_discover_tests(capture_cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS cli RESOURCE_LOCK fake_gige_cell)
 endif()

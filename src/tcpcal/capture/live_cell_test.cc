@@ -60,28 +60,16 @@ class LiveCellTest : public ::testing::Test {
     fs::remove_all(dir_);
     const StereoRig& rig = Cell().cell.rig;
     // A free pair of loopback addresses (another test process may hold one).
-    for (int host = 2; host + 1 <= 17 && left_ == nullptr; host += 2) {
-      auto claim_left =
-          std::make_unique<testing::LoopbackAddressClaim>("127.0.0." + std::to_string(host));
-      auto claim_right =
-          std::make_unique<testing::LoopbackAddressClaim>("127.0.0." + std::to_string(host + 1));
-      if (!claim_left->held() || !claim_right->held()) continue;
-      const std::string serial = std::to_string(getpid()) + "-" + std::to_string(host);
-      auto left = std::make_unique<FakeGigeCamera>("127.0.0." + std::to_string(host), "L" + serial,
-                                                   rig.left.width, rig.left.height);
-      auto right = std::make_unique<FakeGigeCamera>(
-          "127.0.0." + std::to_string(host + 1), "R" + serial, rig.right.width, rig.right.height);
-      if (left->running() && right->running()) {
-        left_address_ = "127.0.0." + std::to_string(host);
-        right_address_ = "127.0.0." + std::to_string(host + 1);
-        right_serial_ = "R" + serial;
-        left_ = std::move(left);
-        right_ = std::move(right);
-        claims_[0] = std::move(claim_left);
-        claims_[1] = std::move(claim_right);
-      }
-    }
-    ASSERT_NE(left_, nullptr) << "no free pair of loopback addresses for the fake cameras";
+    std::unique_ptr<testing::FakeGigePair> pair = testing::StartFakeGigePair(
+        rig.left.width, rig.left.height, rig.right.width, rig.right.height);
+    ASSERT_NE(pair, nullptr) << "no free pair of loopback addresses for the fake cameras";
+    left_address_ = pair->left_address;
+    right_address_ = pair->right_address;
+    right_serial_ = pair->right_serial;
+    left_ = std::move(pair->left);
+    right_ = std::move(pair->right);
+    claims_[0] = std::move(pair->claims[0]);
+    claims_[1] = std::move(pair->claims[1]);
     MoveRobotTo(0);
   }
 

@@ -7,6 +7,8 @@
 
 #include <cstring>
 #include <filesystem>
+#include <memory>
+#include <string>
 
 namespace tcpcal::testing {
 namespace {
@@ -79,6 +81,27 @@ void FakeGigeCamera::Stop() {
   if (camera_ == nullptr) return;
   g_object_unref(camera_);
   camera_ = nullptr;
+}
+
+std::unique_ptr<FakeGigePair> StartFakeGigePair(int left_width, int left_height, int right_width,
+                                                int right_height) {
+  for (int host = 2; host + 1 <= 17; host += 2) {
+    auto pair = std::make_unique<FakeGigePair>();
+    pair->left_address = "127.0.0." + std::to_string(host);
+    pair->right_address = "127.0.0." + std::to_string(host + 1);
+    pair->claims[0] = std::make_unique<LoopbackAddressClaim>(pair->left_address);
+    pair->claims[1] = std::make_unique<LoopbackAddressClaim>(pair->right_address);
+    if (!pair->claims[0]->held() || !pair->claims[1]->held()) continue;
+    const std::string serial = std::to_string(getpid()) + "-" + std::to_string(host);
+    pair->left_serial = "L" + serial;
+    pair->right_serial = "R" + serial;
+    pair->left = std::make_unique<FakeGigeCamera>(pair->left_address, pair->left_serial, left_width,
+                                                  left_height);
+    pair->right = std::make_unique<FakeGigeCamera>(pair->right_address, pair->right_serial,
+                                                   right_width, right_height);
+    if (pair->left->running() && pair->right->running()) return pair;
+  }
+  return nullptr;
 }
 
 }  // namespace tcpcal::testing

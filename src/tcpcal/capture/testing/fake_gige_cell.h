@@ -57,4 +57,19 @@ class FakeGigeCamera {
   std::shared_ptr<Shared> shared_;
 };
 
+// Two fake cameras on the first pair of loopback addresses (127.0.0.2 and .3, .4 and .5, ... up
+// to .16 and .17) that no other process has claimed and on which both could start, with serial
+// numbers "L<pid>-<host>" and "R<pid>-<host>" (host: the left address's last number). The claims
+// are held as long as the pair lives.
+struct FakeGigePair {
+  std::string left_address, right_address;
+  std::string left_serial, right_serial;
+  std::unique_ptr<LoopbackAddressClaim> claims[2];
+  std::unique_ptr<FakeGigeCamera> left, right;
+};
+
+// nullptr when no pair of addresses is free.
+std::unique_ptr<FakeGigePair> StartFakeGigePair(int left_width, int left_height, int right_width,
+                                                int right_height);
+
 }  // namespace tcpcal::testing
