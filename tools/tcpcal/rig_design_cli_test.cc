@@ -23,7 +23,7 @@ TEST(RigDesignCli, ThePaperCell) {
   EXPECT_NEAR(j["sigma_mm"]["along"].get<double>(), 0.01806, 1e-5);
 }
 
-// The case: a 6 mm disk at 1354 mm through a wide lens is 2.4 px across.
+// A wide lens far away: a 6 mm disk at 1354 mm is 2.4 px across, too small to calibrate with.
 TEST(RigDesignCli, ATargetTooSmallIsExitOneWithTheSizesThatWouldDo) {
   const Result r = Tcpcal("rig design --distance-mm 1354 --fov-mm 3200");
   EXPECT_EQ(r.exit_code, 1) << Describe(r);

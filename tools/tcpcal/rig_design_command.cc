@@ -106,7 +106,10 @@ void PrintText(const RigDesignOptions& o, const RigDesign& r) {
             << " px, a " << Mm(r.min_target_mm, 2) << " to " << Mm(r.max_target_mm, 1)
             << " disk here)\n"
             << "baseline:             " << Mm(r.baseline_mm)
-            << (o.baseline_mm > 0.0 ? "" : " (suggested: 0.6 x the distance)")
+            << (o.baseline_mm > 0.0
+                    ? ""
+                    : " (suggested: " + FormatSignificant(kSuggestedBaselinePerDistance, 2) +
+                          " x the distance)")
             << ", optical axes converging at " << FormatFixed(r.convergence_deg, 1) << " deg\n"
             << Label("depth of field " + f) << Range(r.depth_of_field[0]) << ", "
             << Range(r.depth_of_field[1]) << "\n"
@@ -120,7 +123,7 @@ void PrintText(const RigDesignOptions& o, const RigDesign& r) {
                     : "f/" + FormatFixed(r.f_number_needed, 1) + " holds it at 2 px")
             << "\n"
             << Label("diffraction at " + f) << FormatFixed(r.diffraction_px, 1)
-            << " px (Airy disk, 550 nm)\n"
+            << " px (Airy disk, " << FormatSignificant(o.wavelength_nm, 3) << " nm)\n"
             << "triangulation sigma:  " << Mm(r.sigma_across_mm, 4) << " across, "
             << Mm(r.sigma_vertical_mm, 4) << " vertical, " << Mm(r.sigma_along_mm, 4)
             << " along the depth (centres to " << FormatSignificant(o.sigma_px, 3)

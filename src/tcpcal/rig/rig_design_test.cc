@@ -76,7 +76,7 @@ TEST(RigDesignTest, TheFNumberNeededIsTheSmallestThatHoldsTheRange) {
 TEST(RigDesignTest, TargetsOutsideTheUsefulRangeAreNotUseful) {
   RigDesignOptions o;
   o.distance_mm = 1354.0;
-  o.fov_mm = 3200.0;  // f = 541.6 px: the 6 mm disk is 2.4 px across
+  o.fov_mm = 3200.0;  // f = 541.6 px: a 6 mm disk is 2.4 px across
   const RigDesign far = DesignRig(o);
   EXPECT_NEAR(far.target_diameter_px, 1280.0 / 3200.0 * 6.0, 1e-9);
   EXPECT_FALSE(far.target_useful);
