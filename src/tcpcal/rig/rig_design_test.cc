@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+
+#include "tcpcal/camera/stereo_rig.h"
+#include "tcpcal/camera/triangulation.h"
+#include "tcpcal/geometry/rigid3.h"
+#include "tcpcal/geometry/so3.h"
 
 namespace tcpcal {
 namespace {
@@ -106,6 +112,49 @@ TEST(RigDesignTest, BeyondTheHyperfocalDistanceTheFarLimitIsInfinite) {
   o.fov_mm = 10000.0;
   o.f_number = 16.0;
   EXPECT_EQ(DesignRig(o).depth_of_field[1].far_mm, std::numeric_limits<double>::infinity());
+}
+
+// The closed-form sigmas against the camera layer's triangulation covariance for the designed
+// rig built as two pinhole cameras: centres at x = -+B/2, optical axes through the target at
+// (0, 0, D), the target on both principal points. The covariance is in the left camera's frame,
+// turned here into the rig's (x along the baseline, z along the depth).
+TEST(RigDesignTest, SigmasAreTheTriangulationCovarianceOfTheDesignedRig) {
+  for (const double baseline_mm : {0.0, 60.0, 250.0}) {
+    RigDesignOptions o = PaperCell();
+    o.baseline_mm = baseline_mm;
+    const RigDesign r = DesignRig(o);
+    const double d = o.distance_mm, half = 0.5 * r.baseline_mm;
+    const Eigen::Vector3d target_in_rig(0.0, 0.0, d);
+    const auto camera_from_rig = [&](double x_mm) {
+      const Eigen::Vector3d centre(x_mm, 0.0, 0.0);
+      const Eigen::Quaterniond rotation =
+          RotationBetween(target_in_rig - centre, Eigen::Vector3d::UnitZ());
+      return Rigid3(rotation, -(rotation * centre));
+    };
+    const Rigid3 left_from_rig = camera_from_rig(-half), right_from_rig = camera_from_rig(half);
+    StereoRig rig;
+    for (Camera* camera : {&rig.left, &rig.right}) {
+      camera->fx = camera->fy = r.focal_px;
+      camera->cx = 640.0;
+      camera->cy = 512.0;
+      camera->width = o.width_px;
+      camera->height = o.height_px;
+    }
+    rig.right_from_left = right_from_rig * left_from_rig.Inverse();
+    const Eigen::Vector3d p_in_left = left_from_rig * target_in_rig;
+    TriangulationOptions options;
+    options.sigma_px = o.sigma_px;
+    const StatusOr<Triangulation> t =
+        TriangulateOptimal(rig, *rig.left.Project(p_in_left),
+                           *rig.right.Project(rig.right_from_left * p_in_left), options);
+    ASSERT_TRUE(t.ok()) << t.status().ToString();
+    const Eigen::Matrix3d rig_from_left = left_from_rig.Inverse().RotationMatrix();
+    const Eigen::Vector3d sigma_in_rig =
+        (rig_from_left * t->covariance_mm2 * rig_from_left.transpose()).diagonal().cwiseSqrt();
+    EXPECT_NEAR(sigma_in_rig.x() / r.sigma_across_mm, 1.0, 1e-6) << baseline_mm;
+    EXPECT_NEAR(sigma_in_rig.y() / r.sigma_vertical_mm, 1.0, 1e-6) << baseline_mm;
+    EXPECT_NEAR(sigma_in_rig.z() / r.sigma_along_mm, 1.0, 1e-6) << baseline_mm;
+  }
 }
 
 TEST(RigDesignDeathTest, RejectsAZeroDistance) {
