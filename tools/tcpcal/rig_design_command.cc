@@ -113,7 +113,7 @@ void PrintText(const RigDesignOptions& o, const RigDesign& r) {
             << ", optical axes converging at " << FormatFixed(r.convergence_deg, 1) << " deg\n"
             << Label("depth of field " + f) << Range(r.depth_of_field[0]) << ", "
             << Range(r.depth_of_field[1]) << "\n"
-            << "the tilts need:       " << FormatFixed(o.distance_mm, 0) << " +- "
+            << "the poses need:       " << FormatFixed(o.distance_mm, 0) << " +- "
             << Mm(r.needed_half_depth_mm) << " (the rim at " << FormatSignificant(o.tilt_deg, 3)
             << " deg and " << Mm(o.travel_mm, 0) << " of travel): "
             << (std::isinf(r.f_number_needed)
