@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -26,6 +27,9 @@ constexpr double kEdgeBandFraction = 0.25;
 // More profiles than this fraction leaving the image means the target is cut by the border.
 constexpr double kMaxOffImageFraction = 0.05;
 constexpr int kMinEdgePoints = 12;
+// The second threshold level is traced in boxes around the first level's blobs unless they
+// cover more than this fraction of the search region.
+constexpr double kMaxUpperBoxFraction = 0.5;
 
 std::string FormatPx(const Eigen::Vector2d& p) {
   std::ostringstream os;
@@ -144,11 +148,23 @@ struct Histogram {
 };
 
 Histogram HistogramOf(const cv::Mat& image) {
-  std::array<uint32_t, 256> counts{};
+  // Four tables for neighbouring pixels: a run of equal pixels (a flat background) would
+  // otherwise make every increment wait for the one before it.
+  std::array<std::array<uint32_t, 256>, 4> tables{};
   for (int y = 0; y < image.rows; ++y) {
     const uchar* row = image.ptr<uchar>(y);
-    for (int x = 0; x < image.cols; ++x) ++counts[row[x]];
+    int x = 0;
+    for (; x + 4 <= image.cols; x += 4) {
+      ++tables[0][row[x]];
+      ++tables[1][row[x + 1]];
+      ++tables[2][row[x + 2]];
+      ++tables[3][row[x + 3]];
+    }
+    for (; x < image.cols; ++x) ++tables[0][row[x]];
   }
+  std::array<uint32_t, 256> counts{};
+  for (int v = 0; v < 256; ++v)
+    counts[v] = tables[0][v] + tables[1][v] + tables[2][v] + tables[3][v];
   Histogram h;
   for (int v = 0; v < 256; ++v) h.count[v] = counts[v];
   h.min_dn = 0;
@@ -184,6 +200,108 @@ int OtsuAbove(const Histogram& h, int first) {
     }
   }
   return level;
+}
+
+// Opens a binary image (erodes, then dilates) with a square of side `side_px`; 1 = not.
+void Open(int side_px, cv::Mat* binary) {
+  if (side_px <= 1) return;
+  const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side_px, side_px));
+  cv::morphologyEx(*binary, *binary, cv::MORPH_OPEN, square);
+}
+
+// The binary image of `grey` above `level` (cv::threshold's THRESH_BINARY), opened.
+cv::Mat BinaryAbove(const cv::Mat& grey, int level, int opening_px) {
+  cv::Mat binary;
+  cv::threshold(grey, binary, level, 255, cv::THRESH_BINARY);
+  Open(opening_px, &binary);
+  return binary;
+}
+
+// The outer boundary of every blob of `binary`, at every level of nesting when `nested` (else
+// the outermost only), plus `offset`, in cv::findContours' order.
+std::vector<std::vector<cv::Point>> BlobBoundaries(const cv::Mat& binary, bool nested,
+                                                   cv::Point offset) {
+  std::vector<std::vector<cv::Point>> found;
+  if (!nested) {
+    cv::findContours(binary, found, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, offset);
+    return found;
+  }
+  // Two levels: blobs' outer boundaries (parent -1, at any depth of nesting) and holes.
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(binary, found, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE, offset);
+  std::vector<std::vector<cv::Point>> outer;
+  for (size_t k = 0; k < found.size(); ++k) {
+    if (hierarchy[k][3] < 0) outer.push_back(std::move(found[k]));
+  }
+  return outer;
+}
+
+// The second Otsu level's blob boundaries (nested), traced only where they can be candidates.
+// A blob of the second level lies inside one of the first (brighter pixels still; an opening
+// keeps the inclusion), and a blob at most w px wide has a minor axis (from its moments) of at
+// most 2 w - 1 px: only the boxes of the first level's blobs at least (min_diameter_px + 1) / 2
+// px wide and high can hold a candidate. The boxes are grown by a margin, overlapping ones
+// merged, and each is traced alone; a blob that comes within `exact_px` of a side cut out of the
+// region is dropped (an opening with a square of side k reads at most k px around a pixel, the
+// contour one more, so the opening there saw part of the blob's surroundings only; the blob lies
+// in another first-level blob, whose box holds it whole if it can be a candidate). What is left
+// are the blobs that tracing the whole region gives, bar ones too narrow to be candidates, in
+// its order (start points in reverse raster order). A clean frame is traced in a few
+// target-sized boxes; a cluttered one, whose tool body is one first-level blob, as a whole.
+std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
+    const cv::Mat& search, int upper, const std::vector<std::vector<cv::Point>>& primary,
+    const TargetDetectorOptions& options) {
+  const cv::Rect whole(0, 0, search.cols, search.rows);
+  const int exact_px = std::max(options.opening_px, 0) + 1;
+  const int margin_px = exact_px + 1;
+  std::vector<cv::Rect> boxes;
+  for (const std::vector<cv::Point>& contour : primary) {
+    const cv::Rect box = cv::boundingRect(contour);
+    if (std::min(box.width, box.height) < 0.5 * (options.min_diameter_px + 1.0)) continue;
+    boxes.push_back(cv::Rect(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
+                             box.height + 2 * margin_px) &
+                    whole);
+  }
+  // Overlapping boxes are traced as one: their union is traced once where a box inside another,
+  // or two boxes sharing most of their pixels, would be traced twice.
+  std::vector<cv::Rect> kept;
+  for (cv::Rect box : boxes) {
+    for (bool merged = true; merged;) {
+      merged = false;
+      for (size_t j = 0; j < kept.size(); ++j) {
+        if ((box & kept[j]).empty()) continue;
+        box |= kept[j];
+        kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(j));
+        merged = true;
+        break;
+      }
+    }
+    kept.push_back(box);
+  }
+  // Boxes over most of the region (clutter) cost more than the region traced once.
+  double kept_area_px = 0.0;
+  for (const cv::Rect& box : kept) kept_area_px += box.area();
+  if (kept_area_px > kMaxUpperBoxFraction * whole.area()) kept.assign(1, whole);
+  std::vector<std::vector<cv::Point>> out;
+  for (const cv::Rect& box : kept) {
+    const int exact_left = box.x == 0 ? 0 : box.x + exact_px;
+    const int exact_top = box.y == 0 ? 0 : box.y + exact_px;
+    const int exact_right = box.br().x == whole.width ? whole.width : box.br().x - exact_px;
+    const int exact_bottom = box.br().y == whole.height ? whole.height : box.br().y - exact_px;
+    for (std::vector<cv::Point>& contour :
+         BlobBoundaries(BinaryAbove(search(box), upper, options.opening_px), true, box.tl())) {
+      const cv::Rect r = cv::boundingRect(contour);
+      if (r.x < exact_left || r.y < exact_top || r.br().x > exact_right ||
+          r.br().y > exact_bottom) {
+        continue;
+      }
+      out.push_back(std::move(contour));
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return std::make_pair(a[0].y, a[0].x) > std::make_pair(b[0].y, b[0].x);
+  });
+  return out;
 }
 
 struct Candidate {
@@ -224,9 +342,54 @@ Ellipse CoarseEllipse(const std::vector<cv::Point>& contour) {
   return e;
 }
 
-// The inner region (the ellipse shrunk by 2 px) and the ring 2-5 px outside it, by one pass over
-// the ellipse's box: a pixel belongs to the ellipse grown by d when its centre satisfies
-// (x/(a+d))^2 + (y/(b+d))^2 <= 1 in the ellipse's axes.
+// An ellipse grown (or shrunk) by a margin, and which pixel centres it contains:
+// (u/a)^2 + (v/b)^2 <= 1 in its axes, the semi-axes never below half a pixel, so that a small
+// blob keeps an inner region.
+class GrownEllipse {
+ public:
+  GrownEllipse(const Ellipse& e, double margin_px)
+      : center_(e.center),
+        c_(std::cos(e.angle_rad)),
+        s_(std::sin(e.angle_rad)),
+        a_(std::max(e.semi_major + margin_px, 0.5)),
+        b_(std::max(e.semi_minor + margin_px, 0.5)) {}
+
+  bool Contains(int x, int y) const {
+    const double dx = x - center_.x(), dy = y - center_.y();
+    const double u = c_ * dx + s_ * dy, v = -s_ * dx + c_ * dy;
+    return (u / a_) * (u / a_) + (v / b_) * (v / b_) <= 1.0;
+  }
+
+  // The pixels of row y inside, as [first, last] within [x0, x1] (first > last: none). The
+  // chord from the row's quadratic, its ends settled by Contains() itself, so that the pixels
+  // are exactly those Contains() accepts (a chord is one interval).
+  std::pair<int, int> Span(int y, int x0, int x1) const {
+    const double dy = y - center_.y();
+    const double ia2 = 1.0 / (a_ * a_), ib2 = 1.0 / (b_ * b_);
+    const double qa = c_ * c_ * ia2 + s_ * s_ * ib2;
+    const double qb = 2.0 * c_ * s_ * dy * (ia2 - ib2);
+    const double qc = dy * dy * (s_ * s_ * ia2 + c_ * c_ * ib2) - 1.0;
+    const double disc = qb * qb - 4.0 * qa * qc;
+    const double mid = center_.x() - qb / (2.0 * qa);
+    const double half = disc > 0.0 ? std::sqrt(disc) / (2.0 * qa) : 0.0;
+    int first = std::clamp(static_cast<int>(std::ceil(mid - half)), x0, x1 + 1);
+    int last = std::clamp(static_cast<int>(std::floor(mid + half)), x0 - 1, x1);
+    if (disc <= 0.0) last = first - 1;
+    while (first > x0 && Contains(first - 1, y)) --first;
+    while (first <= last && !Contains(first, y)) ++first;
+    while (last < x1 && Contains(last + 1, y)) ++last;
+    while (last >= first && !Contains(last, y)) --last;
+    return {first, last};
+  }
+
+ private:
+  Eigen::Vector2d center_;
+  double c_, s_, a_, b_;
+};
+
+// The inner region (the ellipse shrunk by 2 px) and the ring 2-5 px outside it, row by row:
+// each is one chord (the ring two) per row of the ellipse's box, so the cost is in the pixels
+// summed, not in a test of every pixel of the box.
 void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, double* saturated) {
   *contrast = 0.0;
   *saturated = 0.0;
@@ -235,35 +398,30 @@ void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, doub
   const int y0 = std::max(0, static_cast<int>(std::floor(e.center.y() - reach)));
   const int x1 = std::min(img.cols - 1, static_cast<int>(std::ceil(e.center.x() + reach)));
   const int y1 = std::min(img.rows - 1, static_cast<int>(std::ceil(e.center.y() + reach)));
-  const double c = std::cos(e.angle_rad), s = std::sin(e.angle_rad);
-  // Semi-axes never below half a pixel, so that a small blob keeps an inner region.
-  const auto inside = [](double u, double v, double a, double b) {
-    a = std::max(a, 0.5);
-    b = std::max(b, 0.5);
-    return (u / a) * (u / a) + (v / b) * (v / b) <= 1.0;
+  const GrownEllipse inner(e, -2.0), ring_in(e, 2.0), ring_out(e, 5.0);
+  // Sums of grey levels, exact in integers.
+  const auto sum = [](const uint8_t* row, int first, int last) {
+    int64_t total = 0;
+    for (int x = first; x <= last; ++x) total += row[x];
+    return total;
   };
-  double sum_inner = 0.0, sum_ring = 0.0;
-  int num_inner = 0, num_ring = 0, num_max = 0;
+  int64_t sum_inner = 0, sum_ring = 0, num_inner = 0, num_ring = 0, num_max = 0;
   for (int y = y0; y <= y1; ++y) {
     const uint8_t* row = img.ptr<uint8_t>(y);
-    const double dy = y - e.center.y();
-    for (int x = x0; x <= x1; ++x) {
-      const double dx = x - e.center.x();
-      const double u = c * dx + s * dy, v = -s * dx + c * dy;
-      if (inside(u, v, e.semi_major - 2.0, e.semi_minor - 2.0)) {
-        sum_inner += row[x];
-        ++num_inner;
-        num_max += row[x] == 255;
-      } else if (inside(u, v, e.semi_major + 5.0, e.semi_minor + 5.0) &&
-                 !inside(u, v, e.semi_major + 2.0, e.semi_minor + 2.0)) {
-        sum_ring += row[x];
-        ++num_ring;
-      }
-    }
+    const auto [in_first, in_last] = inner.Span(y, x0, x1);
+    for (int x = in_first; x <= in_last; ++x) num_max += row[x] == 255;
+    sum_inner += sum(row, in_first, in_last);
+    num_inner += std::max(0, in_last - in_first + 1);
+    // The ring's chord is the outer chord without the chord 2 px out, which lies inside it.
+    const auto [out_first, out_last] = ring_out.Span(y, x0, x1);
+    const auto [hole_first, hole_last] = ring_in.Span(y, x0, x1);
+    sum_ring += sum(row, out_first, out_last) - sum(row, hole_first, hole_last);
+    num_ring += std::max(0, out_last - out_first + 1) - std::max(0, hole_last - hole_first + 1);
   }
   if (num_inner == 0 || num_ring == 0) return;
-  *contrast = sum_inner / num_inner - sum_ring / num_ring;
-  *saturated = static_cast<double>(num_max) / num_inner;
+  *contrast = static_cast<double>(sum_inner) / static_cast<double>(num_inner) -
+              static_cast<double>(sum_ring) / static_cast<double>(num_ring);
+  *saturated = static_cast<double>(num_max) / static_cast<double>(num_inner);
 }
 
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ProfilesAlong(const Ellipse& e,
@@ -459,44 +617,30 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     out.status = NotFound(os.str());
     return out;
   }
-  // Binary images, the primary one first: Otsu's (or the adaptive) threshold, then, for Otsu
-  // with threshold_levels 2, Otsu's split of the bright class (a disk straight on clutter as
+  // Blobs of the primary binary image (Otsu's or the adaptive threshold) and, for Otsu with
+  // threshold_levels 2, of Otsu's split of the bright class (a disk straight on clutter as
   // bright as the first level merges with it there, not at the second).
-  std::vector<cv::Mat> binaries(1);
-  if (options.threshold == ThresholdMethod::kOtsu) {
-    const int level = OtsuAbove(histogram, -1);
-    cv::threshold(search, binaries[0], level, 255, cv::THRESH_BINARY);
-    if (options.threshold_levels > 1) {
-      const int upper = OtsuAbove(histogram, level);
-      if (upper > level + options.min_contrast_dn && upper < max_dn) {
-        binaries.emplace_back();
-        cv::threshold(search, binaries[1], upper, 255, cv::THRESH_BINARY);
-      }
-    }
-  } else {
-    cv::adaptiveThreshold(search, binaries[0], 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
-                          options.adaptive_block_px, -options.adaptive_offset_dn);
-  }
-  if (options.opening_px > 1) {
-    const cv::Mat square =
-        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(options.opening_px, options.opening_px));
-    for (cv::Mat& binary : binaries) cv::morphologyEx(binary, binary, cv::MORPH_OPEN, square);
-  }
   std::vector<std::vector<cv::Point>> contours;
-  std::vector<int> contour_level;
-  for (size_t level = 0; level < binaries.size(); ++level) {
-    std::vector<std::vector<cv::Point>> found;
-    std::vector<cv::Vec4i> hierarchy;
-    if (options.nested_blobs) {
-      // Two levels: blobs' outer boundaries (parent -1, at any depth of nesting) and holes.
-      cv::findContours(binaries[level], found, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
-    } else {
-      cv::findContours(binaries[level], found, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    }
-    for (size_t k = 0; k < found.size(); ++k) {
-      if (options.nested_blobs && hierarchy[k][3] >= 0) continue;  // a hole
-      contours.push_back(std::move(found[k]));
-      contour_level.push_back(static_cast<int>(level));
+  const int level = OtsuAbove(histogram, -1);
+  if (options.threshold == ThresholdMethod::kOtsu) {
+    contours = BlobBoundaries(BinaryAbove(search, level, options.opening_px), options.nested_blobs,
+                              cv::Point(0, 0));
+  } else {
+    cv::Mat binary;
+    cv::adaptiveThreshold(search, binary, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
+                          options.adaptive_block_px, -options.adaptive_offset_dn);
+    Open(options.opening_px, &binary);
+    contours = BlobBoundaries(binary, options.nested_blobs, cv::Point(0, 0));
+  }
+  const size_t num_primary_contours = contours.size();
+  if (options.threshold == ThresholdMethod::kOtsu && options.threshold_levels > 1) {
+    const int upper = OtsuAbove(histogram, level);
+    if (upper > level + options.min_contrast_dn && upper < max_dn) {
+      std::vector<std::vector<cv::Point>> upper_contours =
+          options.nested_blobs ? UpperLevelBoundaries(search, upper, contours, options)
+                               : BlobBoundaries(BinaryAbove(search, upper, options.opening_px),
+                                                false, cv::Point(0, 0));
+      for (auto& contour : upper_contours) contours.push_back(std::move(contour));
     }
   }
 
@@ -513,7 +657,8 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     c.coarse = CoarseEllipse(contour);
     c.coarse.center += Eigen::Vector2d(region_in_work.x, region_in_work.y);
     const double a = c.coarse.semi_major, b = c.coarse.semi_minor;
-    if (contour_level[k] > 0) {
+    const bool primary = k < num_primary_contours;
+    if (!primary) {
       // The same blob as a primary candidate (similar centre and size) is that candidate.
       bool duplicate = false;
       for (size_t m = 0; m < num_primary && !duplicate; ++m) {
@@ -582,7 +727,7 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       }
     }
     candidates.push_back(c);
-    if (contour_level[k] == 0) num_primary = candidates.size();
+    if (primary) num_primary = candidates.size();
   }
   // Stable: equal areas keep the contour order, so the order does not depend on the sort.
   std::stable_sort(candidates.begin(), candidates.end(),
