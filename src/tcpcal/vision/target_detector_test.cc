@@ -369,5 +369,35 @@ TEST(TargetDetectorTest, DiskOnAPlateInsideClutterIsACandidate) {
   EXPECT_GE(screws, 8);       // most of the 16 screw heads
 }
 
+// A bright disk overlapping a less bright part: one blob at the first Otsu level, two at the
+// second, which is traced in the box of the first level's blob only (it covers a small part of
+// the image). The disk is found there, whole, at its true centre.
+TEST(TargetDetectorTest, DiskMergedAtTheFirstLevelIsFoundAtTheSecond) {
+  constexpr int kScale = 8;  // rendered at 8x and averaged down: exact area coverage
+  const Eigen::Vector2d centre_px(230.3, 150.6);
+  const double radius_px = 25.0;
+  cv::Mat fine(300 * kScale, 400 * kScale, CV_8UC1, cv::Scalar(20));
+  cv::rectangle(fine, cv::Rect(100 * kScale, 100 * kScale, 120 * kScale, 100 * kScale),
+                cv::Scalar(120), cv::FILLED);
+  // Pixel centres are integers: coarse x is fine (x + 0.5) kScale - 0.5.
+  cv::circle(fine,
+             cv::Point(static_cast<int>(std::lround(((centre_px.x() + 0.5) * kScale - 0.5) * 16)),
+                       static_cast<int>(std::lround(((centre_px.y() + 0.5) * kScale - 0.5) * 16))),
+             static_cast<int>(std::lround(radius_px * kScale * 16)), cv::Scalar(230), cv::FILLED,
+             cv::LINE_8, 4);
+  cv::Mat image;
+  cv::resize(fine, image, cv::Size(400, 300), 0, 0, cv::INTER_AREA);
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 0.7);
+
+  TargetDetectorOptions one_level;
+  one_level.threshold_levels = 1;
+  const TargetSearch first = SearchCircularTargets(image, nullptr, one_level);
+  EXPECT_TRUE(first.targets.empty()) << "the first level alone sees one merged blob";
+  const TargetSearch both = SearchCircularTargets(image, nullptr, {});
+  ASSERT_EQ(both.targets.size(), 1u) << both.status.ToString();
+  EXPECT_LT((both.targets[0].center_px - centre_px).norm(), 0.05);
+  EXPECT_NEAR(both.targets[0].ellipse.semi_major, radius_px, 0.1);
+}
+
 }  // namespace
 }  // namespace tcpcal
