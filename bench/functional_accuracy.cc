@@ -63,9 +63,49 @@ std::string FormatSetting(const Setting& s) {
   return buffer;
 }
 
+// The TCP that minimises the tip's wander RMS over the reorientations about it (what a perfect
+// calibration of this robot at this work point would give): Gauss-Newton on the stacked
+// deviations from the mean, central differences, from `initial`.
+std::optional<Eigen::Vector3d> WanderOptimalTcp(const SimulatedController& robot,
+                                                const Rigid3& start, const Joints& seed_q,
+                                                const Rigid3& gt_tool,
+                                                const VerificationTrajectoryOptions& reorient,
+                                                Eigen::Vector3d tcp_mm) {
+  constexpr double kStepMm = 1e-3;
+  const auto deviations = [&](const Eigen::Vector3d& t) -> std::optional<Eigen::VectorXd> {
+    const StatusOr<TipWander> w =
+        SimulateTipWander(robot, start, seed_q, Rigid3::Translation(t), gt_tool, reorient);
+    if (!w.ok()) return std::nullopt;
+    Eigen::VectorXd d(3 * w->poses.size());
+    for (size_t j = 0; j < w->poses.size(); ++j)
+      d.segment<3>(3 * j) = w->poses[j].deviation_in_sensor_mm;
+    return d;
+  };
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    const std::optional<Eigen::VectorXd> r = deviations(tcp_mm);
+    if (!r) return std::nullopt;
+    Eigen::MatrixXd j(r->size(), 3);
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Vector3d step = Eigen::Vector3d::Zero();
+      step(c) = kStepMm;
+      const std::optional<Eigen::VectorXd> plus = deviations(tcp_mm + step);
+      const std::optional<Eigen::VectorXd> minus = deviations(tcp_mm - step);
+      if (!plus || !minus) return std::nullopt;
+      j.col(c) = (*plus - *minus) / (2.0 * kStepMm);
+    }
+    const Eigen::Vector3d delta = -(j.transpose() * j).ldlt().solve(j.transpose() * *r);
+    tcp_mm += delta;
+    if (delta.norm() < 1e-7) break;
+  }
+  return tcp_mm;
+}
+
 struct Trial {
   std::optional<Figures> truth;  // the physical TCP
   std::optional<Figures> method[3];
+  std::optional<Eigen::Vector3d> wander_optimal_tcp_mm;  // at the calibration region
+  std::optional<TcpEstimate> ml;
+  Eigen::Vector3d gt_tcp_mm = Eigen::Vector3d::Zero();
 };
 
 Trial RunTrial(const Setting& setting, std::uint64_t seed) {
@@ -119,6 +159,10 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
                    .max_b_mm = b->max_mm};
   };
   t.truth = figures(gt_tool.translation);
+  t.gt_tcp_mm = gt_tool.translation;
+  t.wander_optimal_tcp_mm = WanderOptimalTcp(robot, start_a, ds->cell.start_q_serial, gt_tool,
+                                             reorient, gt_tool.translation);
+  if (results[2].estimate.ok()) t.ml = *results[2].estimate;
   for (int m = 0; m < 3; ++m) {
     if (!results[m].estimate.ok()) continue;
     t.method[m] = figures(results[m].estimate->tcp_in_flange);
@@ -136,17 +180,49 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
   return t;
 }
 
+// One robot: the physical and the wander-optimal TCP, and ml's TCP with its sigma against them.
+int PrintOne(const Setting& s, std::uint64_t seed) {
+  const Trial t = RunTrial(s, seed);
+  if (!t.ml || !t.wander_optimal_tcp_mm) return 1;
+  const Eigen::Vector3d& o = *t.wander_optimal_tcp_mm;
+  const Eigen::Vector3d d = t.ml->tcp_in_flange - o;
+  std::printf("seed %llu, kinematic errors %s\n", static_cast<unsigned long long>(seed),
+              FormatSetting(s).c_str());
+  std::printf("physical TCP       [%.4f, %.4f, %.4f] mm, wander RMS %.4f mm\n", t.gt_tcp_mm.x(),
+              t.gt_tcp_mm.y(), t.gt_tcp_mm.z(), t.truth ? t.truth->rms_a_mm : 0.0);
+  std::printf("wander-optimal TCP [%.4f, %.4f, %.4f] mm\n", o.x(), o.y(), o.z());
+  std::printf(
+      "ml TCP             [%.4f, %.4f, %.4f] +- [%.4f, %.4f, %.4f] mm, 95 %% radius %.4f mm, "
+      "wander RMS %.4f mm\n",
+      t.ml->tcp_in_flange.x(), t.ml->tcp_in_flange.y(), t.ml->tcp_in_flange.z(),
+      t.ml->tcp_sigma_mm.x(), t.ml->tcp_sigma_mm.y(), t.ml->tcp_sigma_mm.z(),
+      t.ml->tcp_95_radius_mm, t.method[2] ? t.method[2]->rms_a_mm : 0.0);
+  std::printf("ml - wander-optimal [%.4f, %.4f, %.4f] mm = [%.2f, %.2f, %.2f] sigma, |d| %.4f mm\n",
+              d.x(), d.y(), d.z(), d.x() / t.ml->tcp_sigma_mm.x(), d.y() / t.ml->tcp_sigma_mm.y(),
+              d.z() / t.ml->tcp_sigma_mm.z(), d.norm());
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   int trials = 100;
+  std::optional<std::uint64_t> one_seed;
+  Setting one_setting{0.3, 0.03};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--trials" && i + 1 < argc) {
       trials = std::atoi(argv[++i]);
+    } else if (arg == "--seed" && i + 1 < argc) {
+      one_seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (arg == "--kinematic-errors" && i + 2 < argc) {
+      one_setting.length_mm = std::atof(argv[++i]);
+      one_setting.angle_deg = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--trials N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--trials N] [--seed S [--kinematic-errors MM DEG]]\n",
+                   argv[0]);
       return 2;
     }
   }
+  if (one_seed) return PrintOne(one_setting, *one_seed);
   if (trials < 1) return 2;
   const Setting settings[] = {{0.0, 0.0}, {0.1, 0.01}, {0.3, 0.03}, {1.0, 0.1}};
   std::printf(
@@ -156,9 +232,11 @@ int Main(int argc, char** argv) {
   std::printf(
       "| kinematic errors | TCP from | solved | distance to physical TCP | wander RMS | wander "
       "max | wander RMS 300 mm away | wander max 300 mm away | wanders less than the physical "
-      "TCP (here / 300 mm away) | misfit flagged (p < 0.001; p < 0.01) | 3-D fit residual RMS | "
-      "residual / wander RMS | within 1.5 x (all; flagged) |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "TCP (here / 300 mm away) | misfit flagged (ml: its test at 1 %%; the total chi2 alone at p "
+      "< 0.01) | 3-D fit residual RMS | "
+      "residual / wander RMS | within 1.5 x (all; flagged) | wander-optimal TCP within the 95 %% "
+      "radius (ml) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::uint64_t first_seed = 1;
   for (const Setting& s : settings) {
     std::vector<Trial> all;
@@ -167,7 +245,7 @@ int Main(int argc, char** argv) {
     for (int m = -1; m < 3; ++m) {
       std::vector<double> distance, rms_a, max_a, rms_b, max_b, residual, ratio;
       int within = 0, flagged_within = 0, flagged_1 = 0;
-      int better_a = 0, better_b = 0, flagged = 0, compared = 0;
+      int better_a = 0, better_b = 0, flagged = 0, compared = 0, covered = 0, optimal = 0;
       for (const Trial& t : all) {
         const std::optional<Figures>& f = m < 0 ? t.truth : t.method[m];
         if (!f) continue;
@@ -183,6 +261,12 @@ int Main(int argc, char** argv) {
         within += close ? 1 : 0;
         flagged_within += close && f->flagged ? 1 : 0;
         flagged_1 += f->flagged_at_1_percent ? 1 : 0;
+        if (m == 2 && t.ml && t.wander_optimal_tcp_mm) {
+          ++optimal;
+          covered +=
+              (t.ml->tcp_in_flange - *t.wander_optimal_tcp_mm).norm() <= t.ml->tcp_95_radius_mm ? 1
+                                                                                                : 0;
+        }
         if (m >= 0 && t.truth) {
           ++compared;
           better_a += f->rms_a_mm < t.truth->rms_a_mm ? 1 : 0;
@@ -195,11 +279,16 @@ int Main(int argc, char** argv) {
                   setting.c_str(), m < 0 ? "physical TCP" : TcpMethodName(kMethods[m]), n, trials,
                   Median(distance), Median(rms_a), Median(max_a), Median(rms_b), Median(max_b));
       if (m < 0) {
-        std::printf("- | - | - | - | - |\n");
+        std::printf("- | - | - | - | - | - |\n");
       } else {
-        std::printf("%d / %d, %d / %d | %d / %d; %d / %d | %.4f mm | %.3f | %d / %d; %d / %d |\n",
+        std::printf("%d / %d, %d / %d | %d / %d; %d / %d | %.4f mm | %.3f | %d / %d; %d / %d | ",
                     better_a, compared, better_b, compared, flagged, n, flagged_1, n,
                     Median(residual), Median(ratio), within, n, flagged_within, flagged);
+        if (m == 2) {
+          std::printf("%d / %d |\n", covered, optimal);
+        } else {
+          std::printf("- |\n");
+        }
       }
     }
     std::fflush(stdout);

@@ -245,37 +245,58 @@ Status CheckPointSpread(const std::vector<PointSample>& points, const NoiseModel
   return Status::Ok();
 }
 
-// The final misfit test: the residuals against the noise model (chi2/dof at p < 1e-3). When they
-// exceed it, the warning gives the factor and the likely causes, and the covariance is inflated
-// by chi2/dof when options ask (the sigma the observed scatter supports).
+// The final misfit test (misfit_statistics.h) on the fit's total chi2 and the used poses' points.
+// When it fails, the warning gives the factor and the likely causes, and the covariance is
+// inflated by chi2/dof (at least 1) when options ask: the sigma the observed scatter supports.
 void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& covariance,
-                      TcpEstimate* estimate) {
+                      const std::vector<PointSample>& used_points, const CellAndTcp& at,
+                      const NoiseModel& noise, TcpEstimate* estimate) {
   if (estimate->dof <= 0) return;
-  const double cdf = ChiSquareCdf(estimate->chi2, estimate->dof);
+  const MisfitTest test = TestMisfit(estimate->chi2, estimate->dof, used_points, at,
+                                     estimate->sensor_from_base_fixed, noise, options.misfit);
   const double ratio = estimate->chi2 / estimate->dof;
   const double factor = std::sqrt(ratio);
-  if (cdf > 1.0 - kMisfitProbability) {
-    estimate->misfit_factor = factor;
+  if (test.failed) {
+    const RotationTrendScore& trend = test.rotation_trend;
+    estimate->misfit_factor = std::max(factor, 1.0);
     std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " +
                     FormatSignificant(factor) + " (chi2 " + FormatSignificant(estimate->chi2, 4) +
-                    " for " + std::to_string(estimate->dof) + " dof, p < " +
-                    FormatSignificant(kMisfitProbability) +
-                    "): the robot's kinematic model is off (its error is systematic: every "
-                    "pose's residual grows alike), or the noise model (pixel noise, robot "
-                    "repeatability) is set too low";
+                    " for " + std::to_string(estimate->dof) +
+                    " dof, p = " + FormatSignificant(test.p_value, 2);
+    if (trend.dof > 0) {
+      w += "; their trend with the pose's rotation chi2 " + FormatSignificant(trend.chi2, 3) +
+           " for " + std::to_string(trend.dof) + " dof, p = " + FormatSignificant(trend.p_value, 2);
+    }
+    w += "; test at " + FormatSignificant(100.0 * test.significance) +
+         " %): the robot's kinematic model is off (its error is systematic: the residuals grow "
+         "with the pose's rotation), or the noise model (pixel noise, robot repeatability) is set "
+         "too low";
     if (options.inflate_covariance_on_misfit) {
-      estimate->SetCovariance(covariance * ratio);
+      estimate->SetCovariance(covariance * std::max(ratio, 1.0));
       w += "; the reported sigmas are inflated by that factor, to the scatter the residuals show";
     } else {
       w += "; the reported sigmas assume the noise model and are likely too small by that factor";
     }
     estimate->warnings.push_back(w);
-  } else if (cdf < kMisfitProbability) {
+  } else if (test.too_small) {
     estimate->warnings.push_back(
         "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
         FormatSignificant(factor) +
         "): the reported sigmas are likely pessimistic by about that factor");
   }
+}
+
+// The points of the poses marked used (by id: init_points may lack poses that did not
+// triangulate).
+std::vector<PointSample> PointsOf(const std::vector<PointSample>& init_points,
+                                  const std::vector<std::string>& ids,
+                                  const std::vector<bool>& used) {
+  std::vector<PointSample> out;
+  for (const PointSample& p : init_points) {
+    const auto it = std::find(ids.begin(), ids.end(), p.id);
+    if (it != ids.end() && used[it - ids.begin()]) out.push_back(p);
+  }
+  return out;
 }
 
 template <class Traits>
@@ -355,7 +376,32 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
              return AnalyzeObservability(poses, current.sensor_from_base, current.tcp_in_flange,
                                          known, options.observability)
                  .status();
-           }});
+           },
+       // A trend that one pose makes is that pose's (an outlier in a tilt looks like a trend):
+       // systematic only when the trend also fails without the worst-fitting pose.
+       .systematic = [&](const std::vector<bool>& used) -> std::string {
+         const double level = 0.5 * options.misfit.significance;
+         const RotationTrendScore trend =
+             ScoreRotationTrend(PointsOf(init_points, ids, used), current, known, noise);
+         if (trend.dof == 0 || trend.p_value >= level) return "";
+         std::vector<bool> rest = used;
+         int worst = -1;
+         double worst_chi2 = -1.0;
+         for (size_t i = 0; i < used.size(); ++i) {
+           if (!used[i]) continue;
+           const double chi2 = solver.Fit(static_cast<int>(i), current).chi2;
+           if (worst < 0 || !(chi2 <= worst_chi2)) worst = static_cast<int>(i), worst_chi2 = chi2;
+         }
+         if (worst >= 0) rest[worst] = false;
+         const RotationTrendScore without =
+             ScoreRotationTrend(PointsOf(init_points, ids, rest), current, known, noise);
+         if (without.dof == 0 || without.p_value >= level) return "";
+         return "the residuals grow with the pose's rotation (chi2 " +
+                FormatSignificant(trend.chi2, 3) + " for " + std::to_string(trend.dof) +
+                " dof, p = " + FormatSignificant(trend.p_value, 2) +
+                "), a systematic error (the robot's kinematic model) that a finer per-pose test "
+                "would mistake for bad tilts";
+       }});
   if (!rejected_or.ok()) return rejected_or.status();
   const std::vector<bool>& used = rejected_or->used;
   std::vector<std::string> rejected = start.excluded_ids;
@@ -380,23 +426,15 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   estimate.warnings = start.warnings;
   for (const std::string& w : rejected_or->Warnings()) estimate.warnings.push_back(w);
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
-  AddMisfitVerdict(options, *cov, &estimate);
-  if (estimate.misfit_factor > 0.0) {
-    std::vector<PointSample> used_points;
-    for (const PointSample& p : init_points) {
-      if (std::find(estimate.poses_used.begin(), estimate.poses_used.end(), p.id) !=
-          estimate.poses_used.end()) {
-        used_points.push_back(p);
-      }
-    }
-    if (!used_points.empty()) {
-      estimate.predicted_wander_mm =
-          PredictTipWanderMm(used_points, estimate.sensor_from_base, estimate.tcp_in_flange);
-      estimate.warnings.back() +=
-          "; predicted tip wander " + FormatSignificant(*estimate.predicted_wander_mm, 3) +
-          " mm RMS when the controller reorients about this TCP (the fit's 3-D residual; a "
-          "verification run measures it)";
-    }
+  const std::vector<PointSample> used_points = PointsOf(init_points, ids, used);
+  AddMisfitVerdict(options, *cov, used_points, current, noise, &estimate);
+  if (estimate.misfit_factor > 0.0 && !used_points.empty()) {
+    estimate.predicted_wander_mm =
+        PredictTipWanderMm(used_points, estimate.sensor_from_base, estimate.tcp_in_flange);
+    estimate.warnings.back() +=
+        "; predicted tip wander " + FormatSignificant(*estimate.predicted_wander_mm, 3) +
+        " mm RMS when the controller reorients about this TCP (the fit's 3-D residual; a "
+        "verification run measures it)";
   }
   return estimate;
 }
@@ -426,6 +464,7 @@ void MaximumLikelihoodOptions::Check() const {
   observability.Check();
   linear.Check();
   robust_start.Check();
+  misfit.Check();
 }
 
 StatusOr<TcpEstimate> EstimateTcpMaximumLikelihood(const StereoRig& rig,

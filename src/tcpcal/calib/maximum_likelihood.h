@@ -23,6 +23,7 @@
 
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/linear_method.h"
+#include "tcpcal/calib/misfit_statistics.h"
 #include "tcpcal/calib/observability.h"
 #include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_estimate.h"
@@ -61,22 +62,21 @@ struct MaximumLikelihoodOptions {
   std::optional<CellAndTcp> initial;
   ObservabilityOptions observability;
   LinearMethodOptions linear;
+  // The final misfit test (misfit_statistics.h): the total chi2 and the residuals' trend with the
+  // pose's rotation, at this significance. Its trend statistic also runs after the first solve:
+  // when it fails there, the outlier test looks only for gross outliers (outlier_rejection.h).
+  MisfitTestOptions misfit;
   // The outlier test is scaled by the residuals' own chi-square scale (outlier_rejection.h).
-  // When the final residuals exceed the noise model (chi2/dof, p < kMisfitProbability), multiply
-  // the covariance by chi2/dof: the sigma the observed scatter supports (the residuals of a
-  // robot whose kinematic model is off are systematic and inflate every pose alike; the model's
-  // sigma would then claim an accuracy the data contradict). false: keep the model's sigma.
+  // When the final misfit test fails, multiply the covariance by chi2/dof (at least 1): the sigma
+  // the observed scatter supports (the residuals of a robot whose kinematic model is off are
+  // systematic and inflate every pose alike; the model's sigma would then claim an accuracy the
+  // data contradict). false: keep the model's sigma.
   bool inflate_covariance_on_misfit = true;
   // Gross outliers among the poses found and left out before the first estimate (robust_start.h)
   // when sensor_from_base is unknown and no initial values are given.
   RobustStartOptions robust_start;
   void Check() const;
 };
-
-// The significance of the final misfit test, and the start of its warning (which the callers
-// may look for).
-inline constexpr double kMisfitProbability = 1e-3;
-inline constexpr const char* kResidualsExceedNoiseModel = "the residuals exceed the noise model";
 
 StatusOr<TcpEstimate> EstimateTcpMaximumLikelihood(const StereoRig& rig,
                                                    const std::vector<PixelSample>& pixels,

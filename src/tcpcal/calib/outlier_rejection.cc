@@ -81,6 +81,7 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
   for (size_t i = 0; i < options.excluded.size(); ++i) out.used[i] = !options.excluded[i];
   Status s = callbacks.solve(out.used, options.reject_outliers);
   if (!s.ok()) return s;
+  bool checked_systematic = false;
   while (options.reject_outliers) {
     Tested worst;
     int n_used = 0;
@@ -104,6 +105,12 @@ StatusOr<OutlierRejection> SolveRejectingOutliers(const std::vector<std::string>
           " x the noise model over the bulk of the poses, a systematic error (the robot's "
           "kinematic model, or a noise model set too low) that a finer per-pose test would "
           "mistake for bad poses";
+    }
+    if (out.verdicts.empty() && out.not_tested.empty() && !checked_systematic &&
+        callbacks.systematic) {
+      checked_systematic = true;
+      const std::string why = callbacks.systematic(out.used);
+      if (!why.empty()) out.not_tested = "the poses were tested only for gross outliers: " + why;
     }
     const double leniency = out.not_tested.empty() ? 1.0 : options.inflated_threshold_factor;
     if (std::isfinite(worst.fit.chi2)) {

@@ -86,6 +86,11 @@ struct OutlierRejectionCallbacks {
   // Whether the poses marked used still determine the estimate, judged at the current one: ok,
   // or why not with the fix (kDegenerate).
   std::function<Status(const std::vector<bool>& used)> observable;
+  // Optional: at the first solve, before any rejection, why the residuals of the used poses
+  // show a systematic error (e.g. one that grows with the pose's rotation, misfit_statistics.h), or
+  // "" when they do not. A systematic error makes the test look only for gross outliers, as an
+  // inflated scale does (max_scale2_to_test).
+  std::function<std::string(const std::vector<bool>& used)> systematic;
 };
 
 // A pose that failed the outlier test.

@@ -30,6 +30,9 @@ struct FakeSolver {
     return Status::Ok();
   };
   std::function<void(FakeSolver*)> refit;
+  // What the systematic-error check answers (asked once, at the first solve).
+  std::string systematic_error;
+  int systematic_checks = 0;
   int fail_on_solve = -1;  // index of a solve that fails
 
   OutlierRejectionCallbacks Callbacks() {
@@ -46,6 +49,11 @@ struct FakeSolver {
                 [this](const std::vector<bool>& used) {
                   observability_checks.push_back(used);
                   return observable(used);
+                },
+            .systematic =
+                [this](const std::vector<bool>&) {
+                  ++systematic_checks;
+                  return systematic_error;
                 }};
   }
 };
@@ -91,6 +99,32 @@ TEST(OutlierRejection, RejectsTheWorstOneAtATimeThenSolvesPlainly) {
   EXPECT_EQ(r->Warnings()[0],
             "rejected pose p2 as an outlier: chi2 500 > 18.47 (dof 4, p < 0.001), RMS residual "
             "2.5 px");
+}
+
+// A systematic error the solver sees at the first solve (e.g. residuals that grow with the
+// pose's rotation) makes the test look only for gross outliers: a pose 5 x the threshold is
+// kept, one 200 x beyond it is still rejected; the check is asked once.
+TEST(OutlierRejection, ASystematicErrorAtTheFirstSolveLeavesOnlyGrossOutliersToReject) {
+  FakeSolver fake;
+  fake.fits.assign(8, Good());
+  fake.fits[2] = {5000.0, 4, 25.0};
+  fake.fits[5] = {90.0, 4, 1.2};
+  fake.systematic_error = "the residuals grow with the pose's rotation";
+  const StatusOr<OutlierRejection> r =
+      SolveRejectingOutliers(Ids(8), OutlierRejectionOptions{}, fake.Callbacks());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_THAT(r->RejectedIds(), ElementsAre("p2"));
+  EXPECT_TRUE(r->used[5]);
+  EXPECT_EQ(fake.systematic_checks, 1);
+  EXPECT_EQ(r->not_tested,
+            "the poses were tested only for gross outliers: the residuals grow with the pose's "
+            "rotation");
+  // Without it both are rejected.
+  FakeSolver plain;
+  plain.fits = fake.fits;
+  EXPECT_THAT(
+      SolveRejectingOutliers(Ids(8), OutlierRejectionOptions{}, plain.Callbacks())->RejectedIds(),
+      ElementsAre("p2", "p5"));
 }
 
 // A noise model set ten times too low (or a robot whose kinematic model is off) inflates every

@@ -16,7 +16,7 @@ namespace {
 
 using testing::PaperRig;
 
-NoiseModel Noise() {
+NoiseModel StartNoise() {
   NoiseModel noise;
   noise.sigma_px = 0.05;
   noise.robot_sigma_mm = 0.02;
@@ -26,7 +26,7 @@ NoiseModel Noise() {
 
 SyntheticScene PixelScene(uint64_t seed) {
   SyntheticSceneOptions o;
-  o.noise = Noise();
+  o.noise = StartNoise();
   o.seed = seed;
   return SimulateTcpScene(PaperDesign(), o, &PaperRig());
 }
@@ -51,10 +51,11 @@ TEST(RobustStartTest, GrossOutliersAreNamedAndTheMlResultIsTheCleanOne) {
     // The clean result on the same 9 good poses is the reference.
     std::vector<PixelSample> good;
     for (int i : {0, 1, 3, 4, 5, 6, 8, 9, 11}) good.push_back(scene.pixels[i]);
-    const StatusOr<TcpEstimate> clean = EstimateTcpMaximumLikelihood(PaperRig(), good, Noise());
+    const StatusOr<TcpEstimate> clean =
+        EstimateTcpMaximumLikelihood(PaperRig(), good, StartNoise());
     ASSERT_TRUE(clean.ok()) << clean.status().ToString();
 
-    const StatusOr<TcpEstimate> ml = EstimateTcpMaximumLikelihood(PaperRig(), bad, Noise());
+    const StatusOr<TcpEstimate> ml = EstimateTcpMaximumLikelihood(PaperRig(), bad, StartNoise());
     ASSERT_TRUE(ml.ok()) << ml.status().ToString();
     EXPECT_THAT(ml->rejected_poses,
                 ::testing::UnorderedElementsAre(bad[2].id, bad[7].id, bad[10].id));
@@ -79,7 +80,7 @@ TEST(RobustStartTest, CleanDataLosesAGoodPoseInFewerThanOnePercentOfRuns) {
     points.resize(9 + seed % 4);
     std::vector<std::string> ids;
     for (const PointSample& p : points) ids.push_back(p.id);
-    const RobustStart start = FindRobustStart(ids, points, Noise(), {});
+    const RobustStart start = FindRobustStart(ids, points, StartNoise(), {});
     ASSERT_TRUE(start.ran) << start.why_not;
     runs_with_exclusions += start.excluded_ids.empty() ? 0 : 1;
   }
@@ -93,14 +94,15 @@ TEST(RobustStartTest, WithoutItTheOutliersBreakTheSolve) {
   Corrupt(&bad);
   MaximumLikelihoodOptions options;
   options.robust_start.enabled = false;
-  const StatusOr<TcpEstimate> ml = EstimateTcpMaximumLikelihood(PaperRig(), bad, Noise(), options);
+  const StatusOr<TcpEstimate> ml =
+      EstimateTcpMaximumLikelihood(PaperRig(), bad, StartNoise(), options);
   const bool broken = !ml.ok() || (ml->tcp_in_flange - scene.gt_tcp_in_flange).norm() >
                                       10.0 * ml->tcp_sigma_mm.norm();
   EXPECT_TRUE(broken) << "the corrupted poses no longer break the plain start";
   // The linear method, which has no outlier test of its own, is pulled off by them.
   LinearMethodOptions linear_off;
   linear_off.robust_start.enabled = false;
-  const StatusOr<TcpEstimate> linear = EstimateTcpLinear(PaperRig(), bad, Noise(), linear_off);
+  const StatusOr<TcpEstimate> linear = EstimateTcpLinear(PaperRig(), bad, StartNoise(), linear_off);
   EXPECT_TRUE(!linear.ok() || (linear->tcp_in_flange - scene.gt_tcp_in_flange).norm() > 5.0);
 }
 
@@ -109,9 +111,9 @@ TEST(RobustStartTest, CleanDataExcludesNothingAndKeepsTheResult) {
   MaximumLikelihoodOptions off;
   off.robust_start.enabled = false;
   const StatusOr<TcpEstimate> with =
-      EstimateTcpMaximumLikelihood(PaperRig(), scene.pixels, Noise());
+      EstimateTcpMaximumLikelihood(PaperRig(), scene.pixels, StartNoise());
   const StatusOr<TcpEstimate> without =
-      EstimateTcpMaximumLikelihood(PaperRig(), scene.pixels, Noise(), off);
+      EstimateTcpMaximumLikelihood(PaperRig(), scene.pixels, StartNoise(), off);
   ASSERT_TRUE(with.ok() && without.ok());
   EXPECT_TRUE(with->rejected_poses.empty());
   EXPECT_LT((with->tcp_in_flange - without->tcp_in_flange).norm(), 1e-6);
@@ -123,7 +125,7 @@ TEST(RobustStartTest, AnExclusionThatLeavesTheDesignUnobservableSaysSo) {
   const SyntheticScene scene = PixelScene(4);
   std::vector<PixelSample> bad = scene.pixels;
   for (int i : {6, 7, 8, 9, 10}) bad[i].base_from_flange.translation.y() += 150.0 + 40.0 * i;
-  const StatusOr<TcpEstimate> ml = EstimateTcpMaximumLikelihood(PaperRig(), bad, Noise());
+  const StatusOr<TcpEstimate> ml = EstimateTcpMaximumLikelihood(PaperRig(), bad, StartNoise());
   ASSERT_FALSE(ml.ok());
   EXPECT_EQ(ml.status().code(), StatusCode::kDegenerate) << ml.status().ToString();
   EXPECT_THAT(ml.status().message(), ::testing::HasSubstr("gross outliers"))
@@ -136,7 +138,7 @@ TEST(RobustStartTest, TooFewPosesSkipTheStart) {
   points.resize(7);
   std::vector<std::string> ids;
   for (const PointSample& p : points) ids.push_back(p.id);
-  const RobustStart start = FindRobustStart(ids, points, Noise(), {});
+  const RobustStart start = FindRobustStart(ids, points, StartNoise(), {});
   EXPECT_FALSE(start.ran);
   EXPECT_THAT(start.why_not, ::testing::HasSubstr("only 7 poses"));
 }
@@ -163,8 +165,8 @@ TEST(RobustStartTest, TheClosedFormMethodsExcludeTheGrossOutliersToo) {
     for (const TcpMethod method : {TcpMethod::kLinear, TcpMethod::kPaper}) {
       SCOPED_TRACE(TcpMethodName(method));
       const auto solve = [&](const std::vector<PixelSample>& pixels) {
-        return method == TcpMethod::kLinear ? EstimateTcpLinear(PaperRig(), pixels, Noise())
-                                            : EstimateTcpPaper(PaperRig(), pixels, Noise());
+        return method == TcpMethod::kLinear ? EstimateTcpLinear(PaperRig(), pixels, StartNoise())
+                                            : EstimateTcpPaper(PaperRig(), pixels, StartNoise());
       };
       const StatusOr<TcpEstimate> clean = solve(good);
       const StatusOr<TcpEstimate> robust = solve(bad);
@@ -190,8 +192,8 @@ TEST(RobustStartTest, ReCalibrationWithAKnownCellExcludesTheGrossOutliers) {
   Corrupt(&bad);
   const KnownCell cell{scene.gt_sensor_from_base, {}};
   const StatusOr<TcpEstimate> clean =
-      RecalibrateTcp(PaperRig(), GoodPoses(scene.pixels), cell, Noise());
-  const StatusOr<TcpEstimate> robust = RecalibrateTcp(PaperRig(), bad, cell, Noise());
+      RecalibrateTcp(PaperRig(), GoodPoses(scene.pixels), cell, StartNoise());
+  const StatusOr<TcpEstimate> robust = RecalibrateTcp(PaperRig(), bad, cell, StartNoise());
   ASSERT_TRUE(clean.ok()) << clean.status().ToString();
   ASSERT_TRUE(robust.ok()) << robust.status().ToString();
   EXPECT_THAT(robust->rejected_poses,
@@ -203,7 +205,7 @@ TEST(RobustStartTest, ReCalibrationWithAKnownCellExcludesTheGrossOutliers) {
   // Three tilts, one of them 200 mm off: the two that agree outvote it.
   std::vector<PixelSample> three = {scene.pixels[6], scene.pixels[8], scene.pixels[9]};
   three[1].base_from_flange.translation.x() += 200.0;
-  const StatusOr<TcpEstimate> small = RecalibrateTcp(PaperRig(), three, cell, Noise());
+  const StatusOr<TcpEstimate> small = RecalibrateTcp(PaperRig(), three, cell, StartNoise());
   ASSERT_TRUE(small.ok()) << small.status().ToString();
   EXPECT_THAT(small->rejected_poses, ::testing::ElementsAre(three[1].id));
   EXPECT_LT((small->tcp_in_flange - scene.gt_tcp_in_flange).norm(), 0.2);
@@ -220,7 +222,7 @@ TEST(RobustStartTest, WithAKnownCellAToolThatMovedIsNoOutlierAndTwoPosesAreTooFe
   std::vector<std::string> ids;
   for (const PointSample& p : points) ids.push_back(p.id);
   const RobustStart moved =
-      FindRobustStartKnownCell(ids, points, scene.gt_sensor_from_base, Noise(), {});
+      FindRobustStartKnownCell(ids, points, scene.gt_sensor_from_base, StartNoise(), {});
   ASSERT_TRUE(moved.ran) << moved.why_not;
   EXPECT_TRUE(moved.excluded_ids.empty());
   EXPECT_NEAR(moved.initial->tcp_in_flange.z(), scene.gt_tcp_in_flange.z() + 3.0, 1e-6);
@@ -229,7 +231,7 @@ TEST(RobustStartTest, WithAKnownCellAToolThatMovedIsNoOutlierAndTwoPosesAreTooFe
   ids.resize(2);
   points[1].base_from_flange.translation.x() += 200.0;
   const RobustStart two =
-      FindRobustStartKnownCell(ids, points, scene.gt_sensor_from_base, Noise(), {});
+      FindRobustStartKnownCell(ids, points, scene.gt_sensor_from_base, StartNoise(), {});
   EXPECT_FALSE(two.ran);
   EXPECT_TRUE(two.excluded_ids.empty());
 }

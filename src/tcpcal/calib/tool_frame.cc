@@ -695,7 +695,9 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
                if (!design.ok()) return design;
              }
              return solver.CovarianceAt(used, current).status();
-           }});
+           },
+       // The frame has no rotation-trend test: a systematic misfit shows in its scale only.
+       .systematic = nullptr});
   if (!rejected_or.ok()) return AfterExclusions(rejected_or.status(), start.excluded_ids);
   const std::vector<bool>& used = rejected_or->used;
   std::vector<std::string> rejected = start.excluded_ids;

@@ -168,7 +168,10 @@ MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& input
   v.unit = estimate.residual_unit;
   if (estimate.dof <= 0 || !std::isfinite(estimate.chi2)) return v;
   v.factor = std::sqrt(estimate.chi2 / estimate.dof);
-  if (ChiSquareCdf(estimate.chi2, estimate.dof) <= 1.0 - kMisfitProbability) return v;
+  // `ml`'s own misfit test (misfit_statistics.h) decided; for the other methods its total half.
+  const bool exceeds = estimate.misfit_factor > 0.0 ||
+                       ChiSquareCdf(estimate.chi2, estimate.dof) > 1.0 - 0.5 * kMisfitProbability;
+  if (!exceeds) return v;
   v.level = v.factor > kGrossMisfitFactor ? MisfitLevel::kGross : MisfitLevel::kModerate;
   if (v.level != MisfitLevel::kGross) return v;
   v.causes = BetterPoseReadings(inputs);

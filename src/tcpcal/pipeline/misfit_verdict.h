@@ -3,8 +3,8 @@
 //
 // The figure is f = sqrt(chi2 / dof) of the chosen method's final fit (1 when the residuals are
 // the size the noise model predicts):
-//   consistent  chi2 within its 1 - kMisfitProbability quantile (calib/maximum_likelihood.h):
-//               nothing to say.
+//   consistent  the misfit test passed (`ml`: calib/misfit_statistics.h; the other methods: chi2
+//               within its 1 - kMisfitProbability / 2 quantile): nothing to say.
 //   moderate    beyond it, f <= kGrossMisfitFactor: what a robot's kinematic error over the
 //               calibration's small workspace, or an optimistic noise model, gives. The solver's
 //               warning names the factor and (ml) inflates the sigmas by it; the result stands.

@@ -150,7 +150,7 @@ CalibratedRun CalibrateSimulatedRobot(std::uint64_t seed, double length_mm, doub
 
 TEST(PredictedWander, FlagsKinematicErrorsAndPredictsTheWanderWithinAFactorOfOnePointFive) {
   // 40 robots with 0.3 mm / 0.03 deg kinematic errors: the misfit test fails for at least 90 %
-  // (bench/functional_accuracy: 98 of 100), and where it does the predicted wander is within a
+  // (bench/functional_accuracy: 100 of 100), and where it does the predicted wander is within a
   // factor 1.5 of the simulated one in at least 90 % (the bench: 100 of 100).
   int flagged = 0, within = 0;
   for (int k = 0; k < 40; ++k) {
@@ -170,7 +170,7 @@ TEST(PredictedWander, FlagsKinematicErrorsAndPredictsTheWanderWithinAFactorOfOne
 }
 
 TEST(PredictedWander, APerfectRobotIsRarelyFlagged) {
-  // The test's significance is 1e-3: over 40 exact robots at most 2 false alarms (the bench: 0
+  // The test's significance is 1 %: over 40 exact robots at most 2 false alarms (the bench: 0
   // of 100), and none without a predicted wander.
   int flagged = 0;
   for (int k = 0; k < 40; ++k) {
@@ -179,6 +179,24 @@ TEST(PredictedWander, APerfectRobotIsRarelyFlagged) {
     EXPECT_EQ(run.estimate.predicted_wander_mm.has_value(), run.estimate.misfit_factor > 0.0);
   }
   EXPECT_LE(flagged, 2);
+}
+
+TEST(MisfitTest, ExactRobotsRaiseFalseAlarmsInAtMostTwoPercent) {
+  // The misfit test (calib/misfit_statistics.h) at its 1 % significance: over 300 exact robots at
+  // most 6 false alarms (bench/functional_accuracy measures 100 more).
+  int flagged = 0;
+  for (int k = 0; k < 300; ++k)
+    flagged += CalibrateSimulatedRobot(2000 + k, 0.0, 0.0).estimate.misfit_factor > 0.0 ? 1 : 0;
+  EXPECT_LE(flagged, 6);
+}
+
+TEST(MisfitTest, SmallKinematicErrorsAreFlaggedInMostRobots) {
+  // 0.1 mm / 0.01 deg per joint parameter: the systematic residual is about the size of the
+  // repeatability's (docs/solvers.md); the total chi2 at 1e-3 alone flagged 62 of 100.
+  int flagged = 0;
+  for (int k = 0; k < 100; ++k)
+    flagged += CalibrateSimulatedRobot(3000 + k, 0.1, 0.01).estimate.misfit_factor > 0.0 ? 1 : 0;
+  EXPECT_GE(flagged, 85);
 }
 
 }  // namespace

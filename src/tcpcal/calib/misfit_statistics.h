@@ -1,0 +1,74 @@
+// The misfit test of `ml` (docs/solvers.md, "The misfit test and the predicted wander"): do the
+// final residuals exceed the noise model? Two statistics, each at half the test's significance
+// (Bonferroni), so that with an exact model the test fails with probability at most
+// `significance`:
+//
+//   total            the whitened chi-square of the fit over every residual component, against
+//                    chi-square(dof) (the residual components less the free parameters);
+//   rotation trend   a score (Lagrange-multiplier) test, on the 3-D residuals of the measured
+//                    points, of one alternative: a flange position error that grows linearly
+//                    with the pose's rotation, dT_i = M w_i (M 3x3, w_i the rotation vector of
+//                    R_i against the poses' mean rotation). That is the first-order effect of a
+//                    robot's kinematic model error over the small workspace of a calibration;
+//                    the translations of one orientation carry none of it, and a total over
+//                    every pose dilutes it with their pure noise.
+//
+// The score statistic at the estimate (whitened residuals r, parameter Jacobian J, the
+// alternative's Jacobian K, P = I - J (J^T J)^-1 J^T):
+//   S = (K^T P r)^T (K^T P K)^+ (K^T P r) ~ chi-square(rank(P K))
+// under the model (Rao 1948; e.g. Boos & Stefanski, Essential Statistical Inference, 2013,
+// sec. 3.2.4). The part of M the TCP absorbs (R_i Pe turns with w_i: a skew M, to first order)
+// drops out of P K: the rank is 6 in the simulated paper design, and up to 9 where the second
+// order of large tilts keeps it. S is chi-square with the rank whatever it is.
+#pragma once
+
+#include <vector>
+
+#include "tcpcal/calib/tcp_fit.h"
+#include "tcpcal/calib/tcp_sample.h"
+
+namespace tcpcal {
+
+// The test's default significance, and the start of its warning (which the callers may look
+// for).
+inline constexpr double kMisfitProbability = 1e-2;
+inline constexpr const char* kResidualsExceedNoiseModel = "the residuals exceed the noise model";
+
+struct MisfitTestOptions {
+  // The probability that the test fails for data the noise model describes, in (0, 0.5); each
+  // statistic is tested at half of it. 1 %: the false alarms measured on simulated exact
+  // robots stay below 2 % (docs/solvers.md).
+  double significance = kMisfitProbability;
+  void Check() const;
+};
+
+struct RotationTrendScore {
+  double chi2 = 0.0;  // S above
+  int dof = 0;        // rank(P K); 0 when the poses do not turn (no test)
+  double p_value = 1.0;
+};
+
+// The score test above on the points of the used poses at `at`, each whitened by its own
+// covariance plus the robot's pose noise at `at` (PointSampleCovariance). `sensor_from_base_fixed`:
+// only the TCP is a free parameter (a known cell). A pose whose covariance is not positive
+// definite is left out.
+RotationTrendScore ScoreRotationTrend(const std::vector<PointSample>& points, const CellAndTcp& at,
+                                      bool sensor_from_base_fixed, const NoiseModel& noise);
+
+struct MisfitTest {
+  double chi2 = 0.0;  // the total, with its dof
+  int dof = 0;
+  double p_value = 1.0;  // P(chi-square(dof) > chi2)
+  RotationTrendScore rotation_trend;
+  double significance = 0.0;
+  bool failed = false;     // either p value below significance / 2
+  bool too_small = false;  // the total below its significance / 2 quantile: sigmas pessimistic
+};
+
+// The test of the file comment: the fit's total chi2 and dof (pixels or points) with the score
+// on `points` (the used poses' measured or triangulated points). CHECKs options.Check().
+MisfitTest TestMisfit(double chi2, int dof, const std::vector<PointSample>& points,
+                      const CellAndTcp& at, bool sensor_from_base_fixed, const NoiseModel& noise,
+                      const MisfitTestOptions& options = {});
+
+}  // namespace tcpcal
