@@ -2,9 +2,11 @@
 // docs/robot-link.md): at each stop the program sends its flange pose, both GigE Vision
 // cameras are grabbed, the target is checked in both images and the pose stored in the dataset
 // folder --out; after the last pose the folder is calibrated as `tcpcal calibrate DIR` does and
-// the TCP with its sigma is sent back. Runs until Ctrl-C (or, with --once, the first
-// successful calibration). Exit 0; 1 when --once ended without a calibration; 2 bad input
-// (including a camera that is not found, with the cameras Aravis sees).
+// the TCP with its sigma is sent back; the poses of a verification run (`tcpcal plan --verify`)
+// are measured as `tcpcal verify DIR` does instead, and PASS or FAIL with the tip's wander sent
+// back. Runs until Ctrl-C (or, with --once, the first successful calibration or verification).
+// Exit 0; 1 when --once ended without a calibration, or with a verification that failed; 2 bad
+// input (including a camera that is not found, with the cameras Aravis sees).
 #include <ctime>
 #include <iostream>
 #include <memory>
@@ -20,6 +22,7 @@
 #include "tcpcal/capture/prompt_stop.h"
 #include "tcpcal/capture/robot_link_server.h"
 #include "tcpcal/controller/tool_data.h"
+#include "tcpcal/pipeline/tip_verification.h"
 #include "tcpcal/util/input_error.h"
 
 namespace tcpcal::cli {
@@ -35,6 +38,7 @@ struct ServeOptionsCli {
   double marker_diameter_mm = 6.0;
   double robot_sigma_mm = 0.02;
   double robot_sigma_deg = 0.002;
+  double tolerance_mm = TipVerificationOptions{}.tolerance_mm;  // of a verification run
   bool no_target_check = false;
   bool once = false;
 };
@@ -52,6 +56,15 @@ std::string Now() {
   return buffer;
 }
 
+// A verification run's result (the poses of `tcpcal plan --verify`): exit 0 PASS, 1 FAIL, as
+// `tcpcal verify`.
+int PrintVerification(const TipVerification& v, const std::string& out_dir) {
+  PromptStop::SetExit(v.passed ? 0 : 1);
+  std::cout << "\nverification run: " << (v.passed ? "PASS" : "FAIL") << ": " << v.verdict
+            << "\nPer pose and report: tcpcal verify " << out_dir << " --report verify.html\n";
+  return v.passed ? 0 : 1;
+}
+
 int RunServe(const ServeOptionsCli& o) {
   if (o.port < 0 || o.port > 65535) throw InputError("--port: expected 0..65535");
   if (o.marker != "disk" && o.marker != "sphere")
@@ -59,6 +72,7 @@ int RunServe(const ServeOptionsCli& o) {
   CheckPositive("--marker-diameter-mm", o.marker_diameter_mm, false);
   CheckPositive("--robot-sigma-mm", o.robot_sigma_mm, true);
   CheckPositive("--robot-sigma-deg", o.robot_sigma_deg, true);
+  CheckPositive("--tolerance-mm", o.tolerance_mm, true);
   CaptureSessionOptions session_options;
   session_options.out_dir = o.out_dir;
   session_options.rig = SelectStereoRig(o.preset, o.rig_path, o.extrinsics_path);
@@ -69,6 +83,7 @@ int RunServe(const ServeOptionsCli& o) {
   session_options.calibration.dataset.marker_diameter_mm = o.marker_diameter_mm;
   session_options.calibration.noise.robot_sigma_mm = o.robot_sigma_mm;
   session_options.calibration.noise.robot_sigma_deg = o.robot_sigma_deg;
+  session_options.verification.tolerance_mm = o.tolerance_mm;
 
   StatusOr<std::unique_ptr<GigeStereoCamera>> cameras =
       GigeStereoCamera::Open(ToGigeStereoOptions(o.cameras));
@@ -98,6 +113,7 @@ int RunServe(const ServeOptionsCli& o) {
   server.Serve();
   g_server = nullptr;
 
+  if (server.verification()) return PrintVerification(*server.verification(), o.out_dir);
   if (!server.calibration()) {
     std::cout << no_calibration << "\n" << std::flush;
     PromptStop::SetExit(o.once ? 1 : 0);
@@ -139,6 +155,10 @@ void RegisterServe(CLI::App& app, RunFn& run) {
       ->capture_default_str();
   cmd->add_option("--robot-sigma-deg", o->robot_sigma_deg,
                   "robot rotation repeatability per axis, deg")
+      ->capture_default_str();
+  cmd->add_option("--tolerance-mm", o->tolerance_mm,
+                  "a verification run (the poses of plan --verify) passes when no pose's tip is "
+                  "farther than this from its mean position, mm")
       ->capture_default_str();
   cmd->add_flag("--no-target-check", o->no_target_check,
                 "accept a pose even when the target is not found in an image");

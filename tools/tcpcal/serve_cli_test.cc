@@ -36,6 +36,14 @@ TEST(ServeCli, BadFlags) {
   r = Tcpcal("serve --left 10.0.0.1 --right 10.0.0.2 --preset paper-2015 --timeout-s 0" + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--timeout-s: must be a positive number"), std::string::npos) << Describe(r);
+  // The tolerance of a verification run (the poses of plan --verify), checked before any camera.
+  r = Tcpcal("serve --left 10.0.0.1 --right 10.0.0.2 --preset paper-2015 --tolerance-mm -1" + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--tolerance-mm"), std::string::npos) << Describe(r);
+  r = Tcpcal("serve --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--tolerance-mm"), std::string::npos) << Describe(r);
+  EXPECT_NE(r.out.find("plan --verify"), std::string::npos) << Describe(r);
   r = Tcpcal("capture --left 10.0.0.1 --right 10.0.0.2 --count 0 --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--count: must be >= 1"), std::string::npos) << Describe(r);

@@ -170,6 +170,25 @@ PoseOutcome CaptureSession::AddPose(int index, const std::string& id,
   return out;
 }
 
+bool CaptureSession::IsVerification() const {
+  std::vector<std::string> ids;
+  for (const RobotPose& p : accepted_) ids.push_back(p.id);
+  return IsVerificationRun(ids);
+}
+
+StatusOr<TipVerification> CaptureSession::Verify() const {
+  if (accepted_.empty()) return InvalidArgument("no pose accepted yet");
+  TipVerificationMeasurements m;
+  try {
+    m.images = LoadImageDataset(options_.out_dir);
+  } catch (const InputError& e) {
+    return InvalidArgument(e.what());
+  }
+  m.notes = m.images->notes;
+  for (const std::string& s : m.images->SkippedPoses()) m.notes.push_back("skipped " + s);
+  return VerifyTip(m, options_.verification);
+}
+
 StatusOr<DatasetCalibration> CaptureSession::Calibrate() const {
   if (accepted_.empty()) return InvalidArgument("no pose accepted yet");
   return CalibrateDataset(options_.out_dir, options_.calibration);

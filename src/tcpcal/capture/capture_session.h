@@ -25,6 +25,7 @@
 #include "tcpcal/capture/stereo_frame_source.h"
 #include "tcpcal/dataset/pose_file.h"
 #include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/pipeline/tip_verification.h"
 #include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/status.h"
 
@@ -44,6 +45,8 @@ struct CaptureSessionOptions {
   FrameQualityOptions quality;
   // The calibration at the end (CalibrateDataset), `tcpcal calibrate DIR`'s defaults.
   DatasetCalibrationOptions calibration;
+  // The measurement of a verification run at the end (Verify), `tcpcal verify DIR`'s defaults.
+  TipVerificationOptions verification;
   void Check() const;
 };
 
@@ -80,6 +83,14 @@ class CaptureSession {
   // CalibrateDataset on the folder. Fails with the solver's message, or kInvalidArgument
   // when no pose was accepted.
   StatusOr<DatasetCalibration> Calibrate() const;
+
+  // Whether the accepted poses are a verification run (IsVerificationRun: the ids of `tcpcal
+  // plan --verify`), which Verify() measures instead of calibrating.
+  bool IsVerification() const;
+  // VerifyTip on the folder, as `tcpcal verify DIR`. Fails with its message (a work point with
+  // fewer than 3 measured poses, no pose measured; a folder the loader refuses), or
+  // kInvalidArgument when no pose was accepted.
+  StatusOr<TipVerification> Verify() const;
 
  private:
   void WriteDatasetJson() const;

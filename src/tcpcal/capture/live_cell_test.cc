@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/capture/capture_session.h"
 #include "tcpcal/capture/gige_camera.h"
 #include "tcpcal/capture/robot_link_server.h"
@@ -42,6 +43,20 @@ const SimulatedDataset& Cell() {
   static const SimulatedDataset dataset = [] {
     SimulationOptions options;
     options.seed = 1;
+    StatusOr<SimulatedDataset> d = Simulate(options);
+    TCPCAL_CHECK_MSG(d.ok(), d.status().ToString());
+    return std::move(d).value();
+  }();
+  return dataset;
+}
+
+// A verification run on the same cell (`simulate --verify`): 8 reorientations about the TCP,
+// ids v01..v08, rendered once per test process.
+const SimulatedDataset& VerificationCell() {
+  static const SimulatedDataset dataset = [] {
+    SimulationOptions options;
+    options.seed = 1;
+    options.verification = VerificationTrajectoryOptions{};
     StatusOr<SimulatedDataset> d = Simulate(options);
     TCPCAL_CHECK_MSG(d.ok(), d.status().ToString());
     return std::move(d).value();
@@ -93,10 +108,10 @@ class LiveCellTest : public ::testing::Test {
     fs::remove_all(dir_);
   }
 
-  // The simulated robot stands at pose i: the cameras see its rendering.
-  void MoveRobotTo(size_t i) {
-    left_->SetImage(Cell().poses[i].left_image);
-    right_->SetImage(Cell().poses[i].right_image);
+  // The simulated robot stands at pose i of `run`: the cameras see its rendering.
+  void MoveRobotTo(size_t i, const SimulatedDataset& run = Cell()) {
+    left_->SetImage(run.poses[i].left_image);
+    right_->SetImage(run.poses[i].right_image);
   }
 
   GigeStereoOptions CameraOptions() const {
@@ -143,11 +158,12 @@ class LiveCellTest : public ::testing::Test {
     return log_;
   }
 
-  // Poses [first, last) as the RAPID program sends them, each answered OK.
-  void RunPoses(SimulatedController* robot, size_t first, size_t last) {
+  // Poses [first, last) of `run` as the RAPID program sends them, each answered OK.
+  void RunPoses(SimulatedController* robot, size_t first, size_t last,
+                const SimulatedDataset& run = Cell()) {
     for (size_t i = first; i < last; ++i) {
-      const SimulatedPose& p = Cell().poses[i];
-      MoveRobotTo(i);
+      const SimulatedPose& p = run.poses[i];
+      MoveRobotTo(i, run);
       const int index = static_cast<int>(i) + 1;
       EXPECT_EQ(robot->Request(
                     FormatRobotLinkPose(index, p.id, p.base_from_flange, PoseConvention::kAbb)),
@@ -208,6 +224,47 @@ TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTr
   const cv::Mat stored = ReadImage(dir_ / "left" / "o03.png");
   ASSERT_EQ(stored.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(stored, Cell().poses[8].left_image, cv::NORM_INF), 0.0);
+}
+
+TEST_F(LiveCellTest, AVerificationRunIsMeasuredAsTcpcalVerifyDoesInsteadOfCalibrated) {
+  // The poses of `plan --verify` (v01..): at DONE the server measures the tip's wander, which
+  // the tilts-only design could not calibrate from, and answers PASS or FAIL with it.
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  const SimulatedDataset& run = VerificationCell();
+  const int n = static_cast<int>(run.poses.size());
+  ASSERT_EQ(robot.Request(FormatRobotLinkHello(n, PoseConvention::kAbb)), "OK HELLO 1");
+  RunPoses(&robot, 0, run.poses.size(), run);
+  EXPECT_TRUE(session_->IsVerification());
+  const std::string reply = robot.Request("DONE\n");
+  // The simulator tells the controller its nominal TCP, 0.3 mm from the true one: the tip
+  // wanders about 0.2 mm, beyond the 0.1 mm tolerance.
+  char verdict[8] = {};
+  double rms = 0.0, max = 0.0, tolerance = 0.0;
+  ASSERT_EQ(std::sscanf(reply.c_str(), "VERIFY %4s RMS %lf MAX %lf TOL %lf", verdict, &rms, &max,
+                        &tolerance),
+            4)
+      << reply << "\n"
+      << Log();
+  EXPECT_LE(reply.size(), kRobotLinkMaxReplyChars);
+  ASSERT_TRUE(server_->verification().has_value());
+  EXPECT_FALSE(server_->calibration().has_value());
+  EXPECT_EQ(std::string(verdict), server_->verification()->passed ? "PASS" : "FAIL");
+  EXPECT_EQ(server_->verification()->passed, max <= tolerance);
+  // The same figures as `tcpcal verify DIR` on the folder, and the wander the simulator made
+  // within 10 %.
+  const TipWander& w = server_->verification()->work_points.front().wander;
+  EXPECT_NEAR(rms, w.rms_mm, 1e-4);
+  EXPECT_NEAR(max, w.max_mm, 1e-4);
+  EXPECT_DOUBLE_EQ(tolerance, 0.1);
+  std::vector<TipPosition> gt_tips;
+  for (const SimulatedPose& p : run.poses)
+    gt_tips.push_back(
+        {p.id, p.gt_base_from_flange * run.cell.gt_flange_from_tool.translation, std::nullopt});
+  const double gt_rms_mm = MeasureTipWander(gt_tips).value().rms_mm;
+  EXPECT_NEAR(w.rms_mm, gt_rms_mm, 0.1 * gt_rms_mm) << Log();
+  EXPECT_NE(Log().find("verification run"), std::string::npos) << Log();
 }
 
 TEST_F(LiveCellTest, MalformedLinesAndOutOfOrderPosesAreAnsweredAndTheServerKeepsServing) {

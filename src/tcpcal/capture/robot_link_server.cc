@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -134,6 +135,7 @@ std::string RobotLinkServer::HandleLine(std::string_view line, PoseConvention* c
       return "OK " + tag;
     }
     case RobotLinkRequest::Kind::kDone: {
+      if (session_->IsVerification()) return Verify();
       Log("DONE after " + std::to_string(session_->accepted().size()) + " poses: calibrating " +
           session_->options().out_dir.string());
       StatusOr<DatasetCalibration> calibration = session_->Calibrate();
@@ -149,6 +151,29 @@ std::string RobotLinkServer::HandleLine(std::string_view line, PoseConvention* c
     }
   }
   return "ERR 0 internal error";
+}
+
+std::string RobotLinkServer::Verify() {
+  Log("DONE after " + std::to_string(session_->accepted().size()) +
+      " poses of a verification run: measuring the tip in " + session_->options().out_dir.string());
+  StatusOr<TipVerification> verification = session_->Verify();
+  if (!verification.ok()) {
+    Log("verification failed: " + verification.status().ToString());
+    return FitRobotLinkReply("ERR 0 verification failed: " + verification.status().message());
+  }
+  const TipVerification& v = verification.value();
+  for (const std::string& note : v.notes) Log("  " + note);
+  Log(std::string(v.passed ? "PASS: " : "FAIL: ") + v.verdict);
+  double rms = 0.0, max = 0.0;
+  for (const WorkPointWander& w : v.work_points) {
+    rms = std::max(rms, w.wander.rms_mm);
+    max = std::max(max, w.wander.max_mm);
+  }
+  verification_ = std::move(verification.value());
+  done_ = true;
+  return FitRobotLinkReply(std::string("VERIFY ") + (v.passed ? "PASS" : "FAIL") + " RMS " +
+                           FormatFixedAsPrintf(rms, 4) + " MAX " + FormatFixedAsPrintf(max, 4) +
+                           " TOL " + FormatFixedAsPrintf(v.tolerance_mm, 4));
 }
 
 void RobotLinkServer::ServeClient(int fd, const std::string& peer) {

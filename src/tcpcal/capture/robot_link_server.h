@@ -3,7 +3,9 @@
 // the server grabs both cameras through the capture session (capture_session.h), which checks
 // the target and stores the pose, and answers OK or an error the program shows on the pendant.
 // After the last pose the program sends DONE and the server calibrates the folder it wrote
-// (CalibrateDataset, as `tcpcal calibrate DIR`) and answers the TCP and its sigma.
+// (CalibrateDataset, as `tcpcal calibrate DIR`) and answers the TCP and its sigma; or, when the
+// poses are a verification run (the ids of `tcpcal plan --verify`, IsVerificationRun), measures
+// the tip's wander (VerifyTip, as `tcpcal verify DIR`) and answers PASS or FAIL with it.
 //
 // Faults, each answered and logged, with the data so far kept and the server still serving:
 //   a malformed line (unknown keyword, missing or extra field, a number that does not parse,
@@ -64,10 +66,15 @@ class RobotLinkServer {
 
   // The last successful calibration (DONE), if any.
   const std::optional<DatasetCalibration>& calibration() const { return calibration_; }
+  // The last successful verification (DONE after a verification run), if any.
+  const std::optional<TipVerification>& verification() const { return verification_; }
 
  private:
   void ServeClient(int fd, const std::string& peer);
   void Log(const std::string& line) const;
+  // DONE after the poses of a verification run: the tip's wander (CaptureSession::Verify) and
+  // the reply "VERIFY PASS|FAIL RMS r MAX m TOL t" (mm; the largest over the work points).
+  std::string Verify();
 
   RobotLinkServerOptions options_;
   CaptureSession* session_;
@@ -76,6 +83,7 @@ class RobotLinkServer {
   int port_ = 0;
   bool done_ = false;
   std::optional<DatasetCalibration> calibration_;
+  std::optional<TipVerification> verification_;
 };
 
 // A reply line cut to kRobotLinkMaxReplyChars (the end replaced by "...").

@@ -19,6 +19,17 @@ std::string WorkPointOf(const std::string& pose_id) {
   return pose_id.substr(0, end);
 }
 
+bool IsVerificationRun(const std::vector<std::string>& pose_ids) {
+  if (pose_ids.empty()) return false;
+  for (const std::string& id : pose_ids) {
+    const std::string w = WorkPointOf(id);
+    if (w.size() != 1 || w.size() == id.size() ||
+        std::string_view(kVerificationWorkPoints).find(w[0]) == std::string_view::npos)
+      return false;
+  }
+  return true;
+}
+
 StatusOr<TipVerification> VerifyTip(const TipVerificationMeasurements& m,
                                     const TipVerificationOptions& options) {
   options.Check();

@@ -57,6 +57,12 @@ struct TipVerification {
 // digits only is its own work point "".
 std::string WorkPointOf(const std::string& pose_id);
 
+// Whether poses with these ids are a verification run as `tcpcal plan --verify` names it: at
+// least one pose, and every id a work point letter of kVerificationWorkPoints followed by
+// digits (v01.., w01..), none a calibration pose (t01.., o01..).
+inline constexpr const char* kVerificationWorkPoints = "vw";
+bool IsVerificationRun(const std::vector<std::string>& pose_ids);
+
 // kNotFound "no pose measured the tip; ..." without measurements; kDegenerate naming the work
 // point when one has fewer than 3 measured poses; the triangulation's status naming the pose.
 // CHECKs pixels without a rig and options.Check().

@@ -69,6 +69,17 @@ TEST(TipVerification, WorkPointIsTheIdWithoutItsNumber) {
   EXPECT_EQ(WorkPointOf("17"), "");
 }
 
+TEST(TipVerification, AVerificationRunHasTheIdsOfPlanVerifyOnly) {
+  EXPECT_TRUE(IsVerificationRun({"v01", "v02", "v03"}));
+  EXPECT_TRUE(IsVerificationRun({"v01", "v02", "w01", "w02"}));
+  // A calibration (t01.., o01..), a mixture, ids without a number, none.
+  EXPECT_FALSE(IsVerificationRun({"t01", "t02", "o01"}));
+  EXPECT_FALSE(IsVerificationRun({"v01", "o01"}));
+  EXPECT_FALSE(IsVerificationRun({"v", "w"}));
+  EXPECT_FALSE(IsVerificationRun({"vx01"}));
+  EXPECT_FALSE(IsVerificationRun({}));
+}
+
 TEST(TipVerification, EachWorkPointIsMeasuredOnItsOwn) {
   // Two work points far apart, each with a tip that stays put: together they would be a huge
   // spread, apart each is zero.
