@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <exception>
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
@@ -116,6 +117,22 @@ void CheckRigYamlLayout(std::string_view text, const std::string& file) {
   }
 }
 
+// A rig file is text: a control character (a NUL above all) is refused before OpenCV reads it,
+// since OpenCV 4.6's YAML parser loops for ever on a NUL inside a line (found by fuzz_rig_yaml),
+// and no YAML, XML or JSON rig holds one.
+void CheckRigText(std::string_view text, const std::string& file) {
+  int line_number = 1;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == '\n') ++line_number;
+    if (byte >= 0x20 || byte == '\n' || byte == '\r' || byte == '\t') continue;
+    char hex[8];
+    std::snprintf(hex, sizeof(hex), "0x%02x", byte);
+    ThrowInputError(file, line_number, "",
+                    std::string("a control character (byte ") + hex + "): a rig file is text");
+  }
+}
+
 // One opened FileStorage and its file name, for reading keys with messages that name both.
 class RigFile {
  public:
@@ -124,7 +141,9 @@ class RigFile {
     if (!std::filesystem::is_regular_file(path, ec)) {
       throw InputError(name_ + ": cannot open for reading (no such file)");
     }
-    CheckRigYamlLayout(ReadFileToString(path), name_);
+    const std::string text = ReadFileToString(path);
+    CheckRigText(text, name_);
+    CheckRigYamlLayout(text, name_);
     try {
       if (!fs_.open(name_, cv::FileStorage::READ)) {
         throw InputError(name_ + ": cannot open as an OpenCV FileStorage file (YAML/XML/JSON)");

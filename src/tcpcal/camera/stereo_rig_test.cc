@@ -389,6 +389,16 @@ TEST(StereoRigTest, YamlLayoutsOpenCvCannotEndAreRefused) {
             "no InputError");
 }
 
+// A NUL inside a line makes OpenCV 4.6's YAML parser loop for ever (found by fuzz_rig_yaml): any
+// control character is refused with its line before OpenCV reads the file.
+TEST(StereoRigTest, AControlCharacterIsRefusedWithItsLine) {
+  const TempDir dir;
+  EXPECT_EQ(LoadError(dir.Write("nul.yml", std::string("%YAML:1.0\nM1:\0 1\n", 17))),
+            (dir / "nul.yml").string() + ":2: a control character (byte 0x00): a rig file is text");
+  EXPECT_EQ(LoadError(dir.Write("ctl.yml", "%YAML:1.0\n\x01M1: 1\n")),
+            (dir / "ctl.yml").string() + ":2: a control character (byte 0x01): a rig file is text");
+}
+
 // A matrix header that does not match its data is refused before OpenCV allocates rows x cols
 // (a "cols" that is a string read as INT_MAX: 48 GiB asked for; found by fuzz_rig_yaml).
 TEST(StereoRigTest, MatrixHeadersAreCheckedAgainstTheirData) {
