@@ -32,9 +32,8 @@ namespace tcpcal::cli {
 namespace {
 
 struct CheckOptionsCli {
-  std::string dataset_dir;  // positional
+  MeasurementFlags measurement;
   std::string cell_path;
-  std::string poses_path, pose_format, observations_path, points_path;
   double tolerance_mm = ToolCheckOptions{}.tolerance_mm;
   double tolerance_deg = ToolCheckOptions{}.tolerance_deg;
   double significance = ToolCheckOptions{}.significance;
@@ -56,14 +55,12 @@ std::string Sci(double x) {
 
 // The check data, however they were given.
 CheckMeasurements LoadMeasurements(const CheckOptionsCli& cli, const CellFile& cell) {
-  if (cli.dataset_dir.empty() && !cli.observations_path.empty() && cli.points_path.empty() &&
-      !cell.rig) {
+  if (cli.measurement.dataset_dir.empty() && !cli.measurement.observations_path.empty() &&
+      cli.measurement.points_path.empty() && !cell.rig) {
     throw InputError("--observations: " + cli.cell_path +
                      " has no stereo rig (it came from 3-D points): give --points");
   }
-  MeasurementInput in =
-      LoadMeasurementInput("check", cli.dataset_dir, cli.poses_path, cli.pose_format,
-                           cli.observations_path, cli.points_path);
+  MeasurementInput in = LoadMeasurementInput("check", cli.measurement);
   CheckMeasurements m;
   m.images = std::move(in.images);
   m.pixels = std::move(in.pixels);
@@ -186,12 +183,7 @@ int RunCheck(const CheckOptionsCli& cli) {
   }
   const ToolCheck& c = *check;
   const ToolData tool_data = FormatToolData(c.corrected_flange_from_tool, tool_options);
-  HistoryInput input;
-  input.source = !cli.dataset_dir.empty()   ? cli.dataset_dir
-                 : !cli.points_path.empty() ? cli.points_path
-                                            : cli.observations_path;
-  input.dataset_dir = cli.dataset_dir;
-  input.files = {cli.poses_path, cli.observations_path, cli.points_path};
+  const HistoryInput input = cli.measurement.AsHistoryInput();
   const std::string history = HistoryPath(cli.history_path, cli.cell_path);
   const HistoryRecord written =
       HistoryDb(history).Append(CheckHistoryRecord(c, cell, input, UtcTimestamp()));
@@ -219,14 +211,9 @@ void RegisterCheck(CLI::App& app, RunFn& run) {
       "check",
       "After a collision: compare the current TCP, from 1-3 poses, with the one stored in a "
       "cell file; exit 0 PASS, 1 FAIL (prints the corrected tool data)");
-  cmd->add_option("dir", o->dataset_dir,
-                  "dataset folder of images: rig.yaml, poses.csv, left/, right/, dataset.json");
+  AddMeasurementFlags(cmd, &o->measurement,
+                      "observations.csv: id,u_left,v_left,u_right,v_right (px); the cell's rig");
   cmd->add_option("--cell", o->cell_path, "cell.json of an earlier calibrate --cell")->required();
-  cmd->add_option("--poses", o->poses_path, "poses.csv (instead of DIR)");
-  cmd->add_option("--pose-format", o->pose_format, "pose file format (default abb)");
-  cmd->add_option("--observations", o->observations_path,
-                  "observations.csv: id,u_left,v_left,u_right,v_right (px); the cell's rig");
-  cmd->add_option("--points", o->points_path, "points.csv: id,x_mm,y_mm,z_mm (sensor frame)");
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "largest harmless TCP change |deviation|, mm")
       ->capture_default_str();
   cmd->add_option("--tolerance-deg", o->tolerance_deg,

@@ -30,8 +30,7 @@ namespace tcpcal::cli {
 namespace {
 
 struct VerifyOptionsCli {
-  std::string dataset_dir;  // positional
-  std::string poses_path, pose_format, observations_path, points_path;
+  MeasurementFlags measurement;
   std::string preset, rig_path, extrinsics_path;  // the rig of --observations
   double tolerance_mm = TipVerificationOptions{}.tolerance_mm;
   double sigma_px = NoiseModel{}.sigma_px;
@@ -44,9 +43,7 @@ struct VerifyOptionsCli {
 };
 
 TipVerificationMeasurements LoadVerifyMeasurements(const VerifyOptionsCli& cli) {
-  MeasurementInput in =
-      LoadMeasurementInput("verify", cli.dataset_dir, cli.poses_path, cli.pose_format,
-                           cli.observations_path, cli.points_path);
+  MeasurementInput in = LoadMeasurementInput("verify", cli.measurement);
   TipVerificationMeasurements m;
   m.images = std::move(in.images);
   m.pixels = std::move(in.pixels);
@@ -137,12 +134,7 @@ int RunVerify(const VerifyOptionsCli& cli) {
   if (!verified.ok()) throw InputError("verify: " + verified.status().message());
   const TipVerification& v = *verified;
 
-  HistoryInput input;
-  input.source = !cli.dataset_dir.empty()   ? cli.dataset_dir
-                 : !cli.points_path.empty() ? cli.points_path
-                                            : cli.observations_path;
-  input.dataset_dir = cli.dataset_dir;
-  input.files = {cli.poses_path, cli.observations_path, cli.points_path};
+  const HistoryInput input = cli.measurement.AsHistoryInput();
   const std::string time_utc = UtcTimestamp();
   if (!cli.report_path.empty()) {
     WriteFileAtomically(cli.report_path, VerificationReportHtml(v, {.source = input.source.string(),
@@ -180,13 +172,9 @@ void RegisterVerify(CLI::App& app, RunFn& run) {
       "verify",
       "Measure how far the tip wanders while the controller reorients the tool about its TCP "
       "(the poses of plan --verify); exit 0 PASS, 1 FAIL");
-  cmd->add_option("dir", o->dataset_dir,
-                  "dataset folder of images: rig.yaml, poses.csv, left/, right/, dataset.json");
-  cmd->add_option("--poses", o->poses_path, "poses.csv (instead of DIR)");
-  cmd->add_option("--pose-format", o->pose_format, "pose file format (default abb)");
-  cmd->add_option("--observations", o->observations_path,
-                  "observations.csv: id,u_left,v_left,u_right,v_right (px), with --preset/--rig");
-  cmd->add_option("--points", o->points_path, "points.csv: id,x_mm,y_mm,z_mm (sensor frame)");
+  AddMeasurementFlags(
+      cmd, &o->measurement,
+      "observations.csv: id,u_left,v_left,u_right,v_right (px), with --preset/--rig");
   auto* preset = cmd->add_option("--preset", o->preset, "built-in rig of --observations");
   auto* file = cmd->add_option("--rig", o->rig_path, "stereo rig file of --observations");
   preset->excludes(file);
