@@ -14,11 +14,14 @@
 // cluttered trial of a seed share the robot, its noise and the images' noise: they differ only
 // in what the cameras see besides the targets.
 //
-// Per scene: poses used, wrong-target picks (a used centre more than 1 px from the exact
-// projection of the target's true centre), the TCP's 3-D RMS error against the truth, and for
-// poses whose target was crossed by the cable or touched by the rim glint: how many were skipped,
-// and of the used ones how many centres lie within the 3-sigma region of their own reported
-// covariance (chi-square with 2 degrees of freedom below 11.83, the 2-D counterpart of 3 sigma).
+// Per scene: poses used (measured, and not rejected by the final solve), wrong-target picks (a
+// used centre more than 1 px from the exact projection of the target's true centre; a centre
+// is used when its pose is and the tool frame did not leave its sighting out), the centres over
+// 1 px that the solve left out itself (a rejected pose, a sighting left out), the TCP's 3-D RMS
+// error against the truth, and for poses whose target was crossed by the cable or touched by the
+// rim glint: how many were skipped, and of the used ones how many centres lie within the 3-sigma
+// region of their own reported covariance (chi-square with 2 degrees of freedom below 11.83, the
+// 2-D counterpart of 3 sigma).
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -31,6 +34,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "tcpcal/dataset/dataset_writer.h"
@@ -65,6 +69,7 @@ struct Trial {
   int poses_used = 0;
   int centres = 0;  // used target centres (both cameras, every target)
   int wrong_picks = 0;
+  int caught = 0;  // centres > 1 px off in poses or sightings the final solve left out
   double worst_centre_error_px = 0.0;
   Eigen::Vector3d tcp_error_mm = Eigen::Vector3d::Zero();
   // Poses whose TCP target the cable crossed or the rim glint touched (either camera).
@@ -120,6 +125,15 @@ Trial RunTrial(const Settings& settings, int seed, SceneKind scene) {
   trial.targets_recovered =
       static_cast<int>(calibration->robot_prediction.targets_recovered.size());
   trial.poses = static_cast<int>(ds.poses.size());
+  const StatusOr<TcpEstimate>& estimate = calibration->results.front().estimate;
+  const std::vector<std::string> rejected =
+      estimate.ok() ? estimate->rejected_poses : std::vector<std::string>{};
+  std::vector<std::pair<std::string, std::string>> left_out;
+  if (calibration->tool_frame && calibration->tool_frame->ok())
+    left_out = (*calibration->tool_frame)->excluded_sightings;
+  auto contains = [](const auto& list, const auto& item) {
+    return std::find(list.begin(), list.end(), item) != list.end();
+  };
   for (const DatasetPose& pose : ds.poses) {
     const auto truth = std::find_if(sim->poses.begin(), sim->poses.end(),
                                     [&](const SimulatedPose& p) { return p.id == pose.pose.id; });
@@ -132,14 +146,21 @@ Trial RunTrial(const Settings& settings, int seed, SceneKind scene) {
       trial.disturbed_skipped += disturbed;
       continue;
     }
-    ++trial.poses_used;
+    const bool pose_rejected = contains(rejected, pose.pose.id);
+    trial.poses_used += !pose_rejected;
     for (size_t t = 0; t < pose.targets.size() && t < truth->gt_targets.size(); ++t) {
       const TargetDetection& target = pose.targets[t];
       const SimulatedTargetProjection& gt = truth->gt_targets[t];
+      const bool sighting_left_out =
+          pose_rejected || contains(left_out, std::make_pair(pose.pose.id, target.target_id));
       for (int camera = 0; camera < 2; ++camera) {
         const CameraDetection& d = camera == 0 ? target.left : target.right;
         if (!d.found) continue;
         const Eigen::Vector2d e = d.center_px - (camera == 0 ? gt.gt_uv_left : gt.gt_uv_right);
+        if (sighting_left_out) {
+          trial.caught += e.norm() > kWrongPickPx;
+          continue;
+        }
         ++trial.centres;
         trial.worst_centre_error_px = std::max(trial.worst_centre_error_px, e.norm());
         if (e.norm() > kWrongPickPx) {
@@ -155,7 +176,6 @@ Trial RunTrial(const Settings& settings, int seed, SceneKind scene) {
       }
     }
   }
-  const StatusOr<TcpEstimate>& estimate = calibration->results.front().estimate;
   if (!estimate.ok()) {
     trial.failure = "ml: " + estimate.status().ToString();
     return trial;
@@ -172,6 +192,7 @@ struct Summary {
   int poses_used = 0;
   int centres = 0;
   int wrong_picks = 0;
+  int caught = 0;
   double worst_centre_error_px = 0.0;
   double sum_sq_tcp_error = 0.0;
   int disturbed = 0;
@@ -192,6 +213,7 @@ struct Summary {
     poses_used += t.poses_used;
     centres += t.centres;
     wrong_picks += t.wrong_picks;
+    caught += t.caught;
     worst_centre_error_px = std::max(worst_centre_error_px, t.worst_centre_error_px);
     disturbed += t.disturbed;
     disturbed_skipped += t.disturbed_skipped;
@@ -299,6 +321,10 @@ int Main(int argc, char** argv) {
       "The robot's prediction (pipeline/robot_prediction.h) recovered %d skipped cluttered poses "
       "and refused %d first picks outside the predicted image.\n",
       c.recovered, c.contradicted);
+  std::printf(
+      "Centres more than 1 px off that the final solve left out itself (a pose rejected as an "
+      "outlier, or a sighting the tool frame left out): %d.\n",
+      c.caught);
   std::printf(
       "The robot's consistency across poses (calib/pose_consensus.h) resolved %d ambiguous "
       "cluttered poses; %d trials had a tie or no consensus; other targets found at their "

@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -287,20 +288,18 @@ class ToolFrameSolver {
 
   // The pose's whitened chi2 at `at` (infinity when a target is behind a camera).
   double Chi2(int i, const Params& at, double* rms_px = nullptr) const {
-    PoseLinearisation lin;
-    if (!Linearise(rig_params_, targets_, poses_[i], at, noise_, &lin))
-      return std::numeric_limits<double>::infinity();
-    const Eigen::VectorXd r = Measured(i) - lin.prediction;
-    if (rms_px != nullptr) *rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
-    return r.dot(lin.sigma.ldlt().solve(r));
+    return Chi2Of(poses_[i], at, rms_px);
   }
 
-  Eigen::VectorXd Measured(int i) const {
-    Eigen::VectorXd z(4 * poses_[i].sightings.size());
-    for (size_t s = 0; s < poses_[i].sightings.size(); ++s)
-      z.segment<4>(4 * static_cast<int>(s)) = poses_[i].sightings[s].uv;
-    return z;
+  // The same with the pose's sighting s left out (the pose keeps at least one).
+  double Chi2Without(int i, size_t s, const Params& at) const {
+    PoseData reduced = poses_[i];
+    TCPCAL_CHECK(s < reduced.sightings.size() && reduced.sightings.size() >= 2);
+    reduced.sightings.erase(reduced.sightings.begin() + static_cast<std::ptrdiff_t>(s));
+    return Chi2Of(reduced, at, nullptr);
   }
+
+  Eigen::VectorXd Measured(int i) const { return MeasuredOf(poses_[i]); }
 
   Status Solve(const std::vector<bool>& used, bool robust, Params* current) const {
     for (int pass = 0; pass < options_.max_reweightings; ++pass) {
@@ -402,6 +401,22 @@ class ToolFrameSolver {
   }
 
  private:
+  double Chi2Of(const PoseData& pose, const Params& at, double* rms_px) const {
+    PoseLinearisation lin;
+    if (!Linearise(rig_params_, targets_, pose, at, noise_, &lin))
+      return std::numeric_limits<double>::infinity();
+    const Eigen::VectorXd r = MeasuredOf(pose) - lin.prediction;
+    if (rms_px != nullptr) *rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
+    return r.dot(lin.sigma.ldlt().solve(r));
+  }
+
+  static Eigen::VectorXd MeasuredOf(const PoseData& pose) {
+    Eigen::VectorXd z(4 * pose.sightings.size());
+    for (size_t s = 0; s < pose.sightings.size(); ++s)
+      z.segment<4>(4 * static_cast<int>(s)) = pose.sightings[s].uv;
+    return z;
+  }
+
   const StereoRig& rig_;
   StereoRigParams rig_params_{rig_};
   const std::vector<ToolTarget>& targets_;
@@ -623,6 +638,99 @@ StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>&
   return init;
 }
 
+// The outlier loop (outlier_rejection.h) over the solver's poses, from `current`, which it
+// updates. The robust start's gross outliers are left out from the start.
+StatusOr<OutlierRejection> RejectOutliers(const ToolFrameSolver& solver, const RobustStart& start,
+                                          const ToolFrameOptions& options, int min_poses,
+                                          Params* current) {
+  const bool known = options.known_sensor_from_base.has_value();
+  const std::vector<PoseData>& data = solver.poses();
+  std::vector<std::string> ids;
+  for (const PoseData& pose : data) ids.push_back(pose.id);
+  OutlierRejectionOptions rejection;
+  rejection.excluded.assign(data.size(), false);
+  for (size_t i = 0; i < data.size(); ++i)
+    rejection.excluded[i] = Contains(start.excluded_ids, data[i].id);
+  if (start.ran) rejection.min_scale2 = start.scale2;
+  rejection.reject_outliers = options.reject_outliers;
+  rejection.outlier_probability = options.outlier_probability;
+  rejection.min_poses = min_poses;
+  rejection.residual_unit = "px";
+  rejection.num_parameters = solver.NumFree();
+  return SolveRejectingOutliers(
+      ids, rejection,
+      {.solve = [&](const std::vector<bool>& used,
+                    bool robust) { return solver.Solve(used, robust, current); },
+       .fit =
+           [&](int i) {
+             PoseChiSquare fit;
+             fit.rms = std::numeric_limits<double>::quiet_NaN();
+             fit.chi2 = solver.Chi2(i, *current, &fit.rms);
+             fit.dof = 4 * static_cast<int>(data[i].sightings.size());
+             return fit;
+           },
+       // Without the pose: with the cell unknown, the tilts must still separate the tool from
+       // T0 as for one target (CheckTcpDesign: along a rotation axis common to all poses T_ft
+       // and T0 trade off); and the 12 parameters' information must keep its rank (what the
+       // final covariance needs), judged at the current estimate.
+       .observable =
+           [&](const std::vector<bool>& used) {
+             if (!known) {
+               std::vector<Rigid3> poses;
+               for (size_t i = 0; i < data.size(); ++i)
+                 if (used[i]) poses.push_back(data[i].base_from_flange);
+               const Status design =
+                   CheckTcpDesign(poses, min_poses, false, options.initialisation.observability);
+               if (!design.ok()) return design;
+             }
+             return solver.CovarianceAt(used, *current).status();
+           },
+       // The frame has no rotation-trend test: a systematic misfit shows in its scale only.
+       .systematic = nullptr});
+}
+
+// Rounds of LeaveOutMisfitSightings after the first solve (each one re-solves).
+constexpr int kMaxSightingRounds = 3;
+
+// A pose of several targets that failed the outlier test because of one sighting: a glint or a
+// neighbouring part on that target's rim, a partial occlusion, biases its centre while the
+// pose and its other targets are fine. When the pose without its worst-fitting sighting passes
+// the test it failed (the threshold carried to the smaller dof: the data's scale and any
+// leniency stay), that sighting is left out with a warning and the pose is used again. A wrong
+// pose row moves every target of the pose, so it still fails without any one of them. Returns
+// whether a sighting was left out (the caller solves again).
+bool LeaveOutMisfitSightings(const ToolFrameSolver& solver, const std::vector<ToolTarget>& targets,
+                             const Params& at, const OutlierRejection& rejection,
+                             const ToolFrameOptions& options, SightingExclusions* exclusions) {
+  bool any = false;
+  for (const OutlierVerdict& v : rejection.verdicts) {
+    const PoseData& pose = solver.poses()[v.index];
+    const size_t k = pose.sightings.size();
+    if (k < 2 || v.fit.dof != 4 * static_cast<int>(k)) continue;
+    size_t worst = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t s = 0; s < k; ++s) {
+      const double chi2 = solver.Chi2Without(v.index, s, at);
+      if (chi2 < best) best = chi2, worst = s;
+    }
+    const double p = 1.0 - options.outlier_probability;
+    const int dof = v.fit.dof - 4;
+    const double threshold =
+        v.threshold * ChiSquareQuantile(p, dof) / ChiSquareQuantile(p, v.fit.dof);
+    if (!(best <= threshold)) continue;
+    const std::string& target = targets[pose.sightings[worst].target].id;
+    exclusions->excluded.emplace_back(pose.id, target);
+    exclusions->warnings.push_back(
+        "pose " + pose.id + ": target " + target +
+        " left out of the tool frame: its centres alone misfit the pose (chi2 " +
+        FormatSignificant(v.fit.chi2) + " with them, " + FormatSignificant(best) +
+        " without them against " + FormatSignificant(threshold) + ", dof " + std::to_string(dof) +
+        "): a disturbed rim (a glint, a part beside it, an occlusion)");
+    any = true;
+  }
+  return any;
+}
+
 }  // namespace
 
 const char* ToolFrameObservabilityName(ToolFrameObservability o) {
@@ -713,59 +821,28 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
       Initialise(rig, targets, samples, noise, options, *observability, line, &start, &exclusions);
   if (!init.ok()) return init.status();
   Params current = *init;
-  StatusOr<std::vector<PoseData>> poses =
-      Organise(targets, WithoutSightings(samples, exclusions), noise);
-  if (!poses.ok()) return poses.status();
-  const ToolFrameSolver solver(rig, targets, std::move(*poses), noise, options, *observability,
-                               line.direction);
-  const std::vector<PoseData>& data = solver.poses();
-  std::vector<std::string> ids;
-  for (const PoseData& pose : data) ids.push_back(pose.id);
-  OutlierRejectionOptions rejection;
-  rejection.excluded.assign(data.size(), false);
-  for (size_t i = 0; i < data.size(); ++i)
-    rejection.excluded[i] = Contains(start.excluded_ids, data[i].id);
-  if (start.ran) rejection.min_scale2 = start.scale2;
-  rejection.reject_outliers = options.reject_outliers;
-  rejection.outlier_probability = options.outlier_probability;
-  rejection.min_poses = min_poses;
-  rejection.residual_unit = "px";
-  rejection.num_parameters = solver.NumFree();
-  const StatusOr<OutlierRejection> rejected_or = SolveRejectingOutliers(
-      ids, rejection,
-      {.solve = [&](const std::vector<bool>& used,
-                    bool robust) { return solver.Solve(used, robust, &current); },
-       .fit =
-           [&](int i) {
-             PoseChiSquare fit;
-             fit.rms = std::numeric_limits<double>::quiet_NaN();
-             fit.chi2 = solver.Chi2(i, current, &fit.rms);
-             fit.dof = 4 * static_cast<int>(data[i].sightings.size());
-             return fit;
-           },
-       // Without the pose: with the cell unknown, the tilts must still separate the tool from
-       // T0 as for one target (CheckTcpDesign: along a rotation axis common to all poses T_ft
-       // and T0 trade off); and the 12 parameters' information must keep its rank (what the
-       // final covariance needs), judged at the current estimate.
-       .observable =
-           [&](const std::vector<bool>& used) {
-             if (!known) {
-               std::vector<Rigid3> poses;
-               for (size_t i = 0; i < data.size(); ++i)
-                 if (used[i]) poses.push_back(data[i].base_from_flange);
-               const Status design =
-                   CheckTcpDesign(poses, min_poses, false, options.initialisation.observability);
-               if (!design.ok()) return design;
-             }
-             return solver.CovarianceAt(used, current).status();
-           },
-       // The frame has no rotation-trend test: a systematic misfit shows in its scale only.
-       .systematic = nullptr});
-  if (!rejected_or.ok()) return AfterExclusions(rejected_or.status(), start.excluded_ids);
+  // Solve and reject; then leave out every sighting that alone made its pose fail, and again.
+  std::optional<ToolFrameSolver> solver;
+  std::optional<OutlierRejection> rejection;
+  for (int round = 0;; ++round) {
+    StatusOr<std::vector<PoseData>> poses =
+        Organise(targets, WithoutSightings(samples, exclusions), noise);
+    if (!poses.ok()) return poses.status();
+    solver.emplace(rig, targets, std::move(*poses), noise, options, *observability, line.direction);
+    StatusOr<OutlierRejection> rejected_or =
+        RejectOutliers(*solver, start, options, min_poses, &current);
+    if (!rejected_or.ok()) return AfterExclusions(rejected_or.status(), start.excluded_ids);
+    rejection = std::move(*rejected_or);
+    if (round == kMaxSightingRounds ||
+        !LeaveOutMisfitSightings(*solver, targets, current, *rejection, options, &exclusions))
+      break;
+  }
+  const std::vector<PoseData>& data = solver->poses();
+  const OutlierRejection* rejected_or = &*rejection;
   const std::vector<bool>& used = rejected_or->used;
   std::vector<std::string> rejected = start.excluded_ids;
   for (const std::string& id : rejected_or->RejectedIds()) rejected.push_back(id);
-  const StatusOr<Matrix12d> cov = solver.CovarianceAt(used, current);
+  const StatusOr<Matrix12d> cov = solver->CovarianceAt(used, current);
   if (!cov.ok()) return AfterRejections(cov.status(), rejected);
 
   ToolFrameEstimate out;
@@ -799,7 +876,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   double sum_sq = 0.0;
   for (size_t i = 0; i < data.size(); ++i) {
     double rms = 0.0;
-    const double chi2 = solver.Chi2(static_cast<int>(i), current, &rms);
+    const double chi2 = solver->Chi2(static_cast<int>(i), current, &rms);
     out.residuals.push_back({data[i].id, rms, chi2, !used[i]});
     if (!used[i]) continue;
     out.poses_used.push_back(data[i].id);
@@ -808,7 +885,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
     sum_sq += rms * rms * 4.0 * static_cast<double>(data[i].sightings.size());
   }
   out.rms_px = std::sqrt(sum_sq / (4.0 * std::max(out.observations, 1)));
-  out.dof = 4 * out.observations - solver.NumFree();
+  out.dof = 4 * out.observations - solver->NumFree();
   out.rejected_poses = rejected;
   out.warnings.insert(out.warnings.begin(), exclusions.warnings.begin(), exclusions.warnings.end());
   out.warnings.insert(out.warnings.begin(), start.warnings.begin(), start.warnings.end());

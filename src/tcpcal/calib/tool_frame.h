@@ -105,8 +105,9 @@ struct ToolFrameEstimate {
   std::vector<PoseResidual> residuals;
   std::vector<std::string> poses_used;
   std::vector<std::string> rejected_poses;
-  // Sightings the consensus of their target left out, (pose id, target id)
-  // (sighting_consensus.h).
+  // Sightings left out, (pose id, target id): those the consensus of their target left out
+  // (sighting_consensus.h), and those whose centres alone made their pose fail the outlier test
+  // (the rest of the pose is used).
   std::vector<std::pair<std::string, std::string>> excluded_sightings;
   std::vector<std::string> warnings;
 

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/geometry/so3.h"
@@ -304,18 +305,41 @@ TEST(ToolFrame, GrossErrorsInPoseRowsAreNamedAndLeftOut) {
   }
 }
 
-TEST(ToolFrame, RejectsAPoseWithABadTarget) {
+// One target's centre pulled 2.5 px (a glint on its rim): that sighting alone is left out, and
+// the pose, with its other targets, is used.
+TEST(ToolFrame, LeavesOutABadTargetAndKeepsItsPose) {
   const NoiseModel noise = Noise(0.05);
   ToolScene scene = MakeScene(ThreeTargets(), noise, 6);
   scene.samples[9].targets[1].uv_left += Eigen::Vector2d(2.0, -1.5);
   const StatusOr<ToolFrameEstimate> e =
       EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
   ASSERT_TRUE(e.ok()) << e.status().ToString();
-  ASSERT_EQ(e->rejected_poses.size(), 1u);
-  EXPECT_EQ(e->rejected_poses[0], "p9");
-  EXPECT_TRUE(e->residuals[9].rejected);
+  EXPECT_TRUE(e->rejected_poses.empty()) << e->BriefReport();
+  EXPECT_THAT(e->excluded_sightings, ::testing::ElementsAre(std::make_pair("p9", "x")));
+  EXPECT_FALSE(e->residuals[9].rejected);
+  EXPECT_EQ(e->observations, 12 * 3 - 1);
+  bool said = false;
+  for (const std::string& w : e->warnings)
+    said = said || w.find(
+                       "pose p9: target x left out of the tool frame: its centres alone "
+                       "misfit the pose") != std::string::npos;
+  EXPECT_TRUE(said) << e->BriefReport();
   EXPECT_LT((e->flange_from_tool.translation - scene.gt_flange_from_tool.translation).norm(),
             4.0 * e->tcp_sigma_mm.norm());
+}
+
+// Two targets of one pose off: no single sighting explains the misfit, and the pose goes.
+TEST(ToolFrame, RejectsAPoseWithTwoBadTargets) {
+  const NoiseModel noise = Noise(0.05);
+  ToolScene scene = MakeScene(ThreeTargets(), noise, 6);
+  scene.samples[9].targets[1].uv_left += Eigen::Vector2d(2.0, -1.5);
+  scene.samples[9].targets[2].uv_right += Eigen::Vector2d(-1.5, 2.0);
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_THAT(e->rejected_poses, ::testing::ElementsAre("p9"));
+  EXPECT_TRUE(e->excluded_sightings.empty());
+  EXPECT_TRUE(e->residuals[9].rejected);
 }
 
 // The only pose tilting about flange Y is bad: rejecting it would leave every tilt about flange
@@ -331,7 +355,9 @@ TEST(ToolFrame, KeepsABadPoseWhoseRejectionWouldLeaveTheFrameUndetermined) {
                                       SyntheticSensorFromBase(design, SyntheticSceneOptions{}),
                                       SyntheticFlangeFromTool(), noise, 10);
   ASSERT_EQ(scene.samples[7].id, "p7");
-  scene.samples[7].targets[1].uv_left += Eigen::Vector2d(3.0, -2.0);
+  // A pose-row error, which moves every target of the pose (one target's alone would be left
+  // out and the pose kept).
+  scene.samples[7].base_from_flange.translation.x() += 0.5;
   const StatusOr<ToolFrameEstimate> e =
       EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
   ASSERT_TRUE(e.ok()) << e.status().ToString();
@@ -346,7 +372,7 @@ TEST(ToolFrame, KeepsABadPoseWhoseRejectionWouldLeaveTheFrameUndetermined) {
   scene = SimulateToolScene(PaperRig(), design, ThreeTargets(),
                             SyntheticSensorFromBase(design, SyntheticSceneOptions{}),
                             SyntheticFlangeFromTool(), noise, 10);
-  scene.samples[6].targets[1].uv_left += Eigen::Vector2d(3.0, -2.0);
+  scene.samples[6].base_from_flange.translation.x() += 0.5;
   const StatusOr<ToolFrameEstimate> ok =
       EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
   ASSERT_TRUE(ok.ok()) << ok.status().ToString();
