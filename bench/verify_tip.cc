@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "tcpcal/pipeline/image_dataset.h"
+#include "tcpcal/pipeline/pipeline_test_scenes.h"
 #include "tcpcal/pipeline/tip_verification.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/simulation.h"
@@ -64,27 +65,15 @@ std::optional<Outcome> Trial(const Row& row, std::uint64_t seed, bool centres) {
   }
   TipVerificationMeasurements m;
   std::vector<TipPosition> truth;
-  std::vector<RobotPose> poses;
-  std::vector<StereoImages> images;
-  if (centres) m.pixels = MeasuredCentres(*ds, 0.03, rng);
-  for (const SimulatedPose& p : ds->poses) {
+  for (const SimulatedPose& p : ds->poses)
     truth.push_back({p.id, p.gt_tcp_in_sensor, std::nullopt});
-    if (!centres) {
-      RobotPose row;
-      row.id = p.id;
-      row.base_from_flange = p.base_from_flange;
-      row.kind = p.kind;
-      poses.push_back(row);
-      images.push_back({p.left_image, p.right_image});
-    }
-  }
   if (centres) {
+    m.pixels = MeasuredCentres(*ds, 0.03, rng);
     m.rig = ds->cell.rig;
   } else {
     ImageDatasetOptions options;
     options.threads = 1;
-    m.images =
-        MeasureImageDataset(ds->cell.rig, ds->cell.markers, poses, std::move(images), options);
+    m.images = testing::MeasureSimulatedImages(*ds, options);
   }
   const StatusOr<TipVerification> v = VerifyTip(m, {});
   if (!v.ok()) {

@@ -1,7 +1,7 @@
 // A first calibration as a new user runs it: results that would be wrong must not exit 0
 // (the gross-misfit gate and the other readings of a pose file it tries, a tool's orientation
-// kept from its existing tooldata, a plan outside the useful range refused), and the examples
-// the help prints must run.
+// kept from its existing tooldata), and what `detect`, the tool slots and `--explain` tell a
+// newcomer. Planning a first calibration is plan_first_use_cli_test.cc.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -190,65 +190,6 @@ TEST(CliFirstCalibration, AbbTooldataKeepsTheBentTorchsOrientation) {
   EXPECT_NE(t.out.find("[[1.000000,2.000000,3.000000],[0.965926,0.000000,0.258819,0.000000]]"),
             std::string::npos)
       << Describe(t);
-}
-
-const char* const kPlanStart = "'[[1037.526042,0,1384.185389],[0.382683,0,0.923880,0]]'";
-
-TEST(CliFirstCalibration, PlanRefusesATargetTooSmallToMeasureUnlessForced) {
-  const fs::path out = ScratchDir("fc_plan_small");
-  const std::string args = std::string("plan --preset paper-2015 --start ") + kPlanStart +
-                           " --tcp-mm 0,0,165 --marker-diameter-mm 0.4 --out " + out.string();
-  const Result r = Tcpcal(args);
-  EXPECT_EQ(r.exit_code, 1) << Describe(r);
-  EXPECT_NE(r.err.find("px across in the left image"), std::string::npos) << Describe(r);
-  EXPECT_NE(r.err.find("a larger target (at least"), std::string::npos) << Describe(r);
-  EXPECT_NE(r.err.find("pass --force"), std::string::npos) << Describe(r);
-  EXPECT_FALSE(fs::exists(out / "poses.csv"));
-  const Result forced = Tcpcal(args + " --force");
-  EXPECT_EQ(forced.exit_code, 0) << Describe(forced);
-  EXPECT_TRUE(fs::exists(out / "poses.csv"));
-}
-
-TEST(CliFirstCalibration, PlanRefusesAPredictedRadiusFarAboveUseful) {
-  const Result r = Tcpcal(std::string("plan --preset paper-2015 --start ") + kPlanStart +
-                          " --tcp-mm 0,0,165 --robot-sigma-mm 0.5");
-  EXPECT_EQ(r.exit_code, 1) << Describe(r);
-  EXPECT_NE(r.err.find("the predicted 95 % radius is"), std::string::npos) << Describe(r);
-  const Result fine =
-      Tcpcal(std::string("plan --preset paper-2015 --start ") + kPlanStart + " --tcp-mm 0,0,165");
-  EXPECT_EQ(fine.exit_code, 0) << Describe(fine);
-  EXPECT_EQ(fine.err.find("warning"), std::string::npos) << Describe(fine);
-}
-
-TEST(CliFirstCalibration, PlanHelpsStartExampleIsAccepted) {
-  const Result help = Tcpcal("plan --help");
-  ASSERT_EQ(help.exit_code, 0) << Describe(help);
-  std::smatch m;
-  const std::string text = help.out;
-  ASSERT_TRUE(std::regex_search(text, m, std::regex("e\\.g\\.\\s+('[^']+')\\s+\\(abb\\)")))
-      << help.out;
-  const Result r = Tcpcal("plan --preset paper-2015 --tcp-mm 0,0,165 --start " + m[1].str());
-  EXPECT_EQ(r.exit_code, 0) << "the help's example " << m[1].str() << "\n" << Describe(r);
-}
-
-TEST(CliFirstCalibration, PlanPlansTheTiltsOfACheckAgainstAStoredCell) {
-  const std::string tilts = std::string("plan --start ") + kPlanStart +
-                            " --tcp-mm 0,0,165 --translations 0 --orientations 3";
-  const Result singular = Tcpcal(tilts + " --preset paper-2015");
-  EXPECT_EQ(singular.exit_code, 2) << Describe(singular);
-  EXPECT_NE(singular.err.find("tilts alone cannot tell where the sensor is"), std::string::npos)
-      << Describe(singular);
-  EXPECT_NE(singular.err.find("--cell cell.json"), std::string::npos) << Describe(singular);
-
-  const fs::path dir = ScratchDir("fc_plan_cell");
-  const Result cal =
-      Tcpcal("calibrate " + PaperCell().string() + " --cell " + (dir / "cell.json").string());
-  ASSERT_EQ(cal.exit_code, 0) << Describe(cal);
-  const Result check = Tcpcal(tilts + " --cell " + (dir / "cell.json").string());
-  EXPECT_EQ(check.exit_code, 0) << Describe(check);
-  EXPECT_NE(check.out.find("plan: 3 poses (0 translations, 3 tilts)"), std::string::npos)
-      << Describe(check);
-  EXPECT_NE(check.out.find("95 % radius"), std::string::npos) << Describe(check);
 }
 
 TEST(CliFirstCalibration, DetectSaysWhichCandidateIsTheAnswerAndWhy) {

@@ -1,10 +1,13 @@
-// Simulated cells the pipeline tests share (sim/synthetic_scene.h): a cell file from a full
-// 12-pose calibration, and check or re-calibration poses of the same cell.
+// Simulated cells the pipeline tests and benchmarks share (sim/synthetic_scene.h): a cell file
+// from a full 12-pose calibration, check or re-calibration poses of the same cell, and a
+// rendered simulation measured from memory.
 #pragma once
 
 #include "tcpcal/calib/tcp_calibration.h"
 #include "tcpcal/camera/testing/paper_rig.h"
 #include "tcpcal/dataset/cell_file.h"
+#include "tcpcal/pipeline/image_dataset.h"
+#include "tcpcal/sim/simulation.h"
 #include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/util/check.h"
 
@@ -53,6 +56,23 @@ inline CellFile CalibratedCell() {
   const StatusOr<TcpEstimate> e = CalibrateTcp(PaperRig(), scene.pixels, options);
   TCPCAL_CHECK(e.ok());
   return MakeCellFile(*e, PaperRig(), "gripper", "sim", "2026-01-01T00:00:00Z");
+}
+
+// A rendered simulation (options.render_images) measured as `tcpcal calibrate` measures its
+// folder: the reported flange poses as pose rows and each pose's two images, in order.
+inline ImageDataset MeasureSimulatedImages(const SimulatedDataset& ds,
+                                           const ImageDatasetOptions& options = {}) {
+  std::vector<RobotPose> poses;
+  std::vector<StereoImages> images;
+  for (const SimulatedPose& p : ds.poses) {
+    RobotPose row;
+    row.id = p.id;
+    row.base_from_flange = p.base_from_flange;
+    row.kind = p.kind;
+    poses.push_back(row);
+    images.push_back({p.left_image, p.right_image});
+  }
+  return MeasureImageDataset(ds.cell.rig, ds.cell.markers, poses, std::move(images), options);
 }
 
 }  // namespace tcpcal::testing

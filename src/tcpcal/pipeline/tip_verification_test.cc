@@ -7,6 +7,7 @@
 #include <random>
 
 #include "tcpcal/pipeline/history_record.h"
+#include "tcpcal/pipeline/pipeline_test_scenes.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/sim/testing/simulate_or_die.h"
@@ -165,18 +166,8 @@ TEST(TipVerification, MeasuresTheWanderFromImages) {
   // 0.5 mm off along x; the tool axis comes from the disk's normal.
   const SimulatedDataset ds =
       VerificationRun(41, kPaperTcpInFlangeMm + Eigen::Vector3d(0.5, 0, 0), 0, 0, true);
-  std::vector<RobotPose> poses;
-  std::vector<StereoImages> images;
-  for (const SimulatedPose& p : ds.poses) {
-    RobotPose row;
-    row.id = p.id;
-    row.base_from_flange = p.base_from_flange;
-    row.kind = p.kind;
-    poses.push_back(row);
-    images.push_back({p.left_image, p.right_image});
-  }
   TipVerificationMeasurements m;
-  m.images = MeasureImageDataset(ds.cell.rig, ds.cell.markers, poses, std::move(images));
+  m.images = testing::MeasureSimulatedImages(ds);
   const StatusOr<TipVerification> v = VerifyTip(m, {});
   ASSERT_TRUE(v.ok()) << v.status().ToString();
   const TipWander& w = v->work_points.front().wander;
