@@ -205,20 +205,25 @@ int PrintOne(const Setting& s, std::uint64_t seed) {
 
 int Main(int argc, char** argv) {
   int trials = 100;
+  std::uint64_t first_seed = 1;  // of the first setting; each next one starts 1000 later
   std::optional<std::uint64_t> one_seed;
   Setting one_setting{0.3, 0.03};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--trials" && i + 1 < argc) {
       trials = std::atoi(argv[++i]);
+    } else if (arg == "--first-seed" && i + 1 < argc) {
+      first_seed = std::strtoull(argv[++i], nullptr, 10);
     } else if (arg == "--seed" && i + 1 < argc) {
       one_seed = std::strtoull(argv[++i], nullptr, 10);
     } else if (arg == "--kinematic-errors" && i + 2 < argc) {
       one_setting.length_mm = std::atof(argv[++i]);
       one_setting.angle_deg = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--trials N] [--seed S [--kinematic-errors MM DEG]]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--trials N] [--first-seed S] [--seed S [--kinematic-errors MM DEG]]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -226,9 +231,10 @@ int Main(int argc, char** argv) {
   if (trials < 1) return 2;
   const Setting settings[] = {{0.0, 0.0}, {0.1, 0.01}, {0.3, 0.03}, {1.0, 0.1}};
   std::printf(
-      "%d trials per setting; paper design 6 + 6, centres exact + %.2f px, repeatability 0.02 mm "
+      "%d trials per setting (seeds from %llu, each setting 1000 later); paper design 6 + 6, "
+      "centres exact + %.2f px, repeatability 0.02 mm "
       "/ 0.002 deg; wander: 30 reorientations within 30 deg, medians over the trials\n\n",
-      trials, kCentreSigmaPx);
+      trials, static_cast<unsigned long long>(first_seed), kCentreSigmaPx);
   std::printf(
       "| kinematic errors | TCP from | solved | distance to physical TCP | wander RMS | wander "
       "max | wander RMS 300 mm away | wander max 300 mm away | wanders less than the physical "
@@ -237,7 +243,6 @@ int Main(int argc, char** argv) {
       "residual / wander RMS | within 1.5 x (all; flagged) | wander-optimal TCP within the 95 %% "
       "radius (ml) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::uint64_t first_seed = 1;
   for (const Setting& s : settings) {
     std::vector<Trial> all;
     for (int k = 0; k < trials; ++k) all.push_back(RunTrial(s, first_seed + k));
