@@ -245,32 +245,55 @@ Status CheckPointSpread(const std::vector<PointSample>& points, const NoiseModel
   return Status::Ok();
 }
 
+// "trend with the pose's rotation chi2 S for K dof, p = P".
+std::string DescribeTrend(const RotationTrendScore& trend) {
+  return "trend with the pose's rotation chi2 " + FormatSignificant(trend.chi2, 3) + " for " +
+         std::to_string(trend.dof) + " dof, p = " + FormatSignificant(trend.p_value, 2);
+}
+
+// "chi2 C for N dof, p = P; their trend with ..." (the trend when there is one).
+std::string DescribeMisfit(const MisfitTest& test) {
+  std::string s = "chi2 " + FormatSignificant(test.chi2, 4) + " for " + std::to_string(test.dof) +
+                  " dof, p = " + FormatSignificant(test.p_value, 2);
+  if (test.rotation_trend.dof > 0) s += "; their " + DescribeTrend(test.rotation_trend);
+  return s;
+}
+
 // The final misfit test (misfit_statistics.h) on the fit's total chi2 and the used poses' points.
 // When it fails, the warning gives the factor and the likely causes, and the covariance is
 // inflated by chi2/dof (at least 1) when options ask: the sigma the observed scatter supports.
+// `with_rejected`: the rotation trend over the used poses and `rejected_ids`, the ones the
+// per-pose test rejected but a test for gross outliers alone would keep, when there are any (a
+// kinematic error that concentrates in a few tilts makes them look like bad poses, and the fit
+// without them then passes); it fails the test at the trend's half significance too.
 void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& covariance,
                       const std::vector<PointSample>& used_points, const CellAndTcp& at,
-                      const NoiseModel& noise, TcpEstimate* estimate) {
+                      const NoiseModel& noise,
+                      const std::optional<RotationTrendScore>& with_rejected,
+                      const std::vector<std::string>& rejected_ids, TcpEstimate* estimate) {
   if (estimate->dof <= 0) return;
   const MisfitTest test = TestMisfit(estimate->chi2, estimate->dof, used_points, at,
                                      estimate->sensor_from_base_fixed, noise, options.misfit);
   const double ratio = estimate->chi2 / estimate->dof;
   const double factor = std::sqrt(ratio);
-  if (test.failed) {
-    const RotationTrendScore& trend = test.rotation_trend;
+  const bool rejected_fail = !test.failed && with_rejected && with_rejected->dof > 0 &&
+                             with_rejected->p_value < 0.5 * test.significance;
+  if (test.failed || rejected_fail) {
     estimate->misfit_factor = std::max(factor, 1.0);
     std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " +
-                    FormatSignificant(factor) + " (chi2 " + FormatSignificant(estimate->chi2, 4) +
-                    " for " + std::to_string(estimate->dof) +
-                    " dof, p = " + FormatSignificant(test.p_value, 2);
-    if (trend.dof > 0) {
-      w += "; their trend with the pose's rotation chi2 " + FormatSignificant(trend.chi2, 3) +
-           " for " + std::to_string(trend.dof) + " dof, p = " + FormatSignificant(trend.p_value, 2);
+                    FormatSignificant(factor) + " (" + DescribeMisfit(test);
+    if (rejected_fail) {
+      std::string ids;
+      for (const std::string& id : rejected_ids) ids += (ids.empty() ? "" : ", ") + id;
+      w += "; with the poses rejected as outliers (" + ids + ") their " +
+           DescribeTrend(*with_rejected);
     }
     w += "; test at " + FormatSignificant(100.0 * test.significance) +
          " %): the robot's kinematic model is off (its error is systematic: the residuals grow "
-         "with the pose's rotation), or the noise model (pixel noise, robot repeatability) is set "
-         "too low";
+         "with the pose's rotation";
+    if (rejected_fail) w += ", and the tilts where it is largest look like outliers";
+    w += "), or the noise model (pixel noise, robot repeatability) is set too low";
+    if (rejected_fail) w += ", or the rejected poses are bad";
     if (options.inflate_covariance_on_misfit) {
       estimate->SetCovariance(covariance * std::max(ratio, 1.0));
       w += "; the reported sigmas are inflated by that factor, to the scatter the residuals show";
@@ -427,7 +450,20 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   for (const std::string& w : rejected_or->Warnings()) estimate.warnings.push_back(w);
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
   const std::vector<PointSample> used_points = PointsOf(init_points, ids, used);
-  AddMisfitVerdict(options, *cov, used_points, current, noise, &estimate);
+  // The poses the per-pose test rejected within inflated_threshold_factor of its threshold (a
+  // threshold not already inflated: those of a test for gross outliers only are gross).
+  std::vector<bool> tested = used;
+  std::vector<std::string> not_gross;
+  for (const OutlierVerdict& v : rejected_or->verdicts) {
+    if (!rejected_or->not_tested.empty()) break;
+    if (!v.rejected || !(v.fit.chi2 <= v.threshold * rejection.inflated_threshold_factor)) continue;
+    tested[v.index] = true;
+    not_gross.push_back(v.id);
+  }
+  std::optional<RotationTrendScore> with_rejected;
+  if (!not_gross.empty())
+    with_rejected = ScoreRotationTrend(PointsOf(init_points, ids, tested), current, known, noise);
+  AddMisfitVerdict(options, *cov, used_points, current, noise, with_rejected, not_gross, &estimate);
   if (estimate.misfit_factor > 0.0 && !used_points.empty()) {
     estimate.predicted_wander_mm =
         PredictTipWanderMm(used_points, estimate.sensor_from_base, estimate.tcp_in_flange);

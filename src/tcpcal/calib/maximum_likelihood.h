@@ -64,7 +64,9 @@ struct MaximumLikelihoodOptions {
   LinearMethodOptions linear;
   // The final misfit test (misfit_statistics.h): the total chi2 and the residuals' trend with the
   // pose's rotation, at this significance. Its trend statistic also runs after the first solve:
-  // when it fails there, the outlier test looks only for gross outliers (outlier_rejection.h).
+  // when it fails there, the outlier test looks only for gross outliers (outlier_rejection.h);
+  // and at the end over the used poses with the ones that test rejected but a test for gross
+  // outliers alone would keep (docs/solvers.md, "The misfit test and the predicted wander").
   MisfitTestOptions misfit;
   // The outlier test is scaled by the residuals' own chi-square scale (outlier_rejection.h).
   // When the final misfit test fails, multiply the covariance by chi2/dof (at least 1): the sigma

@@ -192,11 +192,30 @@ TEST(MisfitTest, ExactRobotsRaiseFalseAlarmsInAtMostTwoPercent) {
 
 TEST(MisfitTest, SmallKinematicErrorsAreFlaggedInMostRobots) {
   // 0.1 mm / 0.01 deg per joint parameter: the systematic residual is about the size of the
-  // repeatability's (docs/solvers.md); the total chi2 at 1e-3 alone flagged 62 of 100.
+  // repeatability's (docs/solvers.md); the total chi2 at 1e-3 alone flagged 62 of 100. The test
+  // flags 91.4 % of 1000 other such robots (docs/solvers.md), these 100: 88; at 91.4 % fewer
+  // than 85 of 100 has probability 1.1 %.
   int flagged = 0;
   for (int k = 0; k < 100; ++k)
     flagged += CalibrateSimulatedRobot(3000 + k, 0.1, 0.01).estimate.misfit_factor > 0.0 ? 1 : 0;
   EXPECT_GE(flagged, 85);
+}
+
+TEST(MisfitTest, ATiltRejectedAsAnOutlierStillCountsInTheTrend) {
+  // A kinematic error that concentrates in one tilt makes that tilt fail the per-pose outlier
+  // test, and the fit without it passes; the trend over the used poses and the rejected ones
+  // (not gross) still flags the robot. 0.1 mm / 0.01 deg robots whose calibration rejects a tilt
+  // (seeds 4000-4299: 12 of 300 reject a pose, 11 of them are then flagged; before the rejected
+  // poses counted, 1 of 43 such robots among 1000 others was).
+  for (const std::uint64_t seed : {4012u, 4022u}) {
+    const CalibratedRun run = CalibrateSimulatedRobot(seed, 0.1, 0.01);
+    EXPECT_EQ(run.estimate.rejected_poses.size(), 1u) << seed;
+    EXPECT_GT(run.estimate.misfit_factor, 0.0) << seed;
+    bool named = false;
+    for (const std::string& w : run.estimate.warnings)
+      named = named || w.find("with the poses rejected as outliers") != std::string::npos;
+    EXPECT_TRUE(named) << seed;
+  }
 }
 
 }  // namespace
