@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -31,12 +32,20 @@ constexpr int kMinEdgePoints = 12;
 // cover more than this fraction of the search region.
 constexpr double kMaxUpperBoxFraction = 0.5;
 
+// "(u, v)" with one decimal: what std::ostream's fixed precision 1 prints, without building a
+// stream (locale and buffer set-up cost more than the text; every candidate's verdict names its
+// position).
 std::string FormatPx(const Eigen::Vector2d& p) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(1);
-  os << "(" << p.x() << ", " << p.y() << ")";
-  return os.str();
+  char text[64];
+  std::snprintf(text, sizeof(text), "(%.1f, %.1f)", p.x(), p.y());
+  return text;
+}
+
+// A value with three significant digits, as std::ostream's precision 3 prints it.
+std::string Sig3(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", value);
+  return text;
 }
 
 // Bilinear interpolation; caller guarantees 0 <= u <= cols - 1, 0 <= v <= rows - 1.
@@ -202,18 +211,25 @@ int OtsuAbove(const Histogram& h, int first) {
   return level;
 }
 
-// Opens a binary image (erodes, then dilates) with a square of side `side_px`; 1 = not.
-void Open(int side_px, cv::Mat* binary) {
-  if (side_px <= 1) return;
+// `image` opened (eroded, then dilated) with a square of side `side_px`; 1 = `image` itself.
+// Pixels beyond the image are ignored, also when it is a view into a larger one, so a view is
+// opened as its copy would be.
+cv::Mat Opened(const cv::Mat& image, int side_px) {
+  if (side_px <= 1) return image;
   const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side_px, side_px));
-  cv::morphologyEx(*binary, *binary, cv::MORPH_OPEN, square);
+  cv::Mat opened;
+  cv::morphologyEx(image, opened, cv::MORPH_OPEN, square, cv::Point(-1, -1), 1,
+                   cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
+  return opened;
 }
 
-// The binary image of `grey` above `level` (cv::threshold's THRESH_BINARY), opened.
-cv::Mat BinaryAbove(const cv::Mat& grey, int level, int opening_px) {
+// The binary image of `opened` above `level` (cv::threshold's THRESH_BINARY). An opening with a
+// flat square commutes with a threshold: for `opened` the grey image's opening, this is the
+// opened binary image of the grey image above `level`. One grey opening serves both Otsu
+// levels, where opening each level's binary image read the region once per level.
+cv::Mat BinaryAbove(const cv::Mat& opened, int level) {
   cv::Mat binary;
-  cv::threshold(grey, binary, level, 255, cv::THRESH_BINARY);
-  Open(opening_px, &binary);
+  cv::threshold(opened, binary, level, 255, cv::THRESH_BINARY);
   return binary;
 }
 
@@ -242,16 +258,16 @@ std::vector<std::vector<cv::Point>> BlobBoundaries(const cv::Mat& binary, bool n
 // most 2 w - 1 px: only the boxes of the first level's blobs at least (min_diameter_px + 1) / 2
 // px wide and high can hold a candidate. The boxes are grown by a margin, overlapping ones
 // merged, and each is traced alone; a blob that comes within `exact_px` of a side cut out of the
-// region is dropped (an opening with a square of side k reads at most k px around a pixel, the
-// contour one more, so the opening there saw part of the blob's surroundings only; the blob lies
-// in another first-level blob, whose box holds it whole if it can be a candidate). What is left
+// region is dropped (it may be cut by that side, which a contour sees one pixel away, or lie
+// within an opening's reach of it; the blob lies in another first-level blob, whose box holds it
+// whole if it can be a candidate). What is left
 // are the blobs that tracing the whole region gives, bar ones too narrow to be candidates, in
 // its order (start points in reverse raster order). A clean frame is traced in a few
 // target-sized boxes; a cluttered one, whose tool body is one first-level blob, as a whole.
 std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
-    const cv::Mat& search, int upper, const std::vector<std::vector<cv::Point>>& primary,
+    const cv::Mat& opened, int upper, const std::vector<std::vector<cv::Point>>& primary,
     const TargetDetectorOptions& options) {
-  const cv::Rect whole(0, 0, search.cols, search.rows);
+  const cv::Rect whole(0, 0, opened.cols, opened.rows);
   const int exact_px = std::max(options.opening_px, 0) + 1;
   const int margin_px = exact_px + 1;
   std::vector<cv::Rect> boxes;
@@ -289,7 +305,7 @@ std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
     const int exact_right = box.br().x == whole.width ? whole.width : box.br().x - exact_px;
     const int exact_bottom = box.br().y == whole.height ? whole.height : box.br().y - exact_px;
     for (std::vector<cv::Point>& contour :
-         BlobBoundaries(BinaryAbove(search(box), upper, options.opening_px), true, box.tl())) {
+         BlobBoundaries(BinaryAbove(opened(box), upper), true, box.tl())) {
       const cv::Rect r = cv::boundingRect(contour);
       if (r.x < exact_left || r.y < exact_top || r.br().x > exact_right ||
           r.br().y > exact_bottom) {
@@ -399,23 +415,33 @@ void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, doub
   const int x1 = std::min(img.cols - 1, static_cast<int>(std::ceil(e.center.x() + reach)));
   const int y1 = std::min(img.rows - 1, static_cast<int>(std::ceil(e.center.y() + reach)));
   const GrownEllipse inner(e, -2.0), ring_in(e, 2.0), ring_out(e, 5.0);
-  // Sums of grey levels, exact in integers.
+  // Sums of grey levels, exact in integers: a row's chord sums to at most 255 * cols.
   const auto sum = [](const uint8_t* row, int first, int last) {
-    int64_t total = 0;
+    uint32_t total = 0;
     for (int x = first; x <= last; ++x) total += row[x];
-    return total;
+    return static_cast<int64_t>(total);
+  };
+  const auto count_max = [](const uint8_t* row, int first, int last) {
+    uint32_t count = 0;
+    for (int x = first; x <= last; ++x) count += row[x] == 255;
+    return static_cast<int64_t>(count);
   };
   int64_t sum_inner = 0, sum_ring = 0, num_inner = 0, num_ring = 0, num_max = 0;
   for (int y = y0; y <= y1; ++y) {
     const uint8_t* row = img.ptr<uint8_t>(y);
     const auto [in_first, in_last] = inner.Span(y, x0, x1);
-    for (int x = in_first; x <= in_last; ++x) num_max += row[x] == 255;
+    num_max += count_max(row, in_first, in_last);
     sum_inner += sum(row, in_first, in_last);
     num_inner += std::max(0, in_last - in_first + 1);
-    // The ring's chord is the outer chord without the chord 2 px out, which lies inside it.
+    // The ring's chord is the outer chord without the chord 2 px out, which lies inside it:
+    // the two pieces either side of the hole, or the whole outer chord where the row misses it.
     const auto [out_first, out_last] = ring_out.Span(y, x0, x1);
     const auto [hole_first, hole_last] = ring_in.Span(y, x0, x1);
-    sum_ring += sum(row, out_first, out_last) - sum(row, hole_first, hole_last);
+    if (hole_first <= hole_last) {
+      sum_ring += sum(row, out_first, hole_first - 1) + sum(row, hole_last + 1, out_last);
+    } else {
+      sum_ring += sum(row, out_first, out_last);
+    }
     num_ring += std::max(0, out_last - out_first + 1) - std::max(0, hole_last - hole_first + 1);
   }
   if (num_inner == 0 || num_ring == 0) return;
@@ -424,13 +450,22 @@ void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, doub
   *saturated = static_cast<double>(num_max) / static_cast<double>(num_inner);
 }
 
+// The foot points and outward normals of edge profiles `spacing` px apart along the ellipse:
+// EllipsePoint and EllipseNormal with the axis rotation and each parameter's sine and cosine
+// computed once.
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ProfilesAlong(const Ellipse& e,
                                                                        double spacing) {
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> out;
+  const double cos_angle = std::cos(e.angle_rad), sin_angle = std::sin(e.angle_rad);
+  Eigen::Matrix2d rotation;
+  rotation << cos_angle, -sin_angle, sin_angle, cos_angle;
+  const double a = e.semi_major, b = e.semi_minor;
   double t = 0.0;
   while (t < 2.0 * M_PI) {
-    out.emplace_back(EllipsePoint(e, t), EllipseNormal(e, t));
-    const double speed = std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t));
+    const double cos_t = std::cos(t), sin_t = std::sin(t);
+    out.emplace_back(e.center + rotation * Eigen::Vector2d(a * cos_t, b * sin_t),
+                     (rotation * Eigen::Vector2d(b * cos_t, a * sin_t)).normalized());
+    const double speed = std::hypot(a * sin_t, b * cos_t);
     t += spacing / std::max(speed, 1e-6);
   }
   return out;
@@ -622,24 +657,24 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
   // bright as the first level merges with it there, not at the second).
   std::vector<std::vector<cv::Point>> contours;
   const int level = OtsuAbove(histogram, -1);
+  cv::Mat opened;
   if (options.threshold == ThresholdMethod::kOtsu) {
-    contours = BlobBoundaries(BinaryAbove(search, level, options.opening_px), options.nested_blobs,
-                              cv::Point(0, 0));
+    opened = Opened(search, options.opening_px);
+    contours = BlobBoundaries(BinaryAbove(opened, level), options.nested_blobs, cv::Point(0, 0));
   } else {
     cv::Mat binary;
     cv::adaptiveThreshold(search, binary, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
                           options.adaptive_block_px, -options.adaptive_offset_dn);
-    Open(options.opening_px, &binary);
-    contours = BlobBoundaries(binary, options.nested_blobs, cv::Point(0, 0));
+    contours =
+        BlobBoundaries(Opened(binary, options.opening_px), options.nested_blobs, cv::Point(0, 0));
   }
   const size_t num_primary_contours = contours.size();
   if (options.threshold == ThresholdMethod::kOtsu && options.threshold_levels > 1) {
     const int upper = OtsuAbove(histogram, level);
     if (upper > level + options.min_contrast_dn && upper < max_dn) {
       std::vector<std::vector<cv::Point>> upper_contours =
-          options.nested_blobs ? UpperLevelBoundaries(search, upper, contours, options)
-                               : BlobBoundaries(BinaryAbove(search, upper, options.opening_px),
-                                                false, cv::Point(0, 0));
+          options.nested_blobs ? UpperLevelBoundaries(opened, upper, contours, options)
+                               : BlobBoundaries(BinaryAbove(opened, upper), false, cv::Point(0, 0));
       for (auto& contour : upper_contours) contours.push_back(std::move(contour));
     }
   }
@@ -668,24 +703,23 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       }
       if (duplicate) continue;
     }
-    const Eigen::Vector2d where = c.coarse.center + offset;
-    const std::string at = "candidate at " + FormatPx(where) + " (" +
-                           std::to_string(static_cast<int>(std::lround(2 * a))) + " px across)";
-
+    // The line naming a rejected candidate.
+    const auto at = [&] {
+      return "candidate at " + FormatPx(c.coarse.center + offset) + " (" +
+             std::to_string(static_cast<int>(std::lround(2 * a))) + " px across)";
+    };
     const cv::Rect box = cv::boundingRect(contour);
     if (box.x <= 0 || box.y <= 0 || box.x + box.width >= region.width ||
         box.y + box.height >= region.height) {
-      c.rejection = OutOfRange(at + " touches the " +
+      c.rejection = OutOfRange(at() + " touches the " +
                                std::string(region_is_image ? "image" : "ROI") + " border");
       c.verdict = CandidateVerdict::kTouchesBorder;
     } else if (2 * b < options.min_diameter_px) {
-      std::ostringstream os;
-      os.precision(3);
-      os << at << " is too small: " << 2 * b << " px across < " << options.min_diameter_px << " px";
-      c.rejection = FailedCheck(os.str());
+      c.rejection = FailedCheck(at() + " is too small: " + Sig3(2 * b) + " px across < " +
+                                Sig3(options.min_diameter_px) + " px");
       c.verdict = CandidateVerdict::kTooSmall;
     } else if (options.max_diameter_px > 0.0 && 2 * a > options.max_diameter_px) {
-      c.rejection = FailedCheck(at + " is larger than max_diameter_px");
+      c.rejection = FailedCheck(at() + " is larger than max_diameter_px");
       c.verdict = CandidateVerdict::kTooLarge;
     } else {
       std::vector<cv::Point> hull;
@@ -702,27 +736,23 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       }
       const double coarse_rms = std::sqrt(sum_r2 / contour.size());
       MeasureRegions(work, c.coarse, &c.contrast_dn, &c.saturated_fraction);
-      std::ostringstream os;
-      os.precision(3);
       if (convexity < options.min_convexity) {
-        os << at << " is not convex (area/hull " << convexity << " < " << options.min_convexity
-           << ")";
-        c.rejection = FailedCheck(os.str());
+        c.rejection = FailedCheck(at() + " is not convex (area/hull " + Sig3(convexity) + " < " +
+                                  Sig3(options.min_convexity) + ")");
         c.verdict = CandidateVerdict::kNotConvex;
       } else if (coarse_rms > options.max_coarse_residual_px) {
-        os << at << " is not elliptical (contour residual " << coarse_rms << " px > "
-           << options.max_coarse_residual_px << " px)";
-        c.rejection = FailedCheck(os.str());
+        c.rejection =
+            FailedCheck(at() + " is not elliptical (contour residual " + Sig3(coarse_rms) +
+                        " px > " + Sig3(options.max_coarse_residual_px) + " px)");
         c.verdict = CandidateVerdict::kNotElliptical;
       } else if (c.contrast_dn < options.min_contrast_dn) {
-        os << at << " has too little contrast (" << c.contrast_dn << " DN < "
-           << options.min_contrast_dn << " DN)";
-        c.rejection = FailedCheck(os.str());
+        c.rejection = FailedCheck(at() + " has too little contrast (" + Sig3(c.contrast_dn) +
+                                  " DN < " + Sig3(options.min_contrast_dn) + " DN)");
         c.verdict = CandidateVerdict::kLowContrast;
       } else if (c.saturated_fraction > options.max_saturated_fraction) {
-        os << at << " is saturated (" << 100.0 * c.saturated_fraction << " % of its pixels at "
-           << (options.polarity == TargetPolarity::kDark ? 0 : 255) << " DN)";
-        c.rejection = FailedCheck(os.str());
+        c.rejection = FailedCheck(
+            at() + " is saturated (" + Sig3(100.0 * c.saturated_fraction) + " % of its pixels at " +
+            (options.polarity == TargetPolarity::kDark ? "0" : "255") + " DN)");
         c.verdict = CandidateVerdict::kSaturated;
       }
     }
