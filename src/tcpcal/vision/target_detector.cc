@@ -13,6 +13,7 @@
 #include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
 #include "tcpcal/vision/circle_pose.h"
+#include "tcpcal/vision/contour_shape.h"
 
 namespace tcpcal {
 namespace {
@@ -336,12 +337,11 @@ struct Candidate {
 // detection; this seeds the same sub-pixel refinement. The contour runs through the blob's
 // boundary pixel centres, half a pixel inside the edge, so half a pixel is added to each axis.
 // A contour enclosing no area (a line of pixels) gives its points' extent as the major axis.
-Ellipse CoarseEllipse(const std::vector<cv::Point>& contour) {
-  const cv::Moments m = cv::moments(contour);
+Ellipse CoarseEllipse(const ContourShape& m) {
   Ellipse e;
   const double area = std::abs(m.m00);
   if (area < 1.0) {
-    const cv::Rect box = cv::boundingRect(contour);
+    const cv::Rect& box = m.box;
     e.center = Eigen::Vector2d(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
     e.semi_major = 0.5 * std::hypot(box.width - 1, box.height - 1) + 0.5;
     e.semi_minor = 0.5;
@@ -685,11 +685,12 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
   for (size_t k = 0; k < contours.size(); ++k) {
     const std::vector<cv::Point>& contour = contours[k];
     if (contour.size() < 5) continue;
-    const double area = cv::contourArea(contour) + 0.5 * cv::arcLength(contour, true) + 1.0;
+    const ContourShape shape = ShapeOfContour(contour);
+    const double area = shape.area_px2 + 0.5 * shape.perimeter_px + 1.0;
     if (area < options.min_blob_area_px) continue;
     Candidate c;
     c.area_px = area;
-    c.coarse = CoarseEllipse(contour);
+    c.coarse = CoarseEllipse(shape);
     c.coarse.center += Eigen::Vector2d(region_in_work.x, region_in_work.y);
     const double a = c.coarse.semi_major, b = c.coarse.semi_minor;
     const bool primary = k < num_primary_contours;
@@ -708,7 +709,7 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       return "candidate at " + FormatPx(c.coarse.center + offset) + " (" +
              std::to_string(static_cast<int>(std::lround(2 * a))) + " px across)";
     };
-    const cv::Rect box = cv::boundingRect(contour);
+    const cv::Rect& box = shape.box;
     if (box.x <= 0 || box.y <= 0 || box.x + box.width >= region.width ||
         box.y + box.height >= region.height) {
       c.rejection = OutOfRange(at() + " touches the " +
@@ -724,7 +725,7 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     } else {
       std::vector<cv::Point> hull;
       cv::convexHull(contour, hull);
-      const double convexity = cv::contourArea(contour) / std::max(cv::contourArea(hull), 1.0);
+      const double convexity = shape.area_px2 / std::max(cv::contourArea(hull), 1.0);
       Ellipse fitted = c.coarse;
       fitted.semi_major -= 0.5;
       fitted.semi_minor -= 0.5;
