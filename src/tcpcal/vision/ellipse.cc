@@ -99,7 +99,7 @@ double Cost(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& 
 // Levenberg-Marquardt with Marquardt's diagonal scaling: the centre (hundreds of px) and M
 // (1e-4 px^-2) differ by orders of magnitude, which plain damping would not survive.
 LmResult RunLm(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& idx,
-               const EllipseParams& initial, int max_iterations) {
+               const EllipseParams& initial, int max_iterations, double relative_tolerance) {
   LmResult result{initial, 0, false};
   EllipseParams& p = result.params;
   double cost = Cost(points, idx, p);
@@ -127,7 +127,7 @@ LmResult RunLm(const std::vector<Eigen::Vector2d>& points, const std::vector<int
           p = candidate;
           lambda = std::max(lambda / 10.0, 1e-12);
           improved = true;
-          if (decrease <= 1e-14 * cost + 1e-300) {
+          if (decrease <= relative_tolerance * cost + 1e-300) {
             result.converged = true;
             return result;
           }
@@ -323,6 +323,8 @@ void EllipseFitOptions::Check() const {
   TCPCAL_CHECK_MSG(outlier_sigma > 0.0, "outlier_sigma=" << outlier_sigma);
   TCPCAL_CHECK_MSG(min_outlier_threshold >= 0.0, "min_outlier_threshold=" << min_outlier_threshold);
   TCPCAL_CHECK_MSG(max_rounds >= 1, "max_rounds=" << max_rounds);
+  TCPCAL_CHECK_MSG(relative_tolerance >= 0.0 && relative_tolerance < 1.0,
+                   "relative_tolerance=" << relative_tolerance);
 }
 
 StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& points,
@@ -343,7 +345,7 @@ StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& poi
       return Degenerate("ellipse fit: only " + std::to_string(idx.size()) + " inliers left of " +
                         std::to_string(n) + " points");
     }
-    const LmResult lm = RunLm(points, idx, p, options.max_iterations);
+    const LmResult lm = RunLm(points, idx, p, options.max_iterations, options.relative_tolerance);
     p = lm.params;
     fit.iterations += lm.iterations;
     converged = lm.converged;

@@ -70,6 +70,9 @@ struct EllipseFitOptions {
   double outlier_sigma = 3.0;
   double min_outlier_threshold = 0.05;  // same unit as the points
   int max_rounds = 5;                   // refit rounds (1 = no outlier rejection)
+  // Levenberg-Marquardt stops when a step lowers the cost by no more than this fraction of it
+  // (1e-14: at the minimum to floating-point precision).
+  double relative_tolerance = 1e-14;
   void Check() const;
 };
 

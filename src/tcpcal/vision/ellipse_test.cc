@@ -196,5 +196,24 @@ TEST(EllipseTest, GeometricFitRejectsOutliers) {
   EXPECT_GT((plain->ellipse.center - truth.center).norm(), 0.05);
 }
 
+// A loose tolerance stops earlier near the same minimum: what the detector's first pass, which
+// only places the second pass's edge profiles, needs.
+TEST(EllipseTest, LooseToleranceStopsEarlierNearTheSameMinimum) {
+  std::mt19937_64 rng(8);
+  const Ellipse truth{.center = Eigen::Vector2d(640.2, 512.9),
+                      .semi_major = 45.0,
+                      .semi_minor = 38.0,
+                      .angle_rad = 1.1};
+  const std::vector<Eigen::Vector2d> points = NoisyPoints(truth, 280, 0.05, rng);
+  const Ellipse direct = *FitEllipseDirect(points);
+  const StatusOr<EllipseFit> tight = FitEllipseGeometric(points, direct);
+  EllipseFitOptions loose_options;
+  loose_options.relative_tolerance = 1e-3;
+  const StatusOr<EllipseFit> loose = FitEllipseGeometric(points, direct, loose_options);
+  ASSERT_TRUE(tight.ok() && loose.ok());
+  EXPECT_LT(loose->iterations, tight->iterations);
+  EXPECT_LT((loose->ellipse.center - tight->ellipse.center).norm(), 1e-3);
+}
+
 }  // namespace
 }  // namespace tcpcal

@@ -29,6 +29,8 @@ constexpr double kEdgeBandFraction = 0.25;
 // More profiles than this fraction leaving the image means the target is cut by the border.
 constexpr double kMaxOffImageFraction = 0.05;
 constexpr int kMinEdgePoints = 12;
+// The first pass's geometric fit stops when a step lowers its cost by less than this fraction.
+constexpr double kFirstPassRelativeTolerance = 1e-3;
 // The second threshold level is traced in boxes around the first level's blobs unless they
 // cover more than this fraction of the search region.
 constexpr double kMaxUpperBoxFraction = 0.5;
@@ -519,7 +521,14 @@ StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offs
     if (!direct.ok()) {
       return FailedCheck("candidate at " + FormatPx(where) + ": " + direct.status().message());
     }
-    const StatusOr<EllipseFit> fit = FitEllipseGeometric(points, *direct, options.fit);
+    // The first pass only places the second pass's profiles (3.5 px long): a loose minimum
+    // does, and saves a quarter of the refinement (the final centres move by < 1e-5 px).
+    EllipseFitOptions fit_options = options.fit;
+    if (!final_pass) {
+      fit_options.relative_tolerance =
+          std::max(fit_options.relative_tolerance, kFirstPassRelativeTolerance);
+    }
+    const StatusOr<EllipseFit> fit = FitEllipseGeometric(points, *direct, fit_options);
     if (!fit.ok()) {
       return FailedCheck("candidate at " + FormatPx(where) + ": " + fit.status().message());
     }

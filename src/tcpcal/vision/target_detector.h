@@ -24,7 +24,8 @@
 //     pixels u = K x_n; the perspective image of a circle is an exact conic only there.
 //  5. Direct least-squares ellipse fit (Halir-Flusser), then geometric (Sampson) refinement
 //     with outlier rejection (ellipse.h), which gives the centre covariance. Steps 3-5 run
-//     twice, the second time along the normals of the first fit.
+//     twice, the second time along the normals of the first fit (which only places those
+//     profiles, so its refinement stops at a loose minimum).
 //
 // The result's ellipse centre is the centre of the fitted ellipse: for a tilted disk it is NOT
 // the image of the disk's centre (perspective bias; circle_pose.h corrects it).
