@@ -5,7 +5,8 @@
 //  1. Threshold the search region (the ROI hint, else the whole image) by Otsu's method or an
 //     adaptive mean threshold; dark targets are handled by inverting the image first. With
 //     Otsu, a second level splits the bright class again (threshold_levels), traced only near
-//     the first level's blobs. Specks are removed by a morphological opening (opening_px).
+//     the first level's blobs. Specks are removed by a morphological opening (opening_px; with
+//     Otsu one opening of the grey image serves both levels).
 //  2. The outer boundary of every connected blob of the binary image, at every level of nesting
 //     (a bright disk on a dark plate inside a bright background is a blob inside a hole inside a
 //     blob; cv::findContours RETR_CCOMP lists all of them at its top level). Each is a
@@ -23,7 +24,8 @@
 //     pixels u = K x_n; the perspective image of a circle is an exact conic only there.
 //  5. Direct least-squares ellipse fit (Halir-Flusser), then geometric (Sampson) refinement
 //     with outlier rejection (ellipse.h), which gives the centre covariance. Steps 3-5 run
-//     twice, the second time along the normals of the first fit.
+//     twice, the second time along the normals of the first fit (which only places those
+//     profiles, so its refinement stops at a loose minimum).
 //
 // The result's ellipse centre is the centre of the fitted ellipse: for a tilted disk it is NOT
 // the image of the disk's centre (perspective bias; circle_pose.h corrects it).
