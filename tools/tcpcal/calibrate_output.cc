@@ -93,8 +93,11 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
             << " over " << e.poses_used.size() << " poses\n";
   if (e.predicted_wander_mm) {
     std::cout << "predicted_wander_mm:        " << FormatFixed(*e.predicted_wander_mm, 4)
-              << "  (RMS, reorienting about this TCP: the residuals exceed the noise model "
-              << FormatFixed(e.misfit_factor, 2) << " x; measure it with tcpcal verify)\n";
+              << "  (RMS, reorienting about this TCP: the residuals "
+              << (e.misfit_factor > 1.0
+                      ? "exceed the noise model " + FormatFixed(e.misfit_factor, 2) + " x"
+                      : "show a trend with the pose's rotation")
+              << "; measure it with tcpcal verify)\n";
   }
   if (!e.rejected_poses.empty()) {
     std::cout << "rejected poses:            ";

@@ -278,22 +278,34 @@ void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& c
   const double factor = std::sqrt(ratio);
   const bool rejected_fail = !test.failed && with_rejected && with_rejected->dof > 0 &&
                              with_rejected->p_value < 0.5 * test.significance;
-  if (test.failed || rejected_fail) {
+  if (rejected_fail) {
+    // The poses used fit; only the rejected tilts carry the trend. One bad pose does that as
+    // well as a kinematic error that concentrates in the largest tilts, so the warning names
+    // both and does not say the residuals exceed the noise model.
+    estimate->misfit_factor = std::max(factor, 1.0);
+    std::string ids;
+    for (const std::string& id : rejected_ids) ids += (ids.empty() ? "" : ", ") + id;
+    std::string w = "the poses rejected as outliers (" + ids + ") follow a " +
+                    DescribeTrend(*with_rejected) + " (test at " +
+                    FormatSignificant(100.0 * test.significance) +
+                    " %), while the poses used fit the noise model (factor " +
+                    FormatSignificant(factor) + ": " + DescribeMisfit(test) +
+                    "): the robot's kinematic model is off where the tool tilts most, which makes "
+                    "those tilts look like outliers, or those poses are bad (a wrong pose row, a "
+                    "disturbed image); measure the tip with tcpcal verify";
+    if (options.inflate_covariance_on_misfit && ratio > 1.0) {
+      estimate->SetCovariance(covariance * ratio);
+      w += "; the reported sigmas are inflated by the factor";
+    }
+    estimate->warnings.push_back(w);
+  } else if (test.failed) {
     estimate->misfit_factor = std::max(factor, 1.0);
     std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " +
-                    FormatSignificant(factor) + " (" + DescribeMisfit(test);
-    if (rejected_fail) {
-      std::string ids;
-      for (const std::string& id : rejected_ids) ids += (ids.empty() ? "" : ", ") + id;
-      w += "; with the poses rejected as outliers (" + ids + ") their " +
-           DescribeTrend(*with_rejected);
-    }
-    w += "; test at " + FormatSignificant(100.0 * test.significance) +
-         " %): the robot's kinematic model is off (its error is systematic: the residuals grow "
-         "with the pose's rotation";
-    if (rejected_fail) w += ", and the tilts where it is largest look like outliers";
-    w += "), or the noise model (pixel noise, robot repeatability) is set too low";
-    if (rejected_fail) w += ", or the rejected poses are bad";
+                    FormatSignificant(factor) + " (" + DescribeMisfit(test) + "; test at " +
+                    FormatSignificant(100.0 * test.significance) +
+                    " %): the robot's kinematic model is off (its error is systematic: the "
+                    "residuals grow with the pose's rotation), or the noise model (pixel noise, "
+                    "robot repeatability) is set too low";
     if (options.inflate_covariance_on_misfit) {
       estimate->SetCovariance(covariance * std::max(ratio, 1.0));
       w += "; the reported sigmas are inflated by that factor, to the scatter the residuals show";

@@ -211,9 +211,15 @@ TEST(MisfitTest, ATiltRejectedAsAnOutlierStillCountsInTheTrend) {
     const CalibratedRun run = CalibrateSimulatedRobot(seed, 0.1, 0.01);
     EXPECT_EQ(run.estimate.rejected_poses.size(), 1u) << seed;
     EXPECT_GT(run.estimate.misfit_factor, 0.0) << seed;
+    // The warning says what was seen, both causes, and not that the residuals of the poses
+    // used exceed the noise model (they fit it).
     bool named = false;
     for (const std::string& w : run.estimate.warnings)
-      named = named || w.find("with the poses rejected as outliers") != std::string::npos;
+      named = named || (w.starts_with("the poses rejected as outliers (" +
+                                      run.estimate.rejected_poses.front() +
+                                      ") follow a trend with the pose's rotation") &&
+                        w.find("while the poses used fit the noise model") != std::string::npos &&
+                        w.find("or those poses are bad") != std::string::npos);
     EXPECT_TRUE(named) << seed;
   }
 }
