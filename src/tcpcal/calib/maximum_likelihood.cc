@@ -334,6 +334,10 @@ std::vector<PointSample> PointsOf(const std::vector<PointSample>& init_points,
   return out;
 }
 
+// How many of the worst-fitting poses the first solve's trend must survive to count as
+// systematic (the systematic callback of RunMl).
+constexpr int kTrendPosesLeftOut = 2;
+
 template <class Traits>
 StatusOr<TcpEstimate> RunMl(const Traits& traits,
                             const std::vector<typename Traits::Sample>& samples,
@@ -412,25 +416,28 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
                                          known, options.observability)
                  .status();
            },
-       // A trend that one pose makes is that pose's (an outlier in a tilt looks like a trend):
-       // systematic only when the trend also fails without the worst-fitting pose.
+       // A trend that one or two poses make is theirs (an outlier in a tilt, or an image swap
+       // that makes two poses wrong, looks like a trend): systematic only when the trend also
+       // fails without each of the worst-fitting poses in turn, up to kTrendPosesLeftOut of them.
        .systematic = [&](const std::vector<bool>& used) -> std::string {
          const double level = 0.5 * options.misfit.significance;
          const RotationTrendScore trend =
              ScoreRotationTrend(PointsOf(init_points, ids, used), current, known, noise);
          if (trend.dof == 0 || trend.p_value >= level) return "";
          std::vector<bool> rest = used;
-         int worst = -1;
-         double worst_chi2 = -1.0;
-         for (size_t i = 0; i < used.size(); ++i) {
-           if (!used[i]) continue;
-           const double chi2 = solver.Fit(static_cast<int>(i), current).chi2;
-           if (worst < 0 || !(chi2 <= worst_chi2)) worst = static_cast<int>(i), worst_chi2 = chi2;
+         for (int left_out = 0; left_out < kTrendPosesLeftOut; ++left_out) {
+           int worst = -1;
+           double worst_chi2 = -1.0;
+           for (size_t i = 0; i < rest.size(); ++i) {
+             if (!rest[i]) continue;
+             const double chi2 = solver.Fit(static_cast<int>(i), current).chi2;
+             if (worst < 0 || !(chi2 <= worst_chi2)) worst = static_cast<int>(i), worst_chi2 = chi2;
+           }
+           if (worst >= 0) rest[worst] = false;
+           const RotationTrendScore without =
+               ScoreRotationTrend(PointsOf(init_points, ids, rest), current, known, noise);
+           if (without.dof == 0 || without.p_value >= level) return "";
          }
-         if (worst >= 0) rest[worst] = false;
-         const RotationTrendScore without =
-             ScoreRotationTrend(PointsOf(init_points, ids, rest), current, known, noise);
-         if (without.dof == 0 || without.p_value >= level) return "";
          return "the residuals grow with the pose's rotation (chi2 " +
                 FormatSignificant(trend.chi2, 3) + " for " + std::to_string(trend.dof) +
                 " dof, p = " + FormatSignificant(trend.p_value, 2) +

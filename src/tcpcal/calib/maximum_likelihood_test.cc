@@ -6,8 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/linear_method.h"
@@ -307,6 +309,34 @@ TEST(MaximumLikelihood, RejectsTwoGrossOutliersAmongFourteen) {
   const MonteCarloResult m = acc.Result();
   std::printf("outliers: RMS %.5f mm vs CRLB(12 poses) %.5f mm\n", m.rms_error_mm, crlb_mm);
   EXPECT_LE(m.rms_error_mm, 1.5 * crlb_mm);
+}
+
+// Two tilts with pose-row errors of 0.08 mm (about 15 sigma of their pixels, far within the
+// robust start's 2 mm floor): together they make a trend with the pose's rotation, which must
+// not be taken for a robot's systematic error (that makes the outlier test look only for gross
+// outliers, and both would be kept). Measured: both rejected in 16 of these 20 trials; 0 of 20
+// when the trend had to survive leaving out only the one worst-fitting pose.
+TEST(MaximumLikelihood, TwoModerateErrorsInTiltsAreNotTakenForASystematicError) {
+  const double sigma_px = 0.05;
+  const NoiseModel noise = PixelNoise(sigma_px);
+  int both = 0;
+  const int trials = 20;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticScene scene =
+        SimulateTcpScene(PaperDesign(), SceneOptions(sigma_px, 900 + t), &PaperRig());
+    PixelSample& a = scene.pixels[7];
+    PixelSample& b = scene.pixels[9];
+    a.base_from_flange.translation += Eigen::Vector3d(0.08, 0.0, 0.0);
+    b.base_from_flange.translation += Eigen::Vector3d(0.0, -0.08, 0.0);
+    const StatusOr<TcpEstimate> e = EstimateTcpMaximumLikelihood(PaperRig(), scene.pixels, noise);
+    ASSERT_TRUE(e.ok()) << e.status().ToString();
+    const auto rejected = [&](const std::string& id) {
+      return std::find(e->rejected_poses.begin(), e->rejected_poses.end(), id) !=
+             e->rejected_poses.end();
+    };
+    both += e->rejected_poses.size() == 2u && rejected(a.id) && rejected(b.id);
+  }
+  EXPECT_GE(both, 14);
 }
 
 TEST(MaximumLikelihood, DegenerateDesignsAreRefusedWithTheFix) {
