@@ -424,15 +424,14 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
          const RotationTrendScore trend =
              ScoreRotationTrend(PointsOf(init_points, ids, used), current, known, noise);
          if (trend.dof == 0 || trend.p_value >= level) return "";
+         std::vector<double> chi2(used.size(), 0.0);
+         for (size_t i = 0; i < used.size(); ++i)
+           if (used[i]) chi2[i] = solver.Fit(static_cast<int>(i), current).chi2;
          std::vector<bool> rest = used;
          for (int left_out = 0; left_out < kTrendPosesLeftOut; ++left_out) {
            int worst = -1;
-           double worst_chi2 = -1.0;
-           for (size_t i = 0; i < rest.size(); ++i) {
-             if (!rest[i]) continue;
-             const double chi2 = solver.Fit(static_cast<int>(i), current).chi2;
-             if (worst < 0 || !(chi2 <= worst_chi2)) worst = static_cast<int>(i), worst_chi2 = chi2;
-           }
+           for (size_t i = 0; i < rest.size(); ++i)
+             if (rest[i] && (worst < 0 || !(chi2[i] <= chi2[worst]))) worst = static_cast<int>(i);
            if (worst >= 0) rest[worst] = false;
            const RotationTrendScore without =
                ScoreRotationTrend(PointsOf(init_points, ids, rest), current, known, noise);
