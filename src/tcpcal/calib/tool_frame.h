@@ -23,8 +23,6 @@
 //   [9:12) T_ft (mm).
 #pragma once
 
-#include <ceres/cost_function.h>
-
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -35,6 +33,7 @@
 #include "tcpcal/calib/maximum_likelihood.h"
 #include "tcpcal/calib/sighting_consensus.h"
 #include "tcpcal/calib/tcp_estimate.h"
+#include "tcpcal/calib/tool_pose_cost.h"
 #include "tcpcal/calib/tool_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/geometry/rigid3.h"
@@ -43,8 +42,6 @@
 namespace tcpcal {
 
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
-inline constexpr int kToolRotationIndex = 6;
-inline constexpr int kToolTranslationIndex = 9;
 
 enum class ToolFrameObservability {
   kAxis,  // collinear targets: TCP and tool axis
@@ -141,27 +138,6 @@ StatusOr<Matrix12d> ToolFrameCramerRaoBound(const StereoRig& rig,
                                             const Rigid3& gt_flange_from_tool,
                                             const NoiseModel& noise,
                                             const ToolFrameOptions& options = {});
-
-// The pixels (u_l, v_l, u_r, v_r) of the target at p_in_tool seen at a pose, with their
-// Jacobians w.r.t. the 12 parameters (order above) and the robot's pose error (d_rot, d_t of
-// measurement_model.h). false when the target is behind a camera.
-bool PredictTargetPixels(const StereoRig& rig, const Rigid3& base_from_flange,
-                         const Rigid3& sensor_from_base, const Rigid3& flange_from_tool,
-                         const Eigen::Vector3d& p_in_tool, Eigen::Vector4d* uv,
-                         Eigen::Matrix<double, 4, 12>* d_params = nullptr,
-                         Eigen::Matrix<double, 4, 6>* d_robot = nullptr);
-
-// The cost of one pose in the solve: parameter blocks (q0_wxyz[4], T0[3], q_ft_wxyz[4],
-// T_ft[3]) for sensor_from_base and flange_from_tool (the quaternions on Ceres'
-// QuaternionManifold), residuals W (measured_px - predicted) for the targets at p_in_tool in
-// order, 4 each (u_l, v_l, u_r, v_r), with W (4K x 4K, lower triangular) whitening the pose's
-// covariance. Analytic Jacobians from PredictTargetPixels; Evaluate returns false when a
-// target is behind a camera. Exposed for the test against numeric differences.
-std::unique_ptr<ceres::CostFunction> MakeToolPoseCost(const StereoRig& rig,
-                                                      const Rigid3& base_from_flange,
-                                                      const std::vector<Eigen::Vector3d>& p_in_tool,
-                                                      const Eigen::VectorXd& measured_px,
-                                                      const Eigen::MatrixXd& whitening);
 
 // The estimate in the form the TCP pipeline (tool.json, the quality gate, cell.json, history,
 // the report) consumes: method ml, the TCP = T_ft with the 9x9 covariance of (sensor_from_base,

@@ -31,6 +31,7 @@ ToolScene SimulateToolScene(const StereoRig& rig, const TcpDesign& design,
     const double x = unit(rng), y = unit(rng), z = unit(rng);
     return Eigen::Vector3d(sigma * x, sigma * y, sigma * z);
   };
+  const StereoRigParams rig_params(rig);
   for (size_t i = 0; i < design.base_from_flange.size(); ++i) {
     const Rigid3& gt_pose = design.base_from_flange[i];
     ToolPixelSample sample;
@@ -42,8 +43,8 @@ ToolScene SimulateToolScene(const StereoRig& rig, const TcpDesign& design,
                                      gt_pose.translation - d_t);
     for (const ToolTarget& target : targets) {
       Eigen::Vector4d uv;
-      TCPCAL_CHECK(PredictTargetPixels(rig, gt_pose, gt_sensor_from_base, gt_flange_from_tool,
-                                       target.p_in_tool, &uv));
+      TCPCAL_CHECK(PredictTargetPixels(rig_params, gt_pose, gt_sensor_from_base,
+                                       gt_flange_from_tool, target.p_in_tool, &uv));
       for (int c = 0; c < 4; ++c) uv(c) += noise.sigma_px * unit(rng);
       sample.targets.push_back({target.id, uv.head<2>(), uv.tail<2>(), std::nullopt});
     }
