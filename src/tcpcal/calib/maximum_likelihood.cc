@@ -13,6 +13,7 @@
 #include "tcpcal/calib/ceres_solve.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/misfit_statistics.h"
 #include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/calib/tip_wander.h"
@@ -245,28 +246,10 @@ Status CheckPointSpread(const std::vector<PointSample>& points, const NoiseModel
   return Status::Ok();
 }
 
-// "trend with the pose's rotation chi2 S for K dof, p = P".
-std::string DescribeTrend(const RotationTrendScore& trend) {
-  return "trend with the pose's rotation chi2 " + FormatSignificant(trend.chi2, 3) + " for " +
-         std::to_string(trend.dof) + " dof, p = " + FormatSignificant(trend.p_value, 2);
-}
-
-// "chi2 C for N dof, p = P; their trend with ..." (the trend when there is one).
-std::string DescribeMisfit(const MisfitTest& test) {
-  std::string s = "chi2 " + FormatSignificant(test.chi2, 4) + " for " + std::to_string(test.dof) +
-                  " dof, p = " + FormatSignificant(test.p_value, 2);
-  if (test.rotation_trend.dof > 0) s += "; their " + DescribeTrend(test.rotation_trend);
-  return s;
-}
-
-// The final misfit test (misfit_statistics.h) on the fit's total chi2 and the used poses' points.
-// When it fails, the warning gives the factor and the likely causes, and the covariance is
-// inflated by chi2/dof (at least 1) when options ask: the sigma the observed scatter supports.
-// `with_rejected`: the rotation trend over the used poses and `rejected_ids`, the ones the
-// per-pose test rejected but a test for gross outliers alone would keep, when there are any (a
-// kinematic error that concentrates in a few tilts makes them look like bad poses, and the fit
-// without them then passes); it fails the test at the trend's half significance too.
-void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& covariance,
+// The final misfit test (misfit_statistics.h, misfit_outcome.h) on the fit's total chi2 and the
+// used poses' points: when it fails, the warning gives the factor and the likely causes, and the
+// covariance is inflated by chi2/dof (at least 1) when options ask.
+void AddMisfitOutcome(const MaximumLikelihoodOptions& options, const Matrix9d& covariance,
                       const std::vector<PointSample>& used_points, const CellAndTcp& at,
                       const NoiseModel& noise,
                       const std::optional<RotationTrendScore>& with_rejected,
@@ -274,69 +257,13 @@ void AddMisfitVerdict(const MaximumLikelihoodOptions& options, const Matrix9d& c
   if (estimate->dof <= 0) return;
   const MisfitTest test = TestMisfit(estimate->chi2, estimate->dof, used_points, at,
                                      estimate->sensor_from_base_fixed, noise, options.misfit);
-  const double ratio = estimate->chi2 / estimate->dof;
-  const double factor = std::sqrt(ratio);
-  const bool rejected_fail = !test.failed && with_rejected && with_rejected->dof > 0 &&
-                             with_rejected->p_value < 0.5 * test.significance;
-  if (rejected_fail) {
-    // The poses used fit; only the rejected tilts carry the trend. One bad pose does that as
-    // well as a kinematic error that concentrates in the largest tilts, so the warning names
-    // both and does not say the residuals exceed the noise model.
-    estimate->misfit_factor = std::max(factor, 1.0);
-    std::string ids;
-    for (const std::string& id : rejected_ids) ids += (ids.empty() ? "" : ", ") + id;
-    std::string w = "the poses rejected as outliers (" + ids + ") follow a " +
-                    DescribeTrend(*with_rejected) + " (test at " +
-                    FormatSignificant(100.0 * test.significance) +
-                    " %), while the poses used fit the noise model (factor " +
-                    FormatSignificant(factor) + ": " + DescribeMisfit(test) +
-                    "): the robot's kinematic model is off where the tool tilts most, which makes "
-                    "those tilts look like outliers, or those poses are bad (a wrong pose row, a "
-                    "disturbed image); measure the tip with tcpcal verify";
-    if (options.inflate_covariance_on_misfit && ratio > 1.0) {
-      estimate->SetCovariance(covariance * ratio);
-      w += "; the reported sigmas are inflated by the factor";
-    }
-    estimate->warnings.push_back(w);
-  } else if (test.failed) {
-    estimate->misfit_factor = std::max(factor, 1.0);
-    std::string w = std::string(kResidualsExceedNoiseModel) + " by a factor " +
-                    FormatSignificant(factor) + " (" + DescribeMisfit(test) + "; test at " +
-                    FormatSignificant(100.0 * test.significance) +
-                    " %): the robot's kinematic model is off (its error is systematic: the "
-                    "residuals grow with the pose's rotation), or the noise model (pixel noise, "
-                    "robot repeatability) is set too low";
-    if (options.inflate_covariance_on_misfit) {
-      estimate->SetCovariance(covariance * std::max(ratio, 1.0));
-      w += "; the reported sigmas are inflated by that factor, to the scatter the residuals show";
-    } else {
-      w += "; the reported sigmas assume the noise model and are likely too small by that factor";
-    }
-    estimate->warnings.push_back(w);
-  } else if (test.too_small) {
-    estimate->warnings.push_back(
-        "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
-        FormatSignificant(factor) +
-        "): the reported sigmas are likely pessimistic by about that factor");
-  }
+  const MisfitOutcome outcome =
+      OutcomeOfMisfitTest(test, with_rejected, rejected_ids, options.inflate_covariance_on_misfit);
+  estimate->misfit_factor = outcome.misfit_factor;
+  if (outcome.covariance_scale != 1.0)
+    estimate->SetCovariance(covariance * outcome.covariance_scale);
+  if (!outcome.warning.empty()) estimate->warnings.push_back(outcome.warning);
 }
-
-// The points of the poses marked used (by id: init_points may lack poses that did not
-// triangulate).
-std::vector<PointSample> PointsOf(const std::vector<PointSample>& init_points,
-                                  const std::vector<std::string>& ids,
-                                  const std::vector<bool>& used) {
-  std::vector<PointSample> out;
-  for (const PointSample& p : init_points) {
-    const auto it = std::find(ids.begin(), ids.end(), p.id);
-    if (it != ids.end() && used[it - ids.begin()]) out.push_back(p);
-  }
-  return out;
-}
-
-// How many of the worst-fitting poses the first solve's trend must survive to count as
-// systematic (the systematic callback of RunMl).
-constexpr int kTrendPosesLeftOut = 2;
 
 template <class Traits>
 StatusOr<TcpEstimate> RunMl(const Traits& traits,
@@ -417,32 +344,13 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
                  .status();
            },
        // A trend that one or two poses make is theirs (an outlier in a tilt, or an image swap
-       // that makes two poses wrong, looks like a trend): systematic only when the trend also
-       // fails without each of the worst-fitting poses in turn, up to kTrendPosesLeftOut of them.
-       .systematic = [&](const std::vector<bool>& used) -> std::string {
-         const double level = 0.5 * options.misfit.significance;
-         const RotationTrendScore trend =
-             ScoreRotationTrend(PointsOf(init_points, ids, used), current, known, noise);
-         if (trend.dof == 0 || trend.p_value >= level) return "";
-         std::vector<double> chi2(used.size(), 0.0);
-         for (size_t i = 0; i < used.size(); ++i)
-           if (used[i]) chi2[i] = solver.Fit(static_cast<int>(i), current).chi2;
-         std::vector<bool> rest = used;
-         for (int left_out = 0; left_out < kTrendPosesLeftOut; ++left_out) {
-           int worst = -1;
-           for (size_t i = 0; i < rest.size(); ++i)
-             if (rest[i] && (worst < 0 || !(chi2[i] <= chi2[worst]))) worst = static_cast<int>(i);
-           if (worst >= 0) rest[worst] = false;
-           const RotationTrendScore without =
-               ScoreRotationTrend(PointsOf(init_points, ids, rest), current, known, noise);
-           if (without.dof == 0 || without.p_value >= level) return "";
-         }
-         return "the residuals grow with the pose's rotation (chi2 " +
-                FormatSignificant(trend.chi2, 3) + " for " + std::to_string(trend.dof) +
-                " dof, p = " + FormatSignificant(trend.p_value, 2) +
-                "), a systematic error (the robot's kinematic model) that a finer per-pose test "
-                "would mistake for bad tilts";
-       }});
+       // that makes two poses wrong, looks like a trend).
+       .systematic =
+           [&](const std::vector<bool>& used) {
+             return DescribeSystematicTrend(
+                 init_points, ids, used, [&](int i) { return solver.Fit(i, current).chi2; },
+                 current, known, noise, options.misfit);
+           }});
   if (!rejected_or.ok()) return rejected_or.status();
   const std::vector<bool>& used = rejected_or->used;
   std::vector<std::string> rejected = start.excluded_ids;
@@ -467,28 +375,18 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   estimate.warnings = start.warnings;
   for (const std::string& w : rejected_or->Warnings()) estimate.warnings.push_back(w);
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
-  const std::vector<PointSample> used_points = PointsOf(init_points, ids, used);
-  // The poses the per-pose test rejected within inflated_threshold_factor of its threshold (a
-  // threshold not already inflated: those of a test for gross outliers only are gross).
+  const std::vector<PointSample> used_points = PointsOfUsedPoses(init_points, ids, used);
   std::vector<bool> tested = used;
-  std::vector<std::string> not_gross;
-  for (const OutlierVerdict& v : rejected_or->verdicts) {
-    if (!rejected_or->not_tested.empty()) break;
-    if (!v.rejected || !(v.fit.chi2 <= v.threshold * rejection.inflated_threshold_factor)) continue;
-    tested[v.index] = true;
-    not_gross.push_back(v.id);
-  }
+  const std::vector<std::string> not_gross = RejectedButNotGross(*rejected_or, rejection, &tested);
   std::optional<RotationTrendScore> with_rejected;
   if (!not_gross.empty())
-    with_rejected = ScoreRotationTrend(PointsOf(init_points, ids, tested), current, known, noise);
-  AddMisfitVerdict(options, *cov, used_points, current, noise, with_rejected, not_gross, &estimate);
+    with_rejected =
+        ScoreRotationTrend(PointsOfUsedPoses(init_points, ids, tested), current, known, noise);
+  AddMisfitOutcome(options, *cov, used_points, current, noise, with_rejected, not_gross, &estimate);
   if (estimate.misfit_factor > 0.0 && !used_points.empty()) {
     estimate.predicted_wander_mm =
         PredictTipWanderMm(used_points, estimate.sensor_from_base, estimate.tcp_in_flange);
-    estimate.warnings.back() +=
-        "; predicted tip wander " + FormatSignificant(*estimate.predicted_wander_mm, 3) +
-        " mm RMS when the controller reorients about this TCP (the fit's 3-D residual; a "
-        "verification run measures it)";
+    estimate.warnings.back() += DescribePredictedWander(*estimate.predicted_wander_mm);
   }
   return estimate;
 }

@@ -1,6 +1,7 @@
 #include "tcpcal/calib/misfit_statistics.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "tcpcal/calib/measurement_jacobian.h"
@@ -8,6 +9,7 @@
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
+#include "tcpcal/util/number_format.h"
 
 namespace tcpcal {
 namespace {
@@ -27,6 +29,20 @@ Eigen::Quaterniond MeanRotation(const std::vector<PointSample>& points) {
   Eigen::Quaterniond mean;
   mean.coeffs() = sum.normalized();
   return mean;
+}
+
+// "trend with the pose's rotation chi2 S for K dof, p = P".
+std::string DescribeTrend(const RotationTrendScore& trend) {
+  return "trend with the pose's rotation chi2 " + FormatSignificant(trend.chi2, 3) + " for " +
+         std::to_string(trend.dof) + " dof, p = " + FormatSignificant(trend.p_value, 2);
+}
+
+// "chi2 C for N dof, p = P; their trend with ..." (the trend when there is one).
+std::string DescribeMisfit(const MisfitTest& test) {
+  std::string s = "chi2 " + FormatSignificant(test.chi2, 4) + " for " + std::to_string(test.dof) +
+                  " dof, p = " + FormatSignificant(test.p_value, 2);
+  if (test.rotation_trend.dof > 0) s += "; their " + DescribeTrend(test.rotation_trend);
+  return s;
 }
 
 }  // namespace
@@ -101,6 +117,117 @@ MisfitTest TestMisfit(double chi2, int dof, const std::vector<PointSample>& poin
   t.failed = t.p_value < half || (t.rotation_trend.dof > 0 && t.rotation_trend.p_value < half);
   t.too_small = !t.failed && cdf < half;
   return t;
+}
+
+std::vector<PointSample> PointsOfUsedPoses(const std::vector<PointSample>& points,
+                                           const std::vector<std::string>& ids,
+                                           const std::vector<bool>& used) {
+  std::vector<PointSample> out;
+  for (const PointSample& p : points) {
+    const auto it = std::find(ids.begin(), ids.end(), p.id);
+    if (it != ids.end() && used[it - ids.begin()]) out.push_back(p);
+  }
+  return out;
+}
+
+std::string DescribeSystematicTrend(const std::vector<PointSample>& points,
+                                    const std::vector<std::string>& ids,
+                                    const std::vector<bool>& used,
+                                    const std::function<double(int pose)>& pose_chi2,
+                                    const CellAndTcp& at, bool sensor_from_base_fixed,
+                                    const NoiseModel& noise, const MisfitTestOptions& options) {
+  const double level = 0.5 * options.significance;
+  const RotationTrendScore trend =
+      ScoreRotationTrend(PointsOfUsedPoses(points, ids, used), at, sensor_from_base_fixed, noise);
+  if (trend.dof == 0 || trend.p_value >= level) return "";
+  std::vector<double> chi2(used.size(), 0.0);
+  for (size_t i = 0; i < used.size(); ++i)
+    if (used[i]) chi2[i] = pose_chi2(static_cast<int>(i));
+  std::vector<bool> rest = used;
+  for (int left_out = 0; left_out < kTrendPosesLeftOut; ++left_out) {
+    int worst = -1;
+    for (size_t i = 0; i < rest.size(); ++i)
+      if (rest[i] && (worst < 0 || !(chi2[i] <= chi2[worst]))) worst = static_cast<int>(i);
+    if (worst >= 0) rest[worst] = false;
+    const RotationTrendScore without =
+        ScoreRotationTrend(PointsOfUsedPoses(points, ids, rest), at, sensor_from_base_fixed, noise);
+    if (without.dof == 0 || without.p_value >= level) return "";
+  }
+  return "the residuals grow with the pose's rotation (chi2 " + FormatSignificant(trend.chi2, 3) +
+         " for " + std::to_string(trend.dof) + " dof, p = " + FormatSignificant(trend.p_value, 2) +
+         "), a systematic error (the robot's kinematic model) that a finer per-pose test would "
+         "mistake for bad tilts";
+}
+
+std::vector<std::string> RejectedButNotGross(const OutlierRejection& rejection,
+                                             const OutlierRejectionOptions& options,
+                                             std::vector<bool>* tested) {
+  std::vector<std::string> ids;
+  if (!rejection.not_tested.empty()) return ids;
+  for (const OutlierVerdict& v : rejection.verdicts) {
+    if (!v.rejected || !(v.fit.chi2 <= v.threshold * options.inflated_threshold_factor)) continue;
+    (*tested)[v.index] = true;
+    ids.push_back(v.id);
+  }
+  return ids;
+}
+
+MisfitOutcome OutcomeOfMisfitTest(const MisfitTest& test,
+                                  const std::optional<RotationTrendScore>& with_rejected,
+                                  const std::vector<std::string>& rejected_ids, bool inflate) {
+  MisfitOutcome outcome;
+  if (test.dof <= 0) return outcome;
+  const double ratio = test.chi2 / test.dof;
+  const double factor = std::sqrt(ratio);
+  const bool rejected_fail = !test.failed && with_rejected && with_rejected->dof > 0 &&
+                             with_rejected->p_value < 0.5 * test.significance;
+  if (rejected_fail) {
+    // The poses used fit; only the rejected tilts carry the trend. One bad pose does that as
+    // well as a kinematic error that concentrates in the largest tilts, so the warning names
+    // both and does not say the residuals exceed the noise model.
+    outcome.misfit_factor = std::max(factor, 1.0);
+    std::string ids;
+    for (const std::string& id : rejected_ids) ids += (ids.empty() ? "" : ", ") + id;
+    outcome.warning = "the poses rejected as outliers (" + ids + ") follow a " +
+                      DescribeTrend(*with_rejected) + " (test at " +
+                      FormatSignificant(100.0 * test.significance) +
+                      " %), while the poses used fit the noise model (factor " +
+                      FormatSignificant(factor) + ": " + DescribeMisfit(test) +
+                      "): the robot's kinematic model is off where the tool tilts most, which "
+                      "makes those tilts look like outliers, or those poses are bad (a wrong pose "
+                      "row, a disturbed image); measure the tip with tcpcal verify";
+    if (inflate && ratio > 1.0) {
+      outcome.covariance_scale = ratio;
+      outcome.warning += "; the reported sigmas are inflated by the factor";
+    }
+  } else if (test.failed) {
+    outcome.misfit_factor = std::max(factor, 1.0);
+    outcome.warning = std::string(kResidualsExceedNoiseModel) + " by a factor " +
+                      FormatSignificant(factor) + " (" + DescribeMisfit(test) + "; test at " +
+                      FormatSignificant(100.0 * test.significance) +
+                      " %): the robot's kinematic model is off (its error is systematic: the "
+                      "residuals grow with the pose's rotation), or the noise model (pixel noise, "
+                      "robot repeatability) is set too low";
+    if (inflate) {
+      outcome.covariance_scale = std::max(ratio, 1.0);
+      outcome.warning +=
+          "; the reported sigmas are inflated by that factor, to the scatter the residuals show";
+    } else {
+      outcome.warning +=
+          "; the reported sigmas assume the noise model and are likely too small by that factor";
+    }
+  } else if (test.too_small) {
+    outcome.warning = "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
+                      FormatSignificant(factor) +
+                      "): the reported sigmas are likely pessimistic by about that factor";
+  }
+  return outcome;
+}
+
+std::string DescribePredictedWander(double wander_mm) {
+  return "; predicted tip wander " + FormatSignificant(wander_mm, 3) +
+         " mm RMS when the controller reorients about this TCP (the fit's 3-D residual; a "
+         "verification run measures it)";
 }
 
 }  // namespace tcpcal

@@ -22,8 +22,12 @@
 // order of large tilts keeps it. S is chi-square with the rank whatever it is.
 #pragma once
 
+#include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
 #include "tcpcal/calib/tcp_sample.h"
 
@@ -70,5 +74,60 @@ struct MisfitTest {
 MisfitTest TestMisfit(double chi2, int dof, const std::vector<PointSample>& points,
                       const CellAndTcp& at, bool sensor_from_base_fixed, const NoiseModel& noise,
                       const MisfitTestOptions& options = {});
+
+// What the test means for an estimate, shared by `ml` (maximum_likelihood.h) and the tool frame
+// (tool_frame.h): before any rejection, whether the residuals' trend with the pose's rotation is
+// systematic (a robot's kinematic error, which a per-pose test would mistake for bad tilts) or
+// one or two poses' own (an outlier in a tilt looks like a trend); after the fit, the outcome:
+// the misfit factor, the scale of the covariance the observed scatter supports, and the user's
+// warning with the likely causes.
+
+// How many of the worst-fitting poses the first solve's trend must survive to count as
+// systematic.
+inline constexpr int kTrendPosesLeftOut = 2;
+
+// The points of the poses marked used, matched by id (`points` may lack poses that did not
+// triangulate; `ids` and `used` are per pose).
+std::vector<PointSample> PointsOfUsedPoses(const std::vector<PointSample>& points,
+                                           const std::vector<std::string>& ids,
+                                           const std::vector<bool>& used);
+
+// The systematic check of the outlier loop's first solve (OutlierRejectionCallbacks::
+// systematic): the rotation trend of the used poses' points at `at`, at half the test's
+// significance, which must also fail without the worst-fitting pose (by `pose_chi2`, asked for
+// only when the trend fails) and then without the next worst too, up to kTrendPosesLeftOut.
+// Returns why the residuals are systematic, or "" when they are not.
+std::string DescribeSystematicTrend(const std::vector<PointSample>& points,
+                                    const std::vector<std::string>& ids,
+                                    const std::vector<bool>& used,
+                                    const std::function<double(int pose)>& pose_chi2,
+                                    const CellAndTcp& at, bool sensor_from_base_fixed,
+                                    const NoiseModel& noise, const MisfitTestOptions& options);
+
+// The poses the per-pose test rejected within inflated_threshold_factor of its threshold (a
+// threshold not already inflated: those of a test for gross outliers only are gross), marked in
+// `*tested` (which starts as the used poses); their ids in order.
+std::vector<std::string> RejectedButNotGross(const OutlierRejection& rejection,
+                                             const OutlierRejectionOptions& options,
+                                             std::vector<bool>* tested);
+
+struct MisfitOutcome {
+  double misfit_factor = 0.0;     // sqrt(chi2 / dof), at least 1, when flagged; else 0
+  double covariance_scale = 1.0;  // chi2 / dof (at least 1) when flagged and inflating
+  std::string warning;            // "" when there is nothing to say
+};
+
+// The outcome on the final test. `with_rejected`: the rotation trend over the used poses and
+// `rejected_ids` (RejectedButNotGross), when there are any: a kinematic error that concentrates
+// in a few tilts makes them look like bad poses, and the fit without them then passes; it flags
+// at the trend's half significance too, with a warning that names both causes. `inflate`: scale
+// the covariance by chi2 / dof when flagged.
+MisfitOutcome OutcomeOfMisfitTest(const MisfitTest& test,
+                                  const std::optional<RotationTrendScore>& with_rejected,
+                                  const std::vector<std::string>& rejected_ids, bool inflate);
+
+// The clause a flagged warning ends with: "; predicted tip wander W mm RMS when the controller
+// reorients about this TCP (...)".
+std::string DescribePredictedWander(double wander_mm);
 
 }  // namespace tcpcal

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "tcpcal/geometry/so3.h"
@@ -110,6 +112,76 @@ TEST(MisfitTest, EitherStatisticFailsTheTestAtHalfTheSignificance) {
       TestMisfit(27.0, 27, Design(0.1 * Eigen::Matrix3d::Identity()), at, false, TrendNoise());
   EXPECT_TRUE(trend.failed);
   EXPECT_GT(trend.p_value, 0.1);
+}
+
+// The outcome of a failed test: the factor, the covariance scaled by chi2/dof, and the warning
+// with the causes; without inflation the warning says the sigmas are too small instead.
+TEST(MisfitOutcome, AFailedTestGivesTheFactorTheScaleAndTheCauses) {
+  const std::vector<PointSample> exact = Design(Eigen::Matrix3d::Zero());
+  const CellAndTcp at{kSensorFromBase, kTcpMm};
+  const MisfitTest failed = TestMisfit(108.0, 27, exact, at, false, TrendNoise());
+  ASSERT_TRUE(failed.failed);
+  const MisfitOutcome inflated = OutcomeOfMisfitTest(failed, std::nullopt, {}, true);
+  EXPECT_DOUBLE_EQ(inflated.misfit_factor, 2.0);
+  EXPECT_DOUBLE_EQ(inflated.covariance_scale, 4.0);
+  EXPECT_EQ(inflated.warning.rfind(kResidualsExceedNoiseModel, 0), 0u) << inflated.warning;
+  EXPECT_NE(inflated.warning.find("kinematic model is off"), std::string::npos);
+  EXPECT_NE(inflated.warning.find("inflated by that factor"), std::string::npos);
+  const MisfitOutcome kept = OutcomeOfMisfitTest(failed, std::nullopt, {}, false);
+  EXPECT_DOUBLE_EQ(kept.covariance_scale, 1.0);
+  EXPECT_NE(kept.warning.find("likely too small"), std::string::npos);
+
+  const MisfitOutcome passed =
+      OutcomeOfMisfitTest(TestMisfit(27.0, 27, exact, at, false, TrendNoise()), {}, {}, true);
+  EXPECT_EQ(passed.misfit_factor, 0.0);
+  EXPECT_EQ(passed.covariance_scale, 1.0);
+  EXPECT_TRUE(passed.warning.empty());
+  const MisfitOutcome small =
+      OutcomeOfMisfitTest(TestMisfit(5.0, 27, exact, at, false, TrendNoise()), {}, {}, true);
+  EXPECT_EQ(small.misfit_factor, 0.0);
+  EXPECT_NE(small.warning.find("pessimistic"), std::string::npos);
+}
+
+// When only the rejected tilts carry the trend, the warning names them and both causes.
+TEST(MisfitOutcome, ATrendOnlyInTheRejectedTiltsNamesThemAndBothCauses) {
+  const std::vector<PointSample> exact = Design(Eigen::Matrix3d::Zero());
+  const CellAndTcp at{kSensorFromBase, kTcpMm};
+  const MisfitTest passed = TestMisfit(30.0, 27, exact, at, false, TrendNoise());
+  ASSERT_FALSE(passed.failed);
+  RotationTrendScore with_rejected;
+  with_rejected.chi2 = 40.0;
+  with_rejected.dof = 6;
+  with_rejected.p_value = 1e-6;
+  const MisfitOutcome o = OutcomeOfMisfitTest(passed, with_rejected, {"o03"}, true);
+  EXPECT_GE(o.misfit_factor, 1.0);
+  EXPECT_NEAR(o.covariance_scale, 30.0 / 27.0, 1e-12);
+  EXPECT_NE(o.warning.find("rejected as outliers (o03)"), std::string::npos) << o.warning;
+  EXPECT_NE(o.warning.find("or those poses are bad"), std::string::npos);
+}
+
+// The first solve's check: a trend the whole design carries is systematic; one that a single
+// pose makes is that pose's.
+TEST(SystematicTrend, SurvivesLeavingOutTheWorstPosesOnlyWhenEveryTiltCarriesIt) {
+  const CellAndTcp at{kSensorFromBase, kTcpMm};
+  const std::vector<PointSample> trend = Design(0.1 * Eigen::Matrix3d::Identity());
+  std::vector<std::string> ids;
+  for (const PointSample& p : trend) ids.push_back(p.id);
+  const std::vector<bool> all(trend.size(), true);
+  const auto equal_chi2 = [](int) { return 1.0; };
+  const std::string systematic =
+      DescribeSystematicTrend(trend, ids, all, equal_chi2, at, false, TrendNoise(), {});
+  EXPECT_NE(systematic.find("grow with the pose's rotation"), std::string::npos) << systematic;
+
+  // One tilt 0.3 mm off (an outlier), the rest exact: its trend goes with it.
+  std::vector<PointSample> one_bad = Design(Eigen::Matrix3d::Zero());
+  const int bad = static_cast<int>(one_bad.size()) - 1;
+  one_bad[bad].p_in_sensor += Eigen::Vector3d(0.3, -0.2, 0.1);
+  ASSERT_LT(ScoreRotationTrend(one_bad, at, false, TrendNoise()).p_value, 0.005);
+  const auto bad_worst = [&](int i) { return i == bad ? 100.0 : 1.0; };
+  EXPECT_EQ(DescribeSystematicTrend(one_bad, ids, all, bad_worst, at, false, TrendNoise(), {}), "");
+  EXPECT_EQ(DescribeSystematicTrend(Design(Eigen::Matrix3d::Zero()), ids, all, equal_chi2, at,
+                                    false, TrendNoise(), {}),
+            "");
 }
 
 }  // namespace

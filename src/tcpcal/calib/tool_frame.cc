@@ -20,10 +20,12 @@
 #include "tcpcal/calib/cramer_rao_bound.h"
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/misfit_statistics.h"
 #include "tcpcal/calib/observability.h"
 #include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_fit.h"
+#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
@@ -362,6 +364,19 @@ std::vector<PixelSample> SamplesOfTarget(const std::vector<ToolPixelSample>& sam
   return out;
 }
 
+// The target's centres triangulated, one per pose that sees it; a sighting that does not
+// triangulate (behind a camera) is left out.
+std::vector<PointSample> TriangulatedSightings(const StereoRig& rig,
+                                               const std::vector<ToolPixelSample>& samples,
+                                               const std::string& id, const NoiseModel& noise) {
+  std::vector<PointSample> points;
+  for (const PixelSample& s : SamplesOfTarget(samples, id)) {
+    const StatusOr<std::vector<PointSample>> one = TriangulatePixelSamples(rig, {s}, noise);
+    if (one.ok()) points.push_back(one->front());
+  }
+  return points;
+}
+
 // Initial values: sensor_from_base from the TCP-only solve of the most seen target (unless
 // known); every sighting triangulated and carried into the flange; flange_from_tool from those
 // points by the least-squares rigid fit (full) or the line fit (axis).
@@ -531,9 +546,31 @@ StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>&
   return init;
 }
 
+// The target nearest the tool origin, whose triangulated centres the misfit test's rotation
+// trend is scored on (the TCP-only model of misfit_statistics.h, with that target as its tip).
+struct ReferenceTarget {
+  int index = 0;
+  // Per pose that sees it (by id), from the sightings the solve uses.
+  std::vector<PointSample> points;
+
+  CellAndTcp At(const std::vector<ToolTarget>& targets, const Params& p) const {
+    return {p.sensor_from_base, p.flange_from_tool * targets[index].p_in_tool};
+  }
+};
+
+int NearestTheOrigin(const std::vector<ToolTarget>& targets) {
+  int best = 0;
+  for (size_t k = 1; k < targets.size(); ++k)
+    if (targets[k].p_in_tool.norm() < targets[best].p_in_tool.norm()) best = static_cast<int>(k);
+  return best;
+}
+
 // The outlier loop (outlier_rejection.h) over the solver's poses, from `current`, which it
-// updates. The robust start's gross outliers are left out from the start.
+// updates. The robust start's gross outliers are left out from the start; a rotation trend of
+// the reference target's residuals at the first solve makes it look only for gross outliers.
 StatusOr<OutlierRejection> RejectOutliers(const ToolFrameSolver& solver, const RobustStart& start,
+                                          const std::vector<ToolTarget>& targets,
+                                          const ReferenceTarget& reference, const NoiseModel& noise,
                                           const ToolFrameOptions& options, int min_poses,
                                           Params* current) {
   const bool known = options.known_sensor_from_base.has_value();
@@ -578,8 +615,12 @@ StatusOr<OutlierRejection> RejectOutliers(const ToolFrameSolver& solver, const R
              }
              return solver.CovarianceAt(used, *current).status();
            },
-       // The frame has no rotation-trend test: a systematic misfit shows in its scale only.
-       .systematic = nullptr});
+       .systematic =
+           [&](const std::vector<bool>& used) {
+             return DescribeSystematicTrend(
+                 reference.points, ids, used, [&](int i) { return solver.Chi2(i, *current); },
+                 reference.At(targets, *current), known, noise, options.misfit);
+           }});
 }
 
 // Rounds of LeaveOutMisfitSightings after the first solve (each one re-solves).
@@ -624,6 +665,46 @@ bool LeaveOutMisfitSightings(const ToolFrameSolver& solver, const std::vector<To
   return any;
 }
 
+// The misfit test of the final fit (misfit_outcome.h): the pixels' total chi2 and the reference
+// target's rotation trend over the used poses (and over the tilts rejected but not gross).
+void AddFrameMisfitOutcome(const std::vector<ToolTarget>& targets, const ReferenceTarget& reference,
+                           const std::vector<bool>& used, const OutlierRejection& rejection,
+                           const NoiseModel& noise, const ToolFrameOptions& options,
+                           ToolFrameEstimate* out) {
+  if (out->dof <= 0) return;
+  std::vector<std::string> ids;
+  for (const PoseResidual& r : out->residuals) ids.push_back(r.id);
+  const CellAndTcp at{out->sensor_from_base,
+                      out->flange_from_tool * targets[reference.index].p_in_tool};
+  const std::vector<PointSample> used_points = PointsOfUsedPoses(reference.points, ids, used);
+  const MisfitTest test = TestMisfit(out->chi2, out->dof, used_points, at,
+                                     out->sensor_from_base_fixed, noise, options.misfit);
+  // RejectOutliers runs the loop with OutlierRejectionOptions' default leniency.
+  OutlierRejectionOptions rejection_options;
+  std::vector<bool> tested = used;
+  const std::vector<std::string> not_gross =
+      RejectedButNotGross(rejection, rejection_options, &tested);
+  std::optional<RotationTrendScore> with_rejected;
+  if (!not_gross.empty())
+    with_rejected = ScoreRotationTrend(PointsOfUsedPoses(reference.points, ids, tested), at,
+                                       out->sensor_from_base_fixed, noise);
+  const MisfitOutcome outcome =
+      OutcomeOfMisfitTest(test, with_rejected, not_gross, options.inflate_covariance_on_misfit);
+  out->misfit_factor = outcome.misfit_factor;
+  if (outcome.covariance_scale != 1.0)
+    out->SetCovariance(out->covariance * outcome.covariance_scale);
+  if (outcome.warning.empty()) return;
+  std::string warning = outcome.warning;
+  if (outcome.misfit_factor > 0.0 && !used_points.empty()) {
+    out->predicted_wander_mm =
+        PredictTipWanderMm(used_points, at.sensor_from_base, at.tcp_in_flange);
+    warning += DescribePredictedWander(*out->predicted_wander_mm);
+    if (targets[reference.index].p_in_tool.norm() > 0.0)
+      warning += " (of target " + targets[reference.index].id + ", the one nearest the TCP)";
+  }
+  out->warnings.push_back(warning);
+}
+
 }  // namespace
 
 const char* ToolFrameObservabilityName(ToolFrameObservability o) {
@@ -637,6 +718,7 @@ void ToolFrameOptions::Check() const {
   TCPCAL_CHECK(max_reweightings >= 1 && max_iterations >= 1);
   sightings.Check();
   initialisation.Check();
+  misfit.Check();
 }
 
 StatusOr<ToolFrameObservability> ClassifyTargets(const std::vector<ToolTarget>& targets,
@@ -697,6 +779,8 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   if (!init.ok()) return init.status();
   Params current = *init;
   // Solve and reject; then leave out every sighting that alone made its pose fail, and again.
+  ReferenceTarget reference;
+  reference.index = NearestTheOrigin(targets);
   std::optional<ToolFrameSolver> solver;
   std::optional<OutlierRejection> rejection;
   for (int round = 0;; ++round) {
@@ -704,8 +788,10 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
         Organise(targets, WithoutSightings(samples, exclusions), noise);
     if (!poses.ok()) return poses.status();
     solver.emplace(rig, targets, std::move(*poses), noise, options, *observability, line.direction);
+    reference.points = TriangulatedSightings(rig, WithoutSightings(samples, exclusions),
+                                             targets[reference.index].id, noise);
     StatusOr<OutlierRejection> rejected_or =
-        RejectOutliers(*solver, start, options, min_poses, &current);
+        RejectOutliers(*solver, start, targets, reference, noise, options, min_poses, &current);
     if (!rejected_or.ok()) return AfterExclusions(rejected_or.status(), start.excluded_ids);
     rejection = std::move(*rejected_or);
     if (round == kMaxSightingRounds ||
@@ -729,20 +815,8 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   // (the one tool data and the check speak of).
   out.axis_in_tool =
       *observability == ToolFrameObservability::kAxis ? line.direction : Eigen::Vector3d::UnitZ();
-  out.covariance = *cov;
-  out.flange_from_tool_covariance = cov->bottomRightCorner<6, 6>();
-  const Eigen::Matrix3d tcp_cov = cov->block<3, 3>(kToolTranslationIndex, kToolTranslationIndex);
-  out.tcp_sigma_mm = tcp_cov.diagonal().cwiseMax(0.0).cwiseSqrt();
-  out.tcp_95_radius_mm = GaussianBallRadius(tcp_cov);
-  const Eigen::Matrix3d phi = cov->block<3, 3>(kToolRotationIndex, kToolRotationIndex);
-  // |phi x e_j|^2 = the two other components of phi.
-  for (int j = 0; j < 3; ++j)
-    out.tool_axes_sigma_deg(j) = std::sqrt(std::max(phi.trace() - phi(j, j), 0.0)) * kRadToDeg;
-  const Eigen::Matrix3d across =
-      Eigen::Matrix3d::Identity() - out.axis_in_tool * out.axis_in_tool.transpose();
-  out.axis_sigma_deg = std::sqrt(std::max((across * phi * across).trace(), 0.0)) * kRadToDeg;
+  out.SetCovariance(*cov);
   if (*observability == ToolFrameObservability::kAxis) {
-    out.tool_axes_sigma_deg.setConstant(std::numeric_limits<double>::quiet_NaN());
     out.warnings.push_back(
         "the targets lie on one line: the TCP and the tool axis are calibrated, the turn about "
         "the axis is not (it is set to the smallest rotation onto the measured axis). Add a "
@@ -766,6 +840,7 @@ StatusOr<ToolFrameEstimate> EstimateToolFrame(const StereoRig& rig,
   out.warnings.insert(out.warnings.begin(), start.warnings.begin(), start.warnings.end());
   out.excluded_sightings = exclusions.excluded;
   for (const std::string& w : rejected_or->Warnings()) out.warnings.push_back(w);
+  AddFrameMisfitOutcome(targets, reference, used, *rejected_or, noise, options, &out);
   return out;
 }
 
@@ -806,6 +881,8 @@ TcpEstimate AsTcpEstimate(const ToolFrameEstimate& f) {
   e.poses_used = f.poses_used;
   e.rejected_poses = f.rejected_poses;
   e.warnings = f.warnings;
+  e.misfit_factor = f.misfit_factor;
+  e.predicted_wander_mm = f.predicted_wander_mm;
   return e;
 }
 
@@ -867,6 +944,23 @@ ToolFrameInUserAxes InUserAxes(const Rigid3& flange_from_tool, const Matrix6d& c
   for (int j = 0; j < 3; ++j)
     out.axes_sigma_deg(j) = std::sqrt(std::max(phi.trace() - phi(j, j), 0.0)) * kRadToDeg;
   return out;
+}
+
+void ToolFrameEstimate::SetCovariance(const Matrix12d& cov) {
+  covariance = cov;
+  flange_from_tool_covariance = cov.bottomRightCorner<6, 6>();
+  const Eigen::Matrix3d tcp_cov = cov.block<3, 3>(kToolTranslationIndex, kToolTranslationIndex);
+  tcp_sigma_mm = tcp_cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+  tcp_95_radius_mm = GaussianBallRadius(tcp_cov);
+  const Eigen::Matrix3d phi = cov.block<3, 3>(kToolRotationIndex, kToolRotationIndex);
+  // |phi x e_j|^2 = the two other components of phi.
+  for (int j = 0; j < 3; ++j)
+    tool_axes_sigma_deg(j) = std::sqrt(std::max(phi.trace() - phi(j, j), 0.0)) * kRadToDeg;
+  const Eigen::Matrix3d across =
+      Eigen::Matrix3d::Identity() - axis_in_tool * axis_in_tool.transpose();
+  axis_sigma_deg = std::sqrt(std::max((across * phi * across).trace(), 0.0)) * kRadToDeg;
+  if (observability == ToolFrameObservability::kAxis)
+    tool_axes_sigma_deg.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
 std::string ToolFrameEstimate::BriefReport() const {

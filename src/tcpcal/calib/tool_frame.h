@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "tcpcal/calib/maximum_likelihood.h"
+#include "tcpcal/calib/misfit_statistics.h"
 #include "tcpcal/calib/sighting_consensus.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tool_pose_cost.h"
@@ -74,6 +75,13 @@ struct ToolFrameOptions {
   // The per-target TCP solves that initialise the joint one (their own outlier rejection is
   // off: the joint solve does it with all targets together).
   MaximumLikelihoodOptions initialisation;
+  // The misfit test of the final fit (misfit_statistics.h, as `ml`'s): the total chi2 of the
+  // pixels, and the rotation trend of the triangulated centres of the target nearest the TCP
+  // (the reference target), which also decides, at the first solve, whether the outlier test
+  // looks only for gross outliers (misfit_statistics.h). When it fails, the covariance is
+  // multiplied by chi2/dof (at least 1) if inflate_covariance_on_misfit.
+  MisfitTestOptions misfit;
+  bool inflate_covariance_on_misfit = true;
   void Check() const;
 };
 
@@ -107,7 +115,16 @@ struct ToolFrameEstimate {
   // (the rest of the pose is used).
   std::vector<std::pair<std::string, std::string>> excluded_sightings;
   std::vector<std::string> warnings;
+  // sqrt(chi2 / dof) when the misfit test failed (the covariance is then inflated by its
+  // square), 0 when it passed; as TcpEstimate's.
+  double misfit_factor = 0.0;
+  // With the misfit test failed: the RMS 3-D fit residual of the reference target over the
+  // used poses (PredictTipWanderMm), mm, the tip wander the fit predicts.
+  std::optional<double> predicted_wander_mm;
 
+  // Sets covariance and everything derived from it (the TCP's sigma and 95 % radius, the axes'
+  // sigmas), for observability and axis_in_tool as set.
+  void SetCovariance(const Matrix12d& cov);
   // One paragraph: frame, TCP with sigma, axis sigma, RMS, poses, rejections, warnings.
   std::string BriefReport() const;
 };

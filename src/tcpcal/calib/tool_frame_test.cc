@@ -130,6 +130,73 @@ TEST(ToolFrame, MonteCarloAttainsTheCramerRaoBound) {
   EXPECT_LT(rms_axis, 0.02);
 }
 
+// The controller's reported flange positions off by a trend with the pose's rotation, as a
+// robot's kinematic error makes them: M times the rotation vector from the first pose (a
+// translation), mm per rad. M is symmetric: the skew part is what the TCP absorbs.
+void AddRotationTrend(const Eigen::Matrix3d& m_mm_per_rad, std::vector<ToolPixelSample>* samples) {
+  const Eigen::Matrix3d r0 = samples->front().base_from_flange.RotationMatrix();
+  for (ToolPixelSample& s : *samples)
+    s.base_from_flange.translation +=
+        m_mm_per_rad * LogSO3(s.base_from_flange.RotationMatrix() * r0.transpose());
+}
+
+// With the noise model right, the misfit test of the final fit fails at about its significance
+// (1 %, 3 of 300 expected): at most 2 % of 300 scenes, as `ml`'s rule (sim's
+// MisfitTest.ExactRobotsRaiseFalseAlarmsInAtMostTwoPercent).
+TEST(ToolFrame, TheMisfitTestRaisesFewFalseAlarmsOnAnExactModel) {
+  const NoiseModel noise = Noise(0.05, 0.02, 0.002);
+  int flagged = 0, inflated = 0;
+  for (int t = 0; t < 300; ++t) {
+    const ToolScene scene = MakeScene(ThreeTargets(), noise, 1000 + t);
+    const StatusOr<ToolFrameEstimate> e =
+        EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+    ASSERT_TRUE(e.ok()) << e.status().ToString();
+    flagged += e->misfit_factor > 0.0 ? 1 : 0;
+    inflated += e->predicted_wander_mm.has_value() ? 1 : 0;
+  }
+  std::printf("%d of 300 exact scenes flagged\n", flagged);
+  EXPECT_LE(flagged, 6);
+  EXPECT_EQ(inflated, flagged);
+}
+
+// A trend of 0.2 mm at the 25 deg tilts (about 4 x the robot's repeatability): every pose is
+// kept, the warning names the kinematic model, the sigmas are inflated by the misfit factor
+// and the predicted wander is given; the same scene without the trend passes.
+TEST(ToolFrame, ASystematicTrendIsFlaggedWithItsSigmaInflatedAndEveryTiltKept) {
+  const NoiseModel noise = Noise(0.05, 0.02, 0.002);
+  const ToolScene scene = MakeScene(ThreeTargets(), noise, 7);
+  const StatusOr<ToolFrameEstimate> clean =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), scene.samples, noise);
+  ASSERT_TRUE(clean.ok()) << clean.status().ToString();
+  EXPECT_EQ(clean->misfit_factor, 0.0);
+  EXPECT_FALSE(clean->predicted_wander_mm.has_value());
+
+  std::vector<ToolPixelSample> samples = scene.samples;
+  Eigen::Matrix3d m;
+  m << 0.45, 0.1, 0.0, 0.1, -0.35, 0.05, 0.0, 0.05, 0.3;
+  AddRotationTrend(m, &samples);
+  const StatusOr<ToolFrameEstimate> e =
+      EstimateToolFrame(PaperRig(), ThreeTargets(), samples, noise);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_TRUE(e->rejected_poses.empty());
+  EXPECT_GT(e->misfit_factor, 1.5);
+  bool warned = false;
+  for (const std::string& w : e->warnings)
+    warned = warned || (w.find(kResidualsExceedNoiseModel) != std::string::npos &&
+                        w.find("kinematic model") != std::string::npos &&
+                        w.find("predicted tip wander") != std::string::npos);
+  EXPECT_TRUE(warned) << e->BriefReport();
+  // The covariance is the model's times chi2/dof: the sigmas grow by the factor.
+  const double ratio = e->tcp_sigma_mm.norm() / clean->tcp_sigma_mm.norm();
+  EXPECT_NEAR(ratio, e->misfit_factor, 0.25 * e->misfit_factor);
+  ASSERT_TRUE(e->predicted_wander_mm.has_value());
+  EXPECT_GT(*e->predicted_wander_mm, 0.02);
+  // The TCP the tool frame carries into the pipeline says the same.
+  const TcpEstimate tcp = AsTcpEstimate(*e);
+  EXPECT_EQ(tcp.misfit_factor, e->misfit_factor);
+  EXPECT_EQ(tcp.predicted_wander_mm, e->predicted_wander_mm);
+}
+
 TEST(ToolFrame, CollinearTargetsGiveTheAxisAndSaySo) {
   const NoiseModel noise = Noise(0.05);
   const ToolScene scene = MakeScene(SleeveTargets(), noise, 4);
