@@ -24,10 +24,12 @@
 #include <vector>
 
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/pipeline/calibration_methods.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/functional_accuracy.h"
 #include "tcpcal/sim/simulation.h"
+#include "tcpcal/tool/tool_target.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
@@ -100,18 +102,53 @@ std::optional<Eigen::Vector3d> WanderOptimalTcp(const SimulatedController& robot
   return tcp_mm;
 }
 
+// The rows per setting: the three methods on the TCP target, and with a tool of several
+// targets its whole frame (EstimateToolFrame, as `tcpcal calibrate` solves such a tool).
+constexpr int kToolFrameRow = 3;
+
 struct Trial {
   std::optional<Figures> truth;  // the physical TCP
-  std::optional<Figures> method[3];
+  std::optional<Figures> method[4];
+  std::optional<TcpEstimate> estimate[4];
   std::optional<Eigen::Vector3d> wander_optimal_tcp_mm;  // at the calibration region
   std::optional<TcpEstimate> ml;
   Eigen::Vector3d gt_tcp_mm = Eigen::Vector3d::Zero();
 };
 
-Trial RunTrial(const Setting& setting, std::uint64_t seed) {
+// The calibration design (sim/trajectory.h): the paper's 6 + 6 at 25 deg unless told.
+struct Design {
+  int num_translations = 6;
+  int num_orientations = 6;
+  double tilt_deg = 25.0;
+  bool three_disks = false;  // the tool of `tcpcal simulate --tool three-disks`
+};
+
+// Every target's exact projections plus N(0, sigma_px^2) per coordinate, pose by pose.
+std::vector<ToolPixelSample> MeasuredTargets(const SimulatedDataset& ds, double sigma_px,
+                                             std::mt19937_64& rng) {
+  std::vector<ToolPixelSample> samples;
+  for (const SimulatedPose& p : ds.poses) {
+    ToolPixelSample s{p.id, p.base_from_flange, p.kind, {}};
+    for (const SimulatedTargetProjection& t : p.gt_targets) {
+      const double a = NormalDraw(rng), b = NormalDraw(rng), c = NormalDraw(rng),
+                   d = NormalDraw(rng);
+      s.targets.push_back({t.id, t.gt_uv_left + sigma_px * Eigen::Vector2d(a, b),
+                           t.gt_uv_right + sigma_px * Eigen::Vector2d(c, d),
+                           Eigen::Matrix4d::Identity() * sigma_px * sigma_px});
+    }
+    samples.push_back(std::move(s));
+  }
+  return samples;
+}
+
+Trial RunTrial(const Setting& setting, const Design& design, std::uint64_t seed) {
   Trial t;
   SimulationOptions o;
   o.seed = seed;
+  o.trajectory.num_translations = design.num_translations;
+  o.trajectory.num_orientations = design.num_orientations;
+  o.trajectory.tilt_rad = design.tilt_deg * kDegToRad;
+  if (design.three_disks) o.cell.markers = ThreeDiskToolTargets();
   o.render_images = false;
   o.kinematic_errors = setting.length_mm > 0.0 || setting.angle_deg > 0.0;
   o.kinematic_error_sizes.length_sigma_mm = setting.length_mm;
@@ -163,13 +200,23 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
   t.wander_optimal_tcp_mm = WanderOptimalTcp(robot, start_a, ds->cell.start_q_serial, gt_tool,
                                              reorient, gt_tool.translation);
   if (results[2].estimate.ok()) t.ml = *results[2].estimate;
-  for (int m = 0; m < 3; ++m) {
-    if (!results[m].estimate.ok()) continue;
-    t.method[m] = figures(results[m].estimate->tcp_in_flange);
+  for (int m = 0; m < 3; ++m)
+    if (results[m].estimate.ok()) t.estimate[m] = *results[m].estimate;
+  if (design.three_disks) {
+    std::mt19937_64 frame_rng(seed * 31337 + 7);
+    const StatusOr<ToolFrameEstimate> frame = EstimateToolFrame(
+        ds->cell.rig, ds->cell.markers, MeasuredTargets(*ds, kCentreSigmaPx, frame_rng), noise);
+    if (frame.ok()) t.estimate[kToolFrameRow] = AsTcpEstimate(*frame);
+  }
+  for (int m = 0; m < 4; ++m) {
+    if (!t.estimate[m]) continue;
+    const TcpEstimate& e = *t.estimate[m];
+    t.method[m] = figures(e.tcp_in_flange);
     if (!t.method[m]) continue;
-    const TcpEstimate& e = *results[m].estimate;
     t.method[m]->flagged = e.misfit_factor > 0.0;
     t.method[m]->flagged_at_1_percent = e.dof > 0 && ChiSquareCdf(e.chi2, e.dof) > 0.99;
+    // The TCP target's triangulated centres against the estimate's model (the tool frame's TCP
+    // is that target's position: it sits at the tool origin).
     double sum2 = 0.0;
     for (const PointSample& p : *points) {
       const Eigen::Vector3d predicted = e.sensor_from_base * (p.base_from_flange * e.tcp_in_flange);
@@ -181,8 +228,8 @@ Trial RunTrial(const Setting& setting, std::uint64_t seed) {
 }
 
 // One robot: the physical and the wander-optimal TCP, and ml's TCP with its sigma against them.
-int PrintOne(const Setting& s, std::uint64_t seed) {
-  const Trial t = RunTrial(s, seed);
+int PrintOne(const Setting& s, const Design& design, std::uint64_t seed) {
+  const Trial t = RunTrial(s, design, seed);
   if (!t.ml || !t.wander_optimal_tcp_mm) return 1;
   const Eigen::Vector3d& o = *t.wander_optimal_tcp_mm;
   const Eigen::Vector3d d = t.ml->tcp_in_flange - o;
@@ -208,6 +255,7 @@ int Main(int argc, char** argv) {
   std::uint64_t first_seed = 1;  // of the first setting; each next one starts 1000 later
   std::optional<std::uint64_t> one_seed;
   Setting one_setting{0.3, 0.03};
+  Design design;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--trials" && i + 1 < argc) {
@@ -219,22 +267,36 @@ int Main(int argc, char** argv) {
     } else if (arg == "--kinematic-errors" && i + 2 < argc) {
       one_setting.length_mm = std::atof(argv[++i]);
       one_setting.angle_deg = std::atof(argv[++i]);
+    } else if (arg == "--translations" && i + 1 < argc) {
+      design.num_translations = std::atoi(argv[++i]);
+    } else if (arg == "--tilts" && i + 1 < argc) {
+      design.num_orientations = std::atoi(argv[++i]);
+    } else if (arg == "--tilt-deg" && i + 1 < argc) {
+      design.tilt_deg = std::atof(argv[++i]);
+    } else if (arg == "--three-disks") {
+      design.three_disks = true;
     } else {
       std::fprintf(
           stderr,
-          "usage: %s [--trials N] [--first-seed S] [--seed S [--kinematic-errors MM DEG]]\n",
+          "usage: %s [--trials N] [--first-seed S] [--seed S [--kinematic-errors MM DEG]]\n"
+          "          [--translations N] [--tilts M] [--tilt-deg D] [--three-disks]\n",
           argv[0]);
       return 2;
     }
   }
-  if (one_seed) return PrintOne(one_setting, *one_seed);
-  if (trials < 1) return 2;
+  if (one_seed) return PrintOne(one_setting, design, *one_seed);
+  if (trials < 1 || design.num_translations < 0 || design.num_orientations < 3 ||
+      !(design.tilt_deg > 0.0 && design.tilt_deg < 90.0)) {
+    return 2;
+  }
   const Setting settings[] = {{0.0, 0.0}, {0.1, 0.01}, {0.3, 0.03}, {1.0, 0.1}};
   std::printf(
-      "%d trials per setting (seeds from %llu, each setting 1000 later); paper design 6 + 6, "
+      "%d trials per setting (seeds from %llu, each setting 1000 later); design %d + %d at %.0f "
+      "deg (the paper's: 6 + 6 at 25), "
       "centres exact + %.2f px, repeatability 0.02 mm "
       "/ 0.002 deg; wander: 30 reorientations within 30 deg, medians over the trials\n\n",
-      trials, static_cast<unsigned long long>(first_seed), kCentreSigmaPx);
+      trials, static_cast<unsigned long long>(first_seed), design.num_translations,
+      design.num_orientations, design.tilt_deg, kCentreSigmaPx);
   std::printf(
       "| kinematic errors | TCP from | solved | distance to physical TCP | wander RMS | wander "
       "max | wander RMS 300 mm away | wander max 300 mm away | wanders less than the physical "
@@ -245,9 +307,9 @@ int Main(int argc, char** argv) {
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Setting& s : settings) {
     std::vector<Trial> all;
-    for (int k = 0; k < trials; ++k) all.push_back(RunTrial(s, first_seed + k));
+    for (int k = 0; k < trials; ++k) all.push_back(RunTrial(s, design, first_seed + k));
     const std::string setting = s.length_mm > 0.0 ? FormatSetting(s) : "off";
-    for (int m = -1; m < 3; ++m) {
+    for (int m = -1; m < (design.three_disks ? 4 : 3); ++m) {
       std::vector<double> distance, rms_a, max_a, rms_b, max_b, residual, ratio;
       int within = 0, flagged_within = 0, flagged_1 = 0;
       int better_a = 0, better_b = 0, flagged = 0, compared = 0, covered = 0, optimal = 0;
@@ -266,11 +328,11 @@ int Main(int argc, char** argv) {
         within += close ? 1 : 0;
         flagged_within += close && f->flagged ? 1 : 0;
         flagged_1 += f->flagged_at_1_percent ? 1 : 0;
-        if (m == 2 && t.ml && t.wander_optimal_tcp_mm) {
+        if (m >= 2 && t.estimate[m] && t.wander_optimal_tcp_mm) {
           ++optimal;
+          const TcpEstimate& e = *t.estimate[m];
           covered +=
-              (t.ml->tcp_in_flange - *t.wander_optimal_tcp_mm).norm() <= t.ml->tcp_95_radius_mm ? 1
-                                                                                                : 0;
+              (e.tcp_in_flange - *t.wander_optimal_tcp_mm).norm() <= e.tcp_95_radius_mm ? 1 : 0;
         }
         if (m >= 0 && t.truth) {
           ++compared;
@@ -281,15 +343,19 @@ int Main(int argc, char** argv) {
       if (distance.empty()) continue;
       const int n = static_cast<int>(distance.size());
       std::printf("| %s | %s | %d / %d | %.4f mm | %.4f mm | %.4f mm | %.4f mm | %.4f mm | ",
-                  setting.c_str(), m < 0 ? "physical TCP" : TcpMethodName(kMethods[m]), n, trials,
-                  Median(distance), Median(rms_a), Median(max_a), Median(rms_b), Median(max_b));
+                  setting.c_str(),
+                  m < 0                ? "physical TCP"
+                  : m == kToolFrameRow ? "tool frame (ml, 3 targets)"
+                                       : TcpMethodName(kMethods[m]),
+                  n, trials, Median(distance), Median(rms_a), Median(max_a), Median(rms_b),
+                  Median(max_b));
       if (m < 0) {
         std::printf("- | - | - | - | - | - |\n");
       } else {
         std::printf("%d / %d, %d / %d | %d / %d; %d / %d | %.4f mm | %.3f | %d / %d; %d / %d | ",
                     better_a, compared, better_b, compared, flagged, n, flagged_1, n,
                     Median(residual), Median(ratio), within, n, flagged_within, flagged);
-        if (m == 2) {
+        if (m >= 2) {
           std::printf("%d / %d |\n", covered, optimal);
         } else {
           std::printf("- |\n");
