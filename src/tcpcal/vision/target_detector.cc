@@ -452,6 +452,30 @@ void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, doub
   *saturated = static_cast<double>(num_max) / static_cast<double>(num_inner);
 }
 
+// Blob area over the area of its contour's convex hull.
+double Convexity(const std::vector<cv::Point>& contour, const ContourShape& shape) {
+  std::vector<cv::Point> hull;
+  cv::convexHull(contour, hull);
+  return shape.area_px2 / std::max(cv::contourArea(hull), 1.0);
+}
+
+// RMS Sampson distance of the contour points (plus `shift`, into the coarse ellipse's
+// coordinates) to the coarse ellipse shrunk by half a pixel: the contour runs through the
+// boundary pixels' centres.
+double CoarseResidual(const std::vector<cv::Point>& contour, const Ellipse& coarse,
+                      const Eigen::Vector2d& shift) {
+  Ellipse fitted = coarse;
+  fitted.semi_major -= 0.5;
+  fitted.semi_minor -= 0.5;
+  const EllipseParams params = ParamsFromEllipse(fitted);
+  double sum_r2 = 0.0;
+  for (const cv::Point& p : contour) {
+    const Eigen::Vector2d q = Eigen::Vector2d(p.x, p.y) + shift;
+    if ((q - fitted.center).norm() > 1e-9) sum_r2 += std::pow(SampsonDistance(params, q), 2);
+  }
+  return std::sqrt(sum_r2 / contour.size());
+}
+
 // The foot points and outward normals of edge profiles `spacing` px apart along the ellipse:
 // EllipsePoint and EllipseNormal with the axis rotation and each parameter's sine and cosine
 // computed once.
@@ -732,25 +756,21 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       c.rejection = FailedCheck(at() + " is larger than max_diameter_px");
       c.verdict = CandidateVerdict::kTooLarge;
     } else {
-      std::vector<cv::Point> hull;
-      cv::convexHull(contour, hull);
-      const double convexity = shape.area_px2 / std::max(cv::contourArea(hull), 1.0);
-      Ellipse fitted = c.coarse;
-      fitted.semi_major -= 0.5;
-      fitted.semi_minor -= 0.5;
-      const EllipseParams params = ParamsFromEllipse(fitted);
-      double sum_r2 = 0.0;
-      for (const cv::Point& p : contour) {
-        const Eigen::Vector2d q(p.x + region_in_work.x, p.y + region_in_work.y);
-        if ((q - fitted.center).norm() > 1e-9) sum_r2 += std::pow(SampsonDistance(params, q), 2);
-      }
-      const double coarse_rms = std::sqrt(sum_r2 / contour.size());
-      MeasureRegions(work, c.coarse, &c.contrast_dn, &c.saturated_fraction);
-      if (convexity < options.min_convexity) {
+      // The shape tests in the order of their verdicts, each measured only when the ones before
+      // it pass: most candidates of a cluttered frame are not convex.
+      const double convexity = Convexity(contour, shape);
+      const bool convex = !(convexity < options.min_convexity);
+      const double coarse_rms =
+          convex ? CoarseResidual(contour, c.coarse,
+                                  Eigen::Vector2d(region_in_work.x, region_in_work.y))
+                 : std::numeric_limits<double>::quiet_NaN();
+      const bool elliptical = convex && !(coarse_rms > options.max_coarse_residual_px);
+      if (elliptical) MeasureRegions(work, c.coarse, &c.contrast_dn, &c.saturated_fraction);
+      if (!convex) {
         c.rejection = FailedCheck(at() + " is not convex (area/hull " + Sig3(convexity) + " < " +
                                   Sig3(options.min_convexity) + ")");
         c.verdict = CandidateVerdict::kNotConvex;
-      } else if (coarse_rms > options.max_coarse_residual_px) {
+      } else if (!elliptical) {
         c.rejection =
             FailedCheck(at() + " is not elliptical (contour residual " + Sig3(coarse_rms) +
                         " px > " + Sig3(options.max_coarse_residual_px) + " px)");

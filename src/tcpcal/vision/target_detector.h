@@ -161,7 +161,8 @@ struct TargetCandidate {
   double major_px = 0.0;
   double minor_px = 0.0;
   // Mean inside minus mean of a ring around it (DN), and the clipped fraction; NaN when the
-  // candidate was rejected before they were measured (border, size).
+  // candidate was rejected before they were measured (border, size, not convex, not
+  // elliptical: the shape tests come first).
   double contrast_dn = 0.0;
   double saturated_fraction = 0.0;
   CandidateVerdict verdict = CandidateVerdict::kAccepted;
