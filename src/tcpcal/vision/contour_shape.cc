@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace tcpcal {
 
@@ -58,6 +59,50 @@ ContourShape ShapeOfContour(const std::vector<cv::Point>& contour) {
   shape.mu11 = m11 - shape.m10 * cy;
   shape.mu02 = m02 - shape.m01 * cy;
   return shape;
+}
+
+double ConvexHullArea(const std::vector<cv::Point>& points, const cv::Rect& box) {
+  if (points.empty()) return 0.0;
+  // Each row's extreme points, in order of (y, x).
+  std::vector<int> left(box.height, std::numeric_limits<int>::max());
+  std::vector<int> right(box.height, std::numeric_limits<int>::min());
+  for (const cv::Point& p : points) {
+    const int row = p.y - box.y;
+    left[row] = std::min(left[row], p.x);
+    right[row] = std::max(right[row], p.x);
+  }
+  std::vector<cv::Point> sorted;
+  sorted.reserve(2 * box.height);
+  for (int row = 0; row < box.height; ++row) {
+    if (left[row] > right[row]) continue;
+    sorted.emplace_back(left[row], box.y + row);
+    if (right[row] != left[row]) sorted.emplace_back(right[row], box.y + row);
+  }
+  // Andrew's monotone chain: one side of the hull forward, the other backward, each dropping
+  // the points that do not turn the same way.
+  const auto cross = [](const cv::Point& o, const cv::Point& a, const cv::Point& b) {
+    return static_cast<int64_t>(a.x - o.x) * (b.y - o.y) -
+           static_cast<int64_t>(a.y - o.y) * (b.x - o.x);
+  };
+  const size_t n = sorted.size();
+  if (n < 3) return 0.0;
+  std::vector<cv::Point> hull(2 * n);
+  size_t k = 0;
+  for (size_t i = 0; i < n; ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], sorted[i]) <= 0) --k;
+    hull[k++] = sorted[i];
+  }
+  for (size_t i = n - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], sorted[i]) <= 0) --k;
+    hull[k++] = sorted[i];
+  }
+  // The last point repeats the first. Twice the signed area, exact in 64 bits.
+  int64_t twice_area = 0;
+  for (size_t i = 0; i + 1 < k; ++i) {
+    twice_area += static_cast<int64_t>(hull[i].x) * hull[i + 1].y -
+                  static_cast<int64_t>(hull[i + 1].x) * hull[i].y;
+  }
+  return std::abs(static_cast<double>(twice_area) * 0.5);
 }
 
 }  // namespace tcpcal

@@ -23,4 +23,11 @@ struct ContourShape {
 // The shape of a closed contour of integer points (cv::findContours' output), not empty.
 ContourShape ShapeOfContour(const std::vector<cv::Point>& contour);
 
+// The area of the convex hull of integer points inside `box` (their cv::boundingRect), equal
+// to cv::contourArea(cv::convexHull(points)) bit for bit: the hull of the points is the hull of
+// each row's leftmost and rightmost point, already in order of rows, so Andrew's monotone chain
+// needs no sort (linear in the points and the rows, where cv::convexHull sorts them all); the
+// area of a polygon of integer vertices is a sum of integers, the same for any exact hull.
+double ConvexHullArea(const std::vector<cv::Point>& points, const cv::Rect& box);
+
 }  // namespace tcpcal

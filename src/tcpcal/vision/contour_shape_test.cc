@@ -28,6 +28,9 @@ void ExpectSameAsOpenCv(const std::vector<cv::Point>& contour) {
   EXPECT_EQ(shape.mu20, m.mu20);
   EXPECT_EQ(shape.mu11, m.mu11);
   EXPECT_EQ(shape.mu02, m.mu02);
+  std::vector<cv::Point> hull;
+  cv::convexHull(contour, hull);
+  EXPECT_EQ(ConvexHullArea(contour, shape.box), cv::contourArea(hull));
 }
 
 // Every blob boundary and hole of the detector's cluttered test frame at two thresholds:
@@ -57,6 +60,8 @@ TEST(ContourShapeTest, DegenerateAndFarContours) {
   ExpectSameAsOpenCv({{5, 7}});
   ExpectSameAsOpenCv({{5, 7}, {6, 8}});
   ExpectSameAsOpenCv({{0, 0}, {1, 0}, {2, 0}, {1, 0}});  // a line: no area
+  ExpectSameAsOpenCv({{3, 0}, {3, 1}, {3, 2}, {3, 1}});  // a column: no area
+  ExpectSameAsOpenCv({{0, 0}, {1, 1}, {2, 2}, {1, 1}});  // a diagonal: no area
   // A large polygon far from the origin: the integer sums stay exact.
   std::vector<cv::Point> far;
   for (int k = 0; k < 4000; ++k) {
@@ -67,6 +72,22 @@ TEST(ContourShapeTest, DegenerateAndFarContours) {
   ExpectSameAsOpenCv(far);
   std::reverse(far.begin(), far.end());
   ExpectSameAsOpenCv(far);
+}
+
+// Point sets that are no contour: scattered points (the hull skips the inner ones and rows with
+// no point) and collinear points inside a row.
+TEST(ContourShapeTest, ConvexHullAreaOfScatteredPoints) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> coordinate(0, 40);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<cv::Point> points(3 + trial % 30);
+    for (cv::Point& p : points) p = cv::Point(coordinate(rng), 2 * coordinate(rng));
+    std::vector<cv::Point> hull;
+    cv::convexHull(points, hull);
+    EXPECT_EQ(ConvexHullArea(points, cv::boundingRect(points)), cv::contourArea(hull));
+  }
+  const std::vector<cv::Point> row = {{0, 5}, {4, 5}, {9, 5}};
+  EXPECT_EQ(ConvexHullArea(row, cv::boundingRect(row)), 0.0);
 }
 
 }  // namespace

@@ -454,9 +454,7 @@ void MeasureRegions(const cv::Mat& img, const Ellipse& e, double* contrast, doub
 
 // Blob area over the area of its contour's convex hull.
 double Convexity(const std::vector<cv::Point>& contour, const ContourShape& shape) {
-  std::vector<cv::Point> hull;
-  cv::convexHull(contour, hull);
-  return shape.area_px2 / std::max(cv::contourArea(hull), 1.0);
+  return shape.area_px2 / std::max(ConvexHullArea(contour, shape.box), 1.0);
 }
 
 // RMS Sampson distance of the contour points (plus `shift`, into the coarse ellipse's
