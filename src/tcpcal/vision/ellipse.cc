@@ -76,6 +76,33 @@ Eigen::Vector3d NullVector3(const Eigen::Matrix3d& b) {
   return best.squaredNorm() > 0.0 ? Eigen::Vector3d(best.normalized()) : best;
 }
 
+// SampsonDistance, with its derivative when kJacobian: the expressions written out in scalars,
+// in the order of the matrix form (m d, d^T m d, |m d|, dg and d|grad g| w.r.t. the five
+// parameters), so that the fits' loops over the points inline it.
+template <bool kJacobian>
+inline double Sampson(const EllipseParams& p, const Eigen::Vector2d& point,
+                      Eigen::Matrix<double, 1, 5>* dr_dparams) {
+  const double m11 = p[2], m12 = p[3], m22 = p[4];
+  const double dx = point.x() - p[0], dy = point.y() - p[1];
+  const double mdx = m11 * dx + m12 * dy, mdy = m12 * dx + m22 * dy;
+  const double g = (dx * mdx + dy * mdy) - 1.0;
+  const double md_norm = std::sqrt(mdx * mdx + mdy * mdy);
+  TCPCAL_CHECK_MSG(md_norm > 0.0, "Sampson distance at the ellipse centre");
+  const double n = 2.0 * md_norm;  // |grad g|
+  const double r = g / n;
+  if constexpr (kJacobian) {
+    // g = d^T M d - 1 and N = 2 |M d|, so dN = 2 (M d)^T d(M d) / |M d|, with d(M d) the
+    // columns (-M11, -M12), (-M12, -M22), (dx, 0), (dy, dx), (0, dy).
+    const double tx = 2.0 * mdx, ty = 2.0 * mdy;
+    const double dn[5] = {(tx * -m11 + ty * -m12) / md_norm, (tx * -m12 + ty * -m22) / md_norm,
+                          (tx * dx) / md_norm, (tx * dy + ty * dx) / md_norm, (ty * dy) / md_norm};
+    const double dg[5] = {-2.0 * mdx, -2.0 * mdy, dx * dx, 2.0 * dx * dy, dy * dy};
+    const double g_nn = g / (n * n);
+    for (int k = 0; k < 5; ++k) (*dr_dparams)[k] = dg[k] / n - g_nn * dn[k];
+  }
+  return r;
+}
+
 struct LmResult {
   EllipseParams params;
   int iterations = 0;
@@ -86,11 +113,25 @@ bool IsPositiveDefinite(const EllipseParams& p) {
   return p[2] > 0.0 && p[4] > 0.0 && p[2] * p[4] - p[3] * p[3] > 0.0;
 }
 
+// jtj += j^T j on the upper triangle only (CompleteSymmetric copies it down): the same
+// products, each computed once.
+void AddOuterProduct(const Eigen::Matrix<double, 1, 5>& j, Eigen::Matrix<double, 5, 5>* jtj) {
+  for (int b = 0; b < 5; ++b) {
+    for (int a = 0; a <= b; ++a) (*jtj)(a, b) += j[a] * j[b];
+  }
+}
+
+void CompleteSymmetric(Eigen::Matrix<double, 5, 5>* jtj) {
+  for (int b = 0; b < 5; ++b) {
+    for (int a = 0; a < b; ++a) (*jtj)(b, a) = (*jtj)(a, b);
+  }
+}
+
 double Cost(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& idx,
             const EllipseParams& p) {
   double cost = 0.0;
   for (int i : idx) {
-    const double r = SampsonDistance(p, points[i]);
+    const double r = Sampson<false>(p, points[i], nullptr);
     cost += r * r;
   }
   return cost;
@@ -110,10 +151,11 @@ LmResult RunLm(const std::vector<Eigen::Vector2d>& points, const std::vector<int
     EllipseParams jtr = EllipseParams::Zero();
     for (int i : idx) {
       Eigen::Matrix<double, 1, 5> j;
-      const double r = SampsonDistance(p, points[i], &j);
-      jtj.noalias() += j.transpose() * j;
+      const double r = Sampson<true>(p, points[i], &j);
+      AddOuterProduct(j, &jtj);
       jtr.noalias() += j.transpose() * r;
     }
+    CompleteSymmetric(&jtj);
     bool improved = false;
     for (int attempt = 0; attempt < 20 && !improved; ++attempt) {
       Eigen::Matrix<double, 5, 5> a = jtj;
@@ -234,28 +276,8 @@ StatusOr<Ellipse> EllipseFromParams(const EllipseParams& p) {
 
 double SampsonDistance(const EllipseParams& p, const Eigen::Vector2d& point,
                        Eigen::Matrix<double, 1, 5>* dr_dparams) {
-  Eigen::Matrix2d m;
-  m << p[2], p[3], p[3], p[4];
-  const Eigen::Vector2d d = point - p.head<2>();
-  const Eigen::Vector2d md = m * d;
-  const double g = d.dot(md) - 1.0;
-  const double md_norm = md.norm();
-  TCPCAL_CHECK_MSG(md_norm > 0.0, "Sampson distance at the ellipse centre");
-  const double n = 2.0 * md_norm;  // |grad g|
-  const double r = g / n;
-  if (dr_dparams != nullptr) {
-    // dg and d(md) w.r.t. (cu, cv, M11, M12, M22); dN = 2 md^T d(md) / |md|.
-    Eigen::Matrix<double, 1, 5> dg;
-    dg << -2.0 * md.transpose(), d.x() * d.x(), 2.0 * d.x() * d.y(), d.y() * d.y();
-    Eigen::Matrix<double, 2, 5> dmd;
-    dmd.leftCols<2>() = -m;
-    dmd.col(2) << d.x(), 0.0;
-    dmd.col(3) << d.y(), d.x();
-    dmd.col(4) << 0.0, d.y();
-    const Eigen::Matrix<double, 1, 5> dn = 2.0 * md.transpose() * dmd / md_norm;
-    *dr_dparams = dg / n - (g / (n * n)) * dn;
-  }
-  return r;
+  return dr_dparams != nullptr ? Sampson<true>(p, point, dr_dparams)
+                               : Sampson<false>(p, point, nullptr);
 }
 
 StatusOr<Ellipse> FitEllipseDirect(const std::vector<Eigen::Vector2d>& points) {
@@ -351,7 +373,7 @@ StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& poi
     converged = lm.converged;
 
     std::vector<double> abs_r(n);
-    for (int i = 0; i < n; ++i) abs_r[i] = std::abs(SampsonDistance(p, points[i]));
+    for (int i = 0; i < n; ++i) abs_r[i] = std::abs(Sampson<false>(p, points[i], nullptr));
     std::vector<double> inlier_abs_r;
     for (int i : idx) inlier_abs_r.push_back(abs_r[i]);
     const double sigma = 1.4826 * Median(inlier_abs_r);
@@ -373,10 +395,11 @@ StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& poi
   double sum_r2 = 0.0;
   for (int i : idx) {
     Eigen::Matrix<double, 1, 5> j;
-    const double r = SampsonDistance(p, points[i], &j);
-    jtj.noalias() += j.transpose() * j;
+    const double r = Sampson<true>(p, points[i], &j);
+    AddOuterProduct(j, &jtj);
     sum_r2 += r * r;
   }
+  CompleteSymmetric(&jtj);
   Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(jtj);
   if (!lu.isInvertible()) return Degenerate("ellipse fit: normal equations are singular");
   const double sigma2 = fit.num_inliers > 5 ? sum_r2 / (fit.num_inliers - 5) : 0.0;
