@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -34,6 +35,8 @@ constexpr double kFirstPassRelativeTolerance = 1e-3;
 // The second threshold level is traced in boxes around the first level's blobs unless they
 // cover more than this fraction of the search region.
 constexpr double kMaxUpperBoxFraction = 0.5;
+// Side of the cells (px) in which the second level's blobs are found before they are traced.
+constexpr int kUpperCellPx = 8;
 
 // "(u, v)" with one decimal: what std::ostream's fixed precision 1 prints, without building a
 // stream (locale and buffer set-up cost more than the text; every candidate's verdict names its
@@ -255,34 +258,10 @@ std::vector<std::vector<cv::Point>> BlobBoundaries(const cv::Mat& binary, bool n
   return outer;
 }
 
-// The second Otsu level's blob boundaries (nested), traced only where they can be candidates.
-// A blob of the second level lies inside one of the first (brighter pixels still; an opening
-// keeps the inclusion), and a blob at most w px wide has a minor axis (from its moments) of at
-// most 2 w - 1 px: only the boxes of the first level's blobs at least (min_diameter_px + 1) / 2
-// px wide and high can hold a candidate. The boxes are grown by a margin, overlapping ones
-// merged, and each is traced alone; a blob that comes within `exact_px` of a side cut out of the
-// region is dropped (it may be cut by that side, which a contour sees one pixel away, or lie
-// within an opening's reach of it; the blob lies in another first-level blob, whose box holds it
-// whole if it can be a candidate). What is left
-// are the blobs that tracing the whole region gives, bar ones too narrow to be candidates, in
-// its order (start points in reverse raster order). A clean frame is traced in a few
-// target-sized boxes; a cluttered one, whose tool body is one first-level blob, as a whole.
-std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
-    const cv::Mat& opened, int upper, const std::vector<std::vector<cv::Point>>& primary,
-    const TargetDetectorOptions& options) {
-  const cv::Rect whole(0, 0, opened.cols, opened.rows);
-  const int exact_px = std::max(options.opening_px, 0) + 1;
-  const int margin_px = exact_px + 1;
-  std::vector<cv::Rect> boxes;
-  for (const std::vector<cv::Point>& contour : primary) {
-    const cv::Rect box = cv::boundingRect(contour);
-    if (std::min(box.width, box.height) < 0.5 * (options.min_diameter_px + 1.0)) continue;
-    boxes.push_back(cv::Rect(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
-                             box.height + 2 * margin_px) &
-                    whole);
-  }
-  // Overlapping boxes are traced as one: their union is traced once where a box inside another,
-  // or two boxes sharing most of their pixels, would be traced twice.
+// `boxes` with every two that overlap replaced by their union, until none overlap: the union is
+// traced once where a box inside another, or two boxes sharing most of their pixels, would be
+// traced twice.
+std::vector<cv::Rect> MergedBoxes(const std::vector<cv::Rect>& boxes) {
   std::vector<cv::Rect> kept;
   for (cv::Rect box : boxes) {
     for (bool merged = true; merged;) {
@@ -297,10 +276,102 @@ std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
     }
     kept.push_back(box);
   }
+  return kept;
+}
+
+double TotalArea(const std::vector<cv::Rect>& boxes) {
+  double area_px = 0.0;
+  for (const cv::Rect& box : boxes) area_px += box.area();
+  return area_px;
+}
+
+// The map of kUpperCellPx-square cells of `opened` that hold a pixel above `level` (255) or
+// not (0): each band of rows' maximum, thresholded, then each cell's bytes tested at once. The
+// loops read and write through plain pointers, which lets the compiler vectorise them (a store
+// through a vector's operator[] may, for all it knows, change the vector).
+cv::Mat CellsAbove(const cv::Mat& opened, int level) {
+  static_assert(kUpperCellPx == sizeof(uint64_t));
+  const int width = opened.cols;
+  const int rows = (opened.rows + kUpperCellPx - 1) / kUpperCellPx;
+  const int cols = (width + kUpperCellPx - 1) / kUpperCellPx;
+  cv::Mat cells(rows, cols, CV_8UC1);
+  std::vector<uint8_t> band_storage(static_cast<size_t>(cols) * kUpperCellPx, 0);
+  uint8_t* band = band_storage.data();
+  const uint8_t threshold = static_cast<uint8_t>(std::clamp(level, 0, 255));
+  for (int cy = 0; cy < rows; ++cy) {
+    const int y0 = cy * kUpperCellPx, y1 = std::min(y0 + kUpperCellPx, opened.rows);
+    std::copy(opened.ptr<uint8_t>(y0), opened.ptr<uint8_t>(y0) + width, band);
+    for (int y = y0 + 1; y < y1; ++y) {
+      const uint8_t* row = opened.ptr<uint8_t>(y);
+      for (int x = 0; x < width; ++x) band[x] = std::max(band[x], row[x]);
+    }
+    for (int x = 0; x < width; ++x) band[x] = band[x] > threshold ? 0xff : 0;
+    uint8_t* out = cells.ptr<uint8_t>(cy);
+    for (int cx = 0; cx < cols; ++cx) {
+      uint64_t word;
+      std::memcpy(&word, band + cx * kUpperCellPx, sizeof(word));
+      out[cx] = word != 0 ? 255 : 0;
+    }
+  }
+  return cells;
+}
+
+// Boxes that hold every blob of `opened` above `level` whole, each with `margin_px` of
+// background around it: the boxes of the connected groups of cells that hold a pixel above
+// `level` (CellsAbove), grown by the margin and merged where they overlap. A blob is
+// 8-connected, so its cells are: it lies in one group's box, at least `margin_px` inside it (or
+// at the region's side). A pixel above `level` inside a grown box belongs to a blob whose own
+// grown box overlaps it, so the merged boxes hold no piece of a blob cut off: each traced alone
+// gives the contours that tracing the region gives.
+std::vector<cv::Rect> UpperBlobBoxes(const cv::Mat& opened, int level, int margin_px) {
+  const cv::Rect whole(0, 0, opened.cols, opened.rows);
+  std::vector<std::vector<cv::Point>> groups;
+  cv::findContours(CellsAbove(opened, level), groups, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<cv::Rect> boxes;
+  for (const std::vector<cv::Point>& group : groups) {
+    const cv::Rect cells = cv::boundingRect(group);
+    boxes.push_back(cv::Rect(cells.x * kUpperCellPx - margin_px, cells.y * kUpperCellPx - margin_px,
+                             cells.width * kUpperCellPx + 2 * margin_px,
+                             cells.height * kUpperCellPx + 2 * margin_px) &
+                    whole);
+  }
+  return MergedBoxes(boxes);
+}
+
+// The second Otsu level's blob boundaries (nested), traced only where they can be candidates.
+// A blob of the second level lies inside one of the first (brighter pixels still; an opening
+// keeps the inclusion), and a blob at most w px wide has a minor axis (from its moments) of at
+// most 2 w - 1 px: only the boxes of the first level's blobs at least (min_diameter_px + 1) / 2
+// px wide and high can hold a candidate. The boxes are grown by a margin, overlapping ones
+// merged, and each is traced alone; a blob that comes within `exact_px` of a side cut out of the
+// region is dropped (it may be cut by that side, which a contour sees one pixel away, or lie
+// within an opening's reach of it; the blob lies in another first-level blob, whose box holds it
+// whole if it can be a candidate). What is left
+// are the blobs that tracing the whole region gives, bar ones too narrow to be candidates, in
+// its order (start points in reverse raster order). A clean frame is traced in a few
+// target-sized boxes. In a cluttered one, whose tool body is one first-level blob, those boxes
+// cover most of the region; the second level is then traced in the boxes around its own blobs
+// (UpperBlobBoxes: every blob of the region, whole), where it is sparse, else as a whole.
+std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
+    const cv::Mat& opened, int upper, const std::vector<std::vector<cv::Point>>& primary,
+    const TargetDetectorOptions& options) {
+  const cv::Rect whole(0, 0, opened.cols, opened.rows);
+  const int exact_px = std::max(options.opening_px, 0) + 1;
+  const int margin_px = exact_px + 1;
+  std::vector<cv::Rect> boxes;
+  for (const std::vector<cv::Point>& contour : primary) {
+    const cv::Rect box = cv::boundingRect(contour);
+    if (std::min(box.width, box.height) < 0.5 * (options.min_diameter_px + 1.0)) continue;
+    boxes.push_back(cv::Rect(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
+                             box.height + 2 * margin_px) &
+                    whole);
+  }
+  std::vector<cv::Rect> kept = MergedBoxes(boxes);
   // Boxes over most of the region (clutter) cost more than the region traced once.
-  double kept_area_px = 0.0;
-  for (const cv::Rect& box : kept) kept_area_px += box.area();
-  if (kept_area_px > kMaxUpperBoxFraction * whole.area()) kept.assign(1, whole);
+  if (TotalArea(kept) > kMaxUpperBoxFraction * whole.area()) {
+    kept = UpperBlobBoxes(opened, upper, margin_px);
+    if (TotalArea(kept) > kMaxUpperBoxFraction * whole.area()) kept.assign(1, whole);
+  }
   std::vector<std::vector<cv::Point>> out;
   for (const cv::Rect& box : kept) {
     const int exact_left = box.x == 0 ? 0 : box.x + exact_px;
