@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "tcpcal/util/check.h"
@@ -139,11 +140,13 @@ double Cost(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& 
 
 // Levenberg-Marquardt with Marquardt's diagonal scaling: the centre (hundreds of px) and M
 // (1e-4 px^-2) differ by orders of magnitude, which plain damping would not survive.
+// initial_cost: the cost at `initial`, or NaN to compute it.
 LmResult RunLm(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& idx,
-               const EllipseParams& initial, int max_iterations, double relative_tolerance) {
+               const EllipseParams& initial, double initial_cost, int max_iterations,
+               double relative_tolerance) {
   LmResult result{initial, 0, false};
   EllipseParams& p = result.params;
-  double cost = Cost(points, idx, p);
+  double cost = std::isnan(initial_cost) ? Cost(points, idx, p) : initial_cost;
   double lambda = 1e-4;
   for (int it = 0; it < max_iterations; ++it) {
     ++result.iterations;
@@ -358,6 +361,9 @@ StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& poi
   fit.inlier.assign(n, true);
   EllipseParams p = ParamsFromEllipse(initial);
   bool converged = false;
+  // The cost of the next round's inliers at p, from this round's residuals (the same sum in the
+  // same order as RunLm's); NaN: RunLm computes it.
+  double next_cost = std::numeric_limits<double>::quiet_NaN();
   for (int round = 0; round < options.max_rounds; ++round) {
     std::vector<int> idx;
     for (int i = 0; i < n; ++i) {
@@ -367,7 +373,8 @@ StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& poi
       return Degenerate("ellipse fit: only " + std::to_string(idx.size()) + " inliers left of " +
                         std::to_string(n) + " points");
     }
-    const LmResult lm = RunLm(points, idx, p, options.max_iterations, options.relative_tolerance);
+    const LmResult lm =
+        RunLm(points, idx, p, next_cost, options.max_iterations, options.relative_tolerance);
     p = lm.params;
     fit.iterations += lm.iterations;
     converged = lm.converged;
@@ -382,6 +389,10 @@ StatusOr<EllipseFit> FitEllipseGeometric(const std::vector<Eigen::Vector2d>& poi
     for (int i = 0; i < n; ++i) next[i] = abs_r[i] <= threshold;
     if (next == fit.inlier) break;
     if (round + 1 < options.max_rounds) fit.inlier = next;
+    next_cost = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (fit.inlier[i]) next_cost += abs_r[i] * abs_r[i];
+    }
   }
   if (!converged) return NotConverged("ellipse fit did not converge");
 

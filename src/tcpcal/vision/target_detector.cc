@@ -59,8 +59,9 @@ double SampleBilinear(const cv::Mat& img, double u, double v) {
   const int u0 = std::min(static_cast<int>(u), img.cols - 2);
   const int v0 = std::min(static_cast<int>(v), img.rows - 2);
   const double fu = u - u0, fv = v - v0;
-  const uchar* r0 = img.ptr<uchar>(v0);
-  const uchar* r1 = img.ptr<uchar>(v0 + 1);
+  // Rows by the step directly (cv::Mat::ptr reads the step through its size array).
+  const uchar* r0 = img.data + static_cast<size_t>(v0) * img.step[0];
+  const uchar* r1 = r0 + img.step[0];
   return (1.0 - fv) * ((1.0 - fu) * r0[u0] + fu * r0[u0 + 1]) +
          fv * ((1.0 - fu) * r1[u0] + fu * r1[u0 + 1]);
 }
@@ -164,16 +165,21 @@ struct Histogram {
 
 Histogram HistogramOf(const cv::Mat& image) {
   // Four tables for neighbouring pixels: a run of equal pixels (a flat background) would
-  // otherwise make every increment wait for the one before it.
+  // otherwise make every increment wait for the one before it. Eight pixels a step halve the
+  // loop's own instructions.
   std::array<std::array<uint32_t, 256>, 4> tables{};
   for (int y = 0; y < image.rows; ++y) {
     const uchar* row = image.ptr<uchar>(y);
     int x = 0;
-    for (; x + 4 <= image.cols; x += 4) {
+    for (; x + 8 <= image.cols; x += 8) {
       ++tables[0][row[x]];
       ++tables[1][row[x + 1]];
       ++tables[2][row[x + 2]];
       ++tables[3][row[x + 3]];
+      ++tables[0][row[x + 4]];
+      ++tables[1][row[x + 5]];
+      ++tables[2][row[x + 6]];
+      ++tables[3][row[x + 7]];
     }
     for (; x < image.cols; ++x) ++tables[0][row[x]];
   }
