@@ -5,8 +5,8 @@
 //  1. Threshold the search region (the ROI hint, else the whole image) by Otsu's method or an
 //     adaptive mean threshold; dark targets are handled by inverting the image first. With
 //     Otsu, a second level splits the bright class again (threshold_levels), traced only near
-//     the first level's blobs. Specks are removed by a morphological opening (opening_px; with
-//     Otsu one opening of the grey image serves both levels).
+//     the first level's blobs (in clutter, near its own). Specks are removed by a morphological
+//     opening (opening_px; with Otsu one opening of the grey image serves both levels).
 //  2. The outer boundary of every connected blob of the binary image, at every level of nesting
 //     (a bright disk on a dark plate inside a bright background is a blob inside a hole inside a
 //     blob; cv::findContours RETR_CCOMP lists all of them at its top level). Each is a
