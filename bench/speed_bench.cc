@@ -7,7 +7,8 @@
 //    6 mm disk on an 18 mm dark plate with four 2.5 mm screws, textured background with round
 //    parts, lighting gradient, glints; paper-2015 left camera, 165 mm, tilt 20 deg), full frame:
 //    the detector as it is (nested blobs, two Otsu levels), with one level, and the outermost
-//    blobs of one level only (the detector before; it does not find the disk there);
+//    blobs of one level only (the detector before; it does not find the disk there); and every
+//    image of a cluttered simulated calibration (seed 1, 24 images), per image;
 //  - triangulation of one stereo pair (linear and optimal);
 //  - the `ml` solve on pixel samples (sim/synthetic_scene.h: copies of the paper's 6 + 6
 //    design, 0.05 px centre noise, 0.02 mm robot noise) for 12 to 10,000 poses, with and
@@ -22,6 +23,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tcpcal/calib/maximum_likelihood.h"
@@ -30,6 +32,7 @@
 #include "tcpcal/dataset/dataset_writer.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/sim/scene.h"
 #include "tcpcal/sim/simulation.h"
 #include "tcpcal/sim/synthetic_scene.h"
 #include "tcpcal/sim/testing/cluttered_view.h"
@@ -118,6 +121,47 @@ BENCHMARK(BM_DetectClutteredFullFrame)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond);
+
+// Every image of a cluttered simulated calibration (`tcpcal simulate --scene cluttered`, seed 1:
+// 12 poses x 2 cameras, each its own view of the cell, glints and screws), full frame: the time
+// per image, averaged over the 24, so that one lucky frame does not decide.
+const SimulatedDataset& ClutteredDataset() {
+  static const SimulatedDataset* dataset = [] {
+    SimulationOptions o;
+    o.seed = 1;
+    o.scene.kind = SceneKind::kCluttered;
+    StatusOr<SimulatedDataset> ds = Simulate(o);
+    TCPCAL_CHECK_MSG(ds.ok(), ds.status().ToString());
+    return new SimulatedDataset(std::move(ds).value());
+  }();
+  return *dataset;
+}
+
+void BM_DetectClutteredDatasetPerImage(benchmark::State& state) {
+  const SimulatedDataset& ds = ClutteredDataset();
+  const TargetDetectorOptions options;
+  std::vector<std::pair<const cv::Mat*, const Camera*>> images;
+  for (const SimulatedPose& pose : ds.poses) {
+    images.push_back({&pose.left_image, &ds.cell.rig.left});
+    images.push_back({&pose.right_image, &ds.cell.rig.right});
+  }
+  size_t candidates = 0;
+  for (auto _ : state) {
+    for (const auto& [image, camera] : images) {
+      TargetSearch search = SearchCircularTargets(*image, camera, options);
+      candidates += search.candidates.size();
+      benchmark::DoNotOptimize(search);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(images.size()));
+  state.counters["images"] = static_cast<double>(images.size());
+  state.counters["ms_per_image"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * images.size()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["candidates_per_image"] =
+      static_cast<double>(candidates) / static_cast<double>(state.iterations() * images.size());
+}
+BENCHMARK(BM_DetectClutteredDatasetPerImage)->Unit(benchmark::kMillisecond);
 
 // The same parameters as bench/centre_accuracy.cc.
 void BM_OpenCvSimpleBlobDetector(benchmark::State& state) {
