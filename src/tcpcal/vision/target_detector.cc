@@ -13,6 +13,7 @@
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/robust_statistics.h"
 #include "tcpcal/util/units.h"
+#include "tcpcal/vision/blob_boxes.h"
 #include "tcpcal/vision/circle_pose.h"
 #include "tcpcal/vision/contour_shape.h"
 
@@ -35,8 +36,6 @@ constexpr double kFirstPassRelativeTolerance = 1e-3;
 // The second threshold level is traced in boxes around the first level's blobs unless they
 // cover more than this fraction of the search region.
 constexpr double kMaxUpperBoxFraction = 0.5;
-// Side of the cells (px) in which the second level's blobs are found before they are traced.
-constexpr int kUpperCellPx = 8;
 
 // "(u, v)" with one decimal: what std::ostream's fixed precision 1 prints, without building a
 // stream (locale and buffer set-up cost more than the text; every candidate's verdict names its
@@ -264,84 +263,10 @@ std::vector<std::vector<cv::Point>> BlobBoundaries(const cv::Mat& binary, bool n
   return outer;
 }
 
-// `boxes` with every two that overlap replaced by their union, until none overlap: the union is
-// traced once where a box inside another, or two boxes sharing most of their pixels, would be
-// traced twice.
-std::vector<cv::Rect> MergedBoxes(const std::vector<cv::Rect>& boxes) {
-  std::vector<cv::Rect> kept;
-  for (cv::Rect box : boxes) {
-    for (bool merged = true; merged;) {
-      merged = false;
-      for (size_t j = 0; j < kept.size(); ++j) {
-        if ((box & kept[j]).empty()) continue;
-        box |= kept[j];
-        kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(j));
-        merged = true;
-        break;
-      }
-    }
-    kept.push_back(box);
-  }
-  return kept;
-}
-
 double TotalArea(const std::vector<cv::Rect>& boxes) {
   double area_px = 0.0;
   for (const cv::Rect& box : boxes) area_px += box.area();
   return area_px;
-}
-
-// The map of kUpperCellPx-square cells of `opened` that hold a pixel above `level` (255) or
-// not (0): each band of rows' maximum, thresholded, then each cell's bytes tested at once. The
-// loops read and write through plain pointers, which lets the compiler vectorise them (a store
-// through a vector's operator[] may, for all it knows, change the vector).
-cv::Mat CellsAbove(const cv::Mat& opened, int level) {
-  static_assert(kUpperCellPx == sizeof(uint64_t));
-  const int width = opened.cols;
-  const int rows = (opened.rows + kUpperCellPx - 1) / kUpperCellPx;
-  const int cols = (width + kUpperCellPx - 1) / kUpperCellPx;
-  cv::Mat cells(rows, cols, CV_8UC1);
-  std::vector<uint8_t> band_storage(static_cast<size_t>(cols) * kUpperCellPx, 0);
-  uint8_t* band = band_storage.data();
-  const uint8_t threshold = static_cast<uint8_t>(std::clamp(level, 0, 255));
-  for (int cy = 0; cy < rows; ++cy) {
-    const int y0 = cy * kUpperCellPx, y1 = std::min(y0 + kUpperCellPx, opened.rows);
-    std::copy(opened.ptr<uint8_t>(y0), opened.ptr<uint8_t>(y0) + width, band);
-    for (int y = y0 + 1; y < y1; ++y) {
-      const uint8_t* row = opened.ptr<uint8_t>(y);
-      for (int x = 0; x < width; ++x) band[x] = std::max(band[x], row[x]);
-    }
-    for (int x = 0; x < width; ++x) band[x] = band[x] > threshold ? 0xff : 0;
-    uint8_t* out = cells.ptr<uint8_t>(cy);
-    for (int cx = 0; cx < cols; ++cx) {
-      uint64_t word;
-      std::memcpy(&word, band + cx * kUpperCellPx, sizeof(word));
-      out[cx] = word != 0 ? 255 : 0;
-    }
-  }
-  return cells;
-}
-
-// Boxes that hold every blob of `opened` above `level` whole, each with `margin_px` of
-// background around it: the boxes of the connected groups of cells that hold a pixel above
-// `level` (CellsAbove), grown by the margin and merged where they overlap. A blob is
-// 8-connected, so its cells are: it lies in one group's box, at least `margin_px` inside it (or
-// at the region's side). A pixel above `level` inside a grown box belongs to a blob whose own
-// grown box overlaps it, so the merged boxes hold no piece of a blob cut off: each traced alone
-// gives the contours that tracing the region gives.
-std::vector<cv::Rect> UpperBlobBoxes(const cv::Mat& opened, int level, int margin_px) {
-  const cv::Rect whole(0, 0, opened.cols, opened.rows);
-  std::vector<std::vector<cv::Point>> groups;
-  cv::findContours(CellsAbove(opened, level), groups, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  std::vector<cv::Rect> boxes;
-  for (const std::vector<cv::Point>& group : groups) {
-    const cv::Rect cells = cv::boundingRect(group);
-    boxes.push_back(cv::Rect(cells.x * kUpperCellPx - margin_px, cells.y * kUpperCellPx - margin_px,
-                             cells.width * kUpperCellPx + 2 * margin_px,
-                             cells.height * kUpperCellPx + 2 * margin_px) &
-                    whole);
-  }
-  return MergedBoxes(boxes);
 }
 
 // The second Otsu level's blob boundaries (nested), traced only where they can be candidates.
@@ -357,7 +282,8 @@ std::vector<cv::Rect> UpperBlobBoxes(const cv::Mat& opened, int level, int margi
 // its order (start points in reverse raster order). A clean frame is traced in a few
 // target-sized boxes. In a cluttered one, whose tool body is one first-level blob, those boxes
 // cover most of the region; the second level is then traced in the boxes around its own blobs
-// (UpperBlobBoxes: every blob of the region, whole), where it is sparse, else as a whole.
+// (BlobBoxesAbove, blob_boxes.h: every blob of the region, whole), where it is sparse, else as a
+// whole.
 std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
     const cv::Mat& opened, int upper, const std::vector<std::vector<cv::Point>>& primary,
     const TargetDetectorOptions& options) {
@@ -375,7 +301,7 @@ std::vector<std::vector<cv::Point>> UpperLevelBoundaries(
   std::vector<cv::Rect> kept = MergedBoxes(boxes);
   // Boxes over most of the region (clutter) cost more than the region traced once.
   if (TotalArea(kept) > kMaxUpperBoxFraction * whole.area()) {
-    kept = UpperBlobBoxes(opened, upper, margin_px);
+    kept = BlobBoxesAbove(opened, upper, margin_px);
     if (TotalArea(kept) > kMaxUpperBoxFraction * whole.area()) kept.assign(1, whole);
   }
   std::vector<std::vector<cv::Point>> out;
