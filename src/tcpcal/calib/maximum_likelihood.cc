@@ -16,7 +16,6 @@
 #include "tcpcal/calib/misfit_statistics.h"
 #include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/tcp_fit.h"
-#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
 #include "tcpcal/util/linear_algebra.h"
@@ -246,25 +245,6 @@ Status CheckPointSpread(const std::vector<PointSample>& points, const NoiseModel
   return Status::Ok();
 }
 
-// The final misfit test (misfit_statistics.h, misfit_outcome.h) on the fit's total chi2 and the
-// used poses' points: when it fails, the warning gives the factor and the likely causes, and the
-// covariance is inflated by chi2/dof (at least 1) when options ask.
-void AddMisfitOutcome(const MaximumLikelihoodOptions& options, const Matrix9d& covariance,
-                      const std::vector<PointSample>& used_points, const CellAndTcp& at,
-                      const NoiseModel& noise,
-                      const std::optional<RotationTrendScore>& with_rejected,
-                      const std::vector<std::string>& rejected_ids, TcpEstimate* estimate) {
-  if (estimate->dof <= 0) return;
-  const MisfitTest test = TestMisfit(estimate->chi2, estimate->dof, used_points, at,
-                                     estimate->sensor_from_base_fixed, noise, options.misfit);
-  const MisfitOutcome outcome =
-      OutcomeOfMisfitTest(test, with_rejected, rejected_ids, options.inflate_covariance_on_misfit);
-  estimate->misfit_factor = outcome.misfit_factor;
-  if (outcome.covariance_scale != 1.0)
-    estimate->SetCovariance(covariance * outcome.covariance_scale);
-  if (!outcome.warning.empty()) estimate->warnings.push_back(outcome.warning);
-}
-
 template <class Traits>
 StatusOr<TcpEstimate> RunMl(const Traits& traits,
                             const std::vector<typename Traits::Sample>& samples,
@@ -375,19 +355,15 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   estimate.warnings = start.warnings;
   for (const std::string& w : rejected_or->Warnings()) estimate.warnings.push_back(w);
   for (const std::string& w : obs->warnings) estimate.warnings.push_back(w);
-  const std::vector<PointSample> used_points = PointsOfUsedPoses(init_points, ids, used);
-  std::vector<bool> tested = used;
-  const std::vector<std::string> not_gross = RejectedButNotGross(*rejected_or, rejection, &tested);
-  std::optional<RotationTrendScore> with_rejected;
-  if (!not_gross.empty())
-    with_rejected =
-        ScoreRotationTrend(PointsOfUsedPoses(init_points, ids, tested), current, known, noise);
-  AddMisfitOutcome(options, *cov, used_points, current, noise, with_rejected, not_gross, &estimate);
-  if (estimate.misfit_factor > 0.0 && !used_points.empty()) {
-    estimate.predicted_wander_mm =
-        PredictTipWanderMm(used_points, estimate.sensor_from_base, estimate.tcp_in_flange);
-    estimate.warnings.back() += DescribePredictedWander(*estimate.predicted_wander_mm);
-  }
+  // The final misfit test: when it fails, the warning gives the factor and the likely causes,
+  // and the covariance is inflated by chi2/dof (at least 1) when options ask.
+  const MisfitOutcome outcome =
+      TestFinalFit(estimate.chi2, estimate.dof, init_points, ids, used, *rejected_or, rejection,
+                   current, known, noise, options.misfit, options.inflate_covariance_on_misfit);
+  estimate.misfit_factor = outcome.misfit_factor;
+  if (outcome.covariance_scale != 1.0) estimate.SetCovariance(*cov * outcome.covariance_scale);
+  estimate.predicted_wander_mm = outcome.predicted_wander_mm;
+  if (!outcome.warning.empty()) estimate.warnings.push_back(outcome.warning);
   return estimate;
 }
 

@@ -6,6 +6,7 @@
 
 #include "tcpcal/calib/measurement_jacobian.h"
 #include "tcpcal/calib/measurement_model.h"
+#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
@@ -220,6 +221,32 @@ MisfitOutcome OutcomeOfMisfitTest(const MisfitTest& test,
     outcome.warning = "the residuals are smaller than the noise model predicts (sqrt(chi2/dof) = " +
                       FormatSignificant(factor) +
                       "): the reported sigmas are likely pessimistic by about that factor";
+  }
+  return outcome;
+}
+
+MisfitOutcome TestFinalFit(double chi2, int dof, const std::vector<PointSample>& points,
+                           const std::vector<std::string>& ids, const std::vector<bool>& used,
+                           const OutlierRejection& rejection,
+                           const OutlierRejectionOptions& rejection_options, const CellAndTcp& at,
+                           bool sensor_from_base_fixed, const NoiseModel& noise,
+                           const MisfitTestOptions& options, bool inflate) {
+  if (dof <= 0) return {};
+  const std::vector<PointSample> used_points = PointsOfUsedPoses(points, ids, used);
+  const MisfitTest test =
+      TestMisfit(chi2, dof, used_points, at, sensor_from_base_fixed, noise, options);
+  std::vector<bool> tested = used;
+  const std::vector<std::string> not_gross =
+      RejectedButNotGross(rejection, rejection_options, &tested);
+  std::optional<RotationTrendScore> with_rejected;
+  if (!not_gross.empty())
+    with_rejected = ScoreRotationTrend(PointsOfUsedPoses(points, ids, tested), at,
+                                       sensor_from_base_fixed, noise);
+  MisfitOutcome outcome = OutcomeOfMisfitTest(test, with_rejected, not_gross, inflate);
+  if (outcome.misfit_factor > 0.0 && !used_points.empty()) {
+    outcome.predicted_wander_mm =
+        PredictTipWanderMm(used_points, at.sensor_from_base, at.tcp_in_flange);
+    outcome.warning += DescribePredictedWander(*outcome.predicted_wander_mm);
   }
   return outcome;
 }

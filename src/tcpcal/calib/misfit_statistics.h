@@ -115,6 +115,9 @@ struct MisfitOutcome {
   double misfit_factor = 0.0;     // sqrt(chi2 / dof), at least 1, when flagged; else 0
   double covariance_scale = 1.0;  // chi2 / dof (at least 1) when flagged and inflating
   std::string warning;            // "" when there is nothing to say
+  // When flagged (TestFinalFit): the tip wander the fit predicts, PredictTipWanderMm of the used
+  // poses' points, mm; its clause (DescribePredictedWander) ends the warning.
+  std::optional<double> predicted_wander_mm;
 };
 
 // The outcome on the final test. `with_rejected`: the rotation trend over the used poses and
@@ -125,6 +128,18 @@ struct MisfitOutcome {
 MisfitOutcome OutcomeOfMisfitTest(const MisfitTest& test,
                                   const std::optional<RotationTrendScore>& with_rejected,
                                   const std::vector<std::string>& rejected_ids, bool inflate);
+
+// The final fit's test and its outcome, as `ml` and the tool frame run it: TestMisfit on the fit's
+// chi2 and dof and the points of the `used` poses (`points` matched to the poses by `ids`, at
+// `at`); the trend again with the poses `rejection` rejected but not as gross outliers
+// (RejectedButNotGross under `rejection_options`); OutcomeOfMisfitTest; and, when flagged, the
+// predicted wander. Nothing to say when dof <= 0.
+MisfitOutcome TestFinalFit(double chi2, int dof, const std::vector<PointSample>& points,
+                           const std::vector<std::string>& ids, const std::vector<bool>& used,
+                           const OutlierRejection& rejection,
+                           const OutlierRejectionOptions& rejection_options, const CellAndTcp& at,
+                           bool sensor_from_base_fixed, const NoiseModel& noise,
+                           const MisfitTestOptions& options, bool inflate);
 
 // The clause a flagged warning ends with: "; predicted tip wander W mm RMS when the controller
 // reorients about this TCP (...)".

@@ -25,7 +25,6 @@
 #include "tcpcal/calib/outlier_rejection.h"
 #include "tcpcal/calib/robust_start.h"
 #include "tcpcal/calib/tcp_fit.h"
-#include "tcpcal/calib/tip_wander.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/gaussian_statistics.h"
@@ -665,43 +664,28 @@ bool LeaveOutMisfitSightings(const ToolFrameSolver& solver, const std::vector<To
   return any;
 }
 
-// The misfit test of the final fit (misfit_outcome.h): the pixels' total chi2 and the reference
-// target's rotation trend over the used poses (and over the tilts rejected but not gross).
+// The misfit test of the final fit (misfit_statistics.h): the pixels' total chi2 and the
+// reference target's rotation trend over the used poses (and over the tilts rejected but not
+// gross).
 void AddFrameMisfitOutcome(const std::vector<ToolTarget>& targets, const ReferenceTarget& reference,
                            const std::vector<bool>& used, const OutlierRejection& rejection,
                            const NoiseModel& noise, const ToolFrameOptions& options,
                            ToolFrameEstimate* out) {
-  if (out->dof <= 0) return;
   std::vector<std::string> ids;
   for (const PoseResidual& r : out->residuals) ids.push_back(r.id);
-  const CellAndTcp at{out->sensor_from_base,
-                      out->flange_from_tool * targets[reference.index].p_in_tool};
-  const std::vector<PointSample> used_points = PointsOfUsedPoses(reference.points, ids, used);
-  const MisfitTest test = TestMisfit(out->chi2, out->dof, used_points, at,
-                                     out->sensor_from_base_fixed, noise, options.misfit);
   // RejectOutliers runs the loop with OutlierRejectionOptions' default leniency.
-  OutlierRejectionOptions rejection_options;
-  std::vector<bool> tested = used;
-  const std::vector<std::string> not_gross =
-      RejectedButNotGross(rejection, rejection_options, &tested);
-  std::optional<RotationTrendScore> with_rejected;
-  if (!not_gross.empty())
-    with_rejected = ScoreRotationTrend(PointsOfUsedPoses(reference.points, ids, tested), at,
-                                       out->sensor_from_base_fixed, noise);
-  const MisfitOutcome outcome =
-      OutcomeOfMisfitTest(test, with_rejected, not_gross, options.inflate_covariance_on_misfit);
+  const MisfitOutcome outcome = TestFinalFit(
+      out->chi2, out->dof, reference.points, ids, used, rejection, OutlierRejectionOptions{},
+      reference.At(targets, {out->sensor_from_base, out->flange_from_tool}),
+      out->sensor_from_base_fixed, noise, options.misfit, options.inflate_covariance_on_misfit);
   out->misfit_factor = outcome.misfit_factor;
   if (outcome.covariance_scale != 1.0)
     out->SetCovariance(out->covariance * outcome.covariance_scale);
+  out->predicted_wander_mm = outcome.predicted_wander_mm;
   if (outcome.warning.empty()) return;
   std::string warning = outcome.warning;
-  if (outcome.misfit_factor > 0.0 && !used_points.empty()) {
-    out->predicted_wander_mm =
-        PredictTipWanderMm(used_points, at.sensor_from_base, at.tcp_in_flange);
-    warning += DescribePredictedWander(*out->predicted_wander_mm);
-    if (targets[reference.index].p_in_tool.norm() > 0.0)
-      warning += " (of target " + targets[reference.index].id + ", the one nearest the TCP)";
-  }
+  if (outcome.predicted_wander_mm && targets[reference.index].p_in_tool.norm() > 0.0)
+    warning += " (of target " + targets[reference.index].id + ", the one nearest the TCP)";
   out->warnings.push_back(warning);
 }
 
