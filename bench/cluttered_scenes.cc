@@ -58,6 +58,9 @@ struct Settings {
   int first_seed = 1;
   int threads = 0;  // 0: one per core
   bool three_disks = false;
+  // false: every target-like candidate is refined (StereoTargetOptions::screen_candidates), to
+  // compare with the stereo screen's choices.
+  bool screen = true;
   double occlusion_fraction = 0.1;
 };
 
@@ -109,6 +112,7 @@ Trial RunTrial(const Settings& settings, int seed, SceneKind scene) {
   WriteDataset(*sim, dir);
   DatasetCalibrationOptions options;
   options.dataset.threads = 1;  // the bench runs trials in parallel instead
+  options.dataset.measurement.screen_candidates = settings.screen;
   options.noise.robot_sigma_mm = 0.02;
   options.noise.robot_sigma_deg = 0.002;
   StatusOr<DatasetCalibration> calibration = CalibrateDataset(dir, options);
@@ -250,7 +254,7 @@ void PrintSummary(const char* name, const Summary& s, double clean_rms) {
 int Usage(const char* argv0) {
   std::fprintf(stderr,
                "usage: %s [--seeds N] [--first-seed S] [--threads T] [--three-disks]\n"
-               "          [--occlusion-fraction F]\n"
+               "          [--occlusion-fraction F] [--no-screen]\n"
                "Calibrates N seeds of the clean and the cluttered scene (BENCHMARKS.md).\n",
                argv0);
   return 2;
@@ -271,6 +275,8 @@ int Main(int argc, char** argv) {
       settings.occlusion_fraction = std::atof(argv[++i]);
     } else if (arg == "--three-disks") {
       settings.three_disks = true;
+    } else if (arg == "--no-screen") {
+      settings.screen = false;
     } else {
       return Usage(argv[0]);
     }

@@ -38,6 +38,7 @@
 #include "tcpcal/sim/testing/cluttered_view.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/units.h"
+#include "tcpcal/vision/stereo_target_measurement.h"
 #include "tcpcal/vision/target_detector.h"
 
 namespace tcpcal {
@@ -162,6 +163,35 @@ void BM_DetectClutteredDatasetPerImage(benchmark::State& state) {
       static_cast<double>(candidates) / static_cast<double>(state.iterations() * images.size());
 }
 BENCHMARK(BM_DetectClutteredDatasetPerImage)->Unit(benchmark::kMillisecond);
+
+// The same 12 stereo pairs as calibrate measures them (MeasureStereoTargets: both images'
+// detection, the stereo screen, the refinement of what it keeps, identification by evidence,
+// the centres' bias correction), per image. screen:0 refines every target-like candidate, the
+// detector before the screen, side by side.
+void BM_MeasureClutteredDatasetPerImage(benchmark::State& state) {
+  const SimulatedDataset& ds = ClutteredDataset();
+  StereoTargetOptions options;
+  options.screen_candidates = state.range(0) != 0;
+  const std::vector<ToolTarget>& targets = ds.cell.markers;
+  size_t used = 0;
+  for (auto _ : state) {
+    for (size_t k = 0; k < ds.poses.size(); ++k) {
+      const StereoTargetMeasurement m = MeasureStereoTargets(
+          ds.poses[k].left_image, ds.poses[k].right_image, ds.cell.rig, targets, options, "o.png");
+      used += m.used();
+      benchmark::DoNotOptimize(m);
+    }
+  }
+  const double images = 2.0 * static_cast<double>(state.iterations() * ds.poses.size());
+  state.counters["ms_per_image"] =
+      benchmark::Counter(images, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["pairs_used"] = 2.0 * static_cast<double>(used) / images;
+}
+BENCHMARK(BM_MeasureClutteredDatasetPerImage)
+    ->ArgName("screen")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 // The same parameters as bench/centre_accuracy.cc.
 void BM_OpenCvSimpleBlobDetector(benchmark::State& state) {

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <utility>
 
@@ -178,8 +180,21 @@ struct ImageSearch {
 // Fills the quality signals every path reports.
 void SetCandidateCounts(const ImageSearch& image, CameraDetection* d) {
   d->num_candidates = static_cast<int>(image.search.candidates.size());
-  d->num_accepted = static_cast<int>(image.search.targets.size());
+  // Target-like: refined, or screened out before refinement.
+  d->num_accepted =
+      static_cast<int>(image.search.targets.size() +
+                       std::count_if(image.search.candidates.begin(), image.search.candidates.end(),
+                                     [](const TargetCandidate& c) {
+                                       return c.verdict == CandidateVerdict::kScreened;
+                                     }));
   d->candidates = image.search.candidates;
+}
+
+// Candidates that passed the detector's image tests (not yet refined).
+int CountAccepted(const std::vector<TargetCandidate>& candidates) {
+  return static_cast<int>(std::count_if(
+      candidates.begin(), candidates.end(),
+      [](const TargetCandidate& c) { return c.verdict == CandidateVerdict::kAccepted; }));
 }
 
 // Depth (left camera z, mm) at which the two optical axes pass closest; nullopt when they are
@@ -199,10 +214,12 @@ std::optional<double> AxesConvergenceDepthMm(const StereoRig& rig) {
   return s;
 }
 
-// Epipolar distance (px, in the right image, undistorted) of a pair of ellipse centres
-// (undistorted pixels), and its sigma from both centres' covariances (first order).
-void EpipolarDistance(const StereoRig& rig, const CircularTarget& l, const CircularTarget& r,
-                      double* distance_px, double* sigma_px) {
+// Epipolar distance (px, in the right image) of a pair of undistorted pixels, and its sigma
+// from their covariances (first order).
+void EpipolarDistance(const StereoRig& rig, const Eigen::Vector2d& left_px,
+                      const Eigen::Matrix2d& left_covariance_px2, const Eigen::Vector2d& right_px,
+                      const Eigen::Matrix2d& right_covariance_px2, double* distance_px,
+                      double* sigma_px) {
   const auto k_of = [](const Camera& c) {
     Eigen::Matrix3d k;
     k << c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0;
@@ -214,19 +231,34 @@ void EpipolarDistance(const StereoRig& rig, const CircularTarget& l, const Circu
   Eigen::Matrix3d tx;
   tx << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
   const Eigen::Matrix3d f = kr_inv.transpose() * tx * rig.right_from_left.RotationMatrix() * kl_inv;
-  const Eigen::Vector3d ul = l.ellipse.center.homogeneous();
-  const Eigen::Vector3d ur = r.ellipse.center.homogeneous();
+  const Eigen::Vector3d ul = left_px.homogeneous();
+  const Eigen::Vector3d ur = right_px.homogeneous();
   const Eigen::Vector3d line_r = f * ul;              // in the right image
   const Eigen::Vector3d line_l = f.transpose() * ur;  // in the left image
-  const double nr = line_r.head<2>().norm(), nl = line_l.head<2>().norm();
+  const double nr = line_r.head<2>().norm();
   *distance_px = ur.dot(line_r) / std::max(nr, 1e-300);
   // The distance moves one for one with the right centre along the line's normal, and with the
   // left centre along its own line's normal scaled by the lines' relative scale.
   const Eigen::Vector2d dr = line_r.head<2>() / std::max(nr, 1e-300);
   const Eigen::Vector2d dl = line_l.head<2>() / std::max(nr, 1e-300);
-  (void)nl;
-  *sigma_px =
-      std::sqrt(dr.dot(r.center_covariance_px2 * dr) + dl.dot(l.center_covariance_px2 * dl));
+  *sigma_px = std::sqrt(dr.dot(right_covariance_px2 * dr) + dl.dot(left_covariance_px2 * dl));
+}
+
+// The same for a pair of ellipse centres (undistorted pixels) and their fits' covariances.
+void EpipolarDistance(const StereoRig& rig, const CircularTarget& l, const CircularTarget& r,
+                      double* distance_px, double* sigma_px) {
+  EpipolarDistance(rig, l.ellipse.center, l.center_covariance_px2, r.ellipse.center,
+                   r.center_covariance_px2, distance_px, sigma_px);
+}
+
+// In front of both cameras and, when the optical axes converge, inside the working volume.
+bool InWorkingVolume(const StereoRig& rig, const Eigen::Vector3d& p_in_sensor,
+                     const std::optional<double>& convergence_depth_mm,
+                     const StereoTargetOptions& options) {
+  if (!(p_in_sensor.z() > 0.0) || !((rig.right_from_left * p_in_sensor).z() > 0.0)) return false;
+  return !convergence_depth_mm ||
+         (p_in_sensor.z() >= options.min_depth_fraction * *convergence_depth_mm &&
+          p_in_sensor.z() <= options.max_depth_fraction * *convergence_depth_mm);
 }
 
 // How far one pair of candidates got for one declared target.
@@ -260,11 +292,7 @@ PairResult StereoCheck(const StereoRig& rig, const CircularTarget& l, const Circ
   auto point = TriangulateLinear(rig, l.center_px, r.center_px);
   if (!point.ok()) return out;
   const Eigen::Vector3d p = point->p_in_sensor;
-  if (!(p.z() > 0.0) || !((rig.right_from_left * p).z() > 0.0)) return out;
-  if (convergence_depth_mm && (p.z() < options.min_depth_fraction * *convergence_depth_mm ||
-                               p.z() > options.max_depth_fraction * *convergence_depth_mm)) {
-    return out;
-  }
+  if (!InWorkingVolume(rig, p, convergence_depth_mm, options)) return out;
   out.p_in_sensor = p;
   out.stage = kFailsSize;
   return out;
@@ -395,12 +423,159 @@ Assignment AssignByGeometry(const std::vector<ToolTarget>& targets,
   return out;
 }
 
+// What the stereo screen (file comment) decided for one image's candidates.
+struct ScreenedImage {
+  // One per candidate (TargetCandidateSearch::candidates): empty = refine; else why not.
+  std::vector<std::string> reasons;
+  // Of a screened candidate: kFailsStereo (no coarse stereo partner) or kFailsSize, and the
+  // range of its coarse diameters over its stereo partners (mm).
+  std::vector<int> stage;
+  std::vector<double> lo_mm, hi_mm;
+  int count = 0;  // candidates screened out
+};
+
+struct CandidateScreen {
+  ScreenedImage left, right;
+  // Pairs with a screened candidate that pass the coarse stereo check: they count among the
+  // pairs on epipolar lines of the identification's account.
+  int stereo_pairs = 0;
+};
+
+// A candidate's coarse ellipse in undistorted pixels: its centre and its major axis's length.
+struct CoarseImage {
+  bool accepted = false;                                // passed the detector's image tests
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // distorted, as detected
+  Eigen::Vector2d undistorted_px = Eigen::Vector2d::Zero();
+  double major_px = 0.0;  // undistorted
+};
+
+std::vector<CoarseImage> CoarseImagesOf(const std::vector<TargetCandidate>& candidates,
+                                        const Camera& camera, const UndistortOptions& undistort) {
+  std::vector<CoarseImage> out(candidates.size());
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const TargetCandidate& c = candidates[k];
+    if (c.verdict != CandidateVerdict::kAccepted) continue;
+    const StatusOr<Eigen::Vector2d> xn = camera.Undistort(c.center_px, undistort);
+    if (!xn.ok()) continue;  // far outside the lens's field: refined, as without a screen
+    CoarseImage& e = out[k];
+    e.accepted = true;
+    e.center_px = c.center_px;
+    e.undistorted_px =
+        Eigen::Vector2d(camera.fx * xn->x() + camera.cx, camera.fy * xn->y() + camera.cy);
+    const Eigen::Vector2d axis(std::cos(c.angle_rad), std::sin(c.angle_rad));
+    const Eigen::Matrix2d distorted_from_undistorted =
+        camera.DistortionJacobianPx(e.undistorted_px);
+    e.major_px = c.major_px * distorted_from_undistorted.lu().solve(axis).norm();
+  }
+  return out;
+}
+
+// "(u, v) (n px across)", the detector's way of naming a candidate.
+std::string NameCandidate(const TargetCandidate& c) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "candidate at (%.1f, %.1f) (%ld px across)", c.center_px.x(),
+                c.center_px.y(), std::lround(c.major_px));
+  return text;
+}
+
+// The stereo screen: a target-like candidate is refined only when a target-like candidate of
+// the other image lies near its epipolar line, both coarse centres triangulate inside the
+// working volume, and both coarse ellipses are there the size of a declared target within
+// screen_size_tolerance (the major axis in undistorted pixels times the distance over the focal
+// length). Every screened candidate gets its reason; the rest are refined and identified as
+// without the screen.
+CandidateScreen ScreenCandidates(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                                 const std::vector<TargetCandidate>& left_candidates,
+                                 const std::vector<TargetCandidate>& right_candidates,
+                                 const StereoTargetOptions& options) {
+  const std::vector<CoarseImage> l =
+      CoarseImagesOf(left_candidates, rig.left, options.detector.undistort);
+  const std::vector<CoarseImage> r =
+      CoarseImagesOf(right_candidates, rig.right, options.detector.undistort);
+  const std::optional<double> convergence = AxesConvergenceDepthMm(rig);
+  const double f_left = std::sqrt(rig.left.fx * rig.left.fy);
+  const double f_right = std::sqrt(rig.right.fx * rig.right.fy);
+  const Eigen::Matrix2d zero = Eigen::Matrix2d::Zero();
+  // Per candidate: has a stereo partner, is kept, and its coarse diameters over its partners.
+  std::vector<bool> l_stereo(l.size()), r_stereo(r.size()), l_keep(l.size()), r_keep(r.size());
+  std::vector<double> l_lo(l.size(), 1e300), l_hi(l.size(), -1e300);
+  std::vector<double> r_lo(r.size(), 1e300), r_hi(r.size(), -1e300);
+  std::vector<std::pair<size_t, size_t>> stereo_pairs;
+  const auto fits_a_target = [&](double diameter_mm) {
+    for (const ToolTarget& t : targets) {
+      if (std::abs(diameter_mm / t.diameter_mm - 1.0) <= options.screen_size_tolerance) return true;
+    }
+    return false;
+  };
+  for (size_t i = 0; i < l.size(); ++i) {
+    if (!l[i].accepted) continue;
+    for (size_t j = 0; j < r.size(); ++j) {
+      if (!r[j].accepted) continue;
+      double epipolar_px = 0.0, sigma_px = 0.0;
+      EpipolarDistance(rig, l[i].undistorted_px, zero, r[j].undistorted_px, zero, &epipolar_px,
+                       &sigma_px);
+      const double tolerance_px =
+          options.max_epipolar_px +
+          options.screen_epipolar_fraction * std::max(l[i].major_px, r[j].major_px);
+      if (!(std::abs(epipolar_px) <= tolerance_px)) continue;
+      const auto point = TriangulateLinear(rig, l[i].center_px, r[j].center_px);
+      if (!point.ok() || !InWorkingVolume(rig, point->p_in_sensor, convergence, options)) continue;
+      l_stereo[i] = r_stereo[j] = true;
+      stereo_pairs.push_back({i, j});
+      const double dl = l[i].major_px * point->p_in_sensor.norm() / f_left;
+      const double dr = r[j].major_px * (rig.right_from_left * point->p_in_sensor).norm() / f_right;
+      l_lo[i] = std::min(l_lo[i], dl);
+      l_hi[i] = std::max(l_hi[i], dl);
+      r_lo[j] = std::min(r_lo[j], dr);
+      r_hi[j] = std::max(r_hi[j], dr);
+      if (fits_a_target(dl) && fits_a_target(dr)) l_keep[i] = r_keep[j] = true;
+    }
+  }
+  const std::string declared = targets.size() == 1 ? FormatFixed(targets[0].diameter_mm, 1) + " mm"
+                                                   : DescribeTargets(targets);
+  const auto fill = [&](const std::vector<TargetCandidate>& candidates,
+                        const std::vector<CoarseImage>& coarse, const std::vector<bool>& stereo,
+                        const std::vector<bool>& keep, const std::vector<double>& lo,
+                        const std::vector<double>& hi, ScreenedImage* out) {
+    const size_t m = candidates.size();
+    out->reasons.assign(m, "");
+    out->stage.assign(m, kFailsStereo);
+    out->lo_mm.assign(m, std::numeric_limits<double>::quiet_NaN());
+    out->hi_mm.assign(m, std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < m; ++k) {
+      if (!coarse[k].accepted || keep[k]) continue;
+      ++out->count;
+      if (!stereo[k]) {
+        out->reasons[k] = NameCandidate(candidates[k]) +
+                          ": no candidate of the other image near its epipolar line inside the "
+                          "working volume (coarse ellipses); not refined";
+        continue;
+      }
+      out->stage[k] = kFailsSize;
+      out->lo_mm[k] = lo[k];
+      out->hi_mm[k] = hi[k];
+      out->reasons[k] = NameCandidate(candidates[k]) + " is " + Range(lo[k], hi[k], 1) +
+                        " mm across at its stereo distance (coarse ellipse; declared " + declared +
+                        "); not refined";
+    }
+  };
+  CandidateScreen out;
+  fill(left_candidates, l, l_stereo, l_keep, l_lo, l_hi, &out.left);
+  fill(right_candidates, r, r_stereo, r_keep, r_lo, r_hi, &out.right);
+  for (const auto& [i, j] : stereo_pairs) {
+    if (!l_keep[i] || !r_keep[j]) ++out.stereo_pairs;
+  }
+  return out;
+}
+
 // Identification by evidence (file comment) of every declared target among the accepted
 // candidates of both images. Fills out->targets (already holding the ids).
+// screen: the candidates screened out before refinement (nullptr: none was), which the
+// account counts with the refined ones.
 void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoRig& rig,
                         const std::vector<ToolTarget>& targets, const ImageSearch& ls,
                         const ImageSearch& rs, const StereoTargetOptions& options,
-                        StereoTargetMeasurement* out) {
+                        const CandidateScreen* screen, StereoTargetMeasurement* out) {
   const std::vector<CircularTarget>& lt = ls.search.targets;
   const std::vector<CircularTarget>& rt = rs.search.targets;
   const size_t n = targets.size(), nl = lt.size(), nr = rt.size();
@@ -422,6 +597,7 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
   std::vector<std::array<int, 5>> counts(n);  // pairs reaching at least each stage + 1
   for (size_t k = 0; k < n; ++k) {
     counts[k].fill(0);
+    if (screen != nullptr) counts[k][kFailsStereo] = screen->stereo_pairs;
     for (size_t i = 0; i < nl; ++i) {
       for (size_t j = 0; j < nr; ++j) {
         const PairResult& r = results[k][i * nr + j];
@@ -441,8 +617,11 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
     TargetDetection& t = out->targets[k];
     const std::array<int, 5>& c = counts[k];
     std::ostringstream text;
-    text << nl << " x " << nr << " pairs: " << c[0] << " on epipolar lines in the working volume, "
-         << c[1] << " of " << FormatFixed(marker.diameter_mm, 1) << " mm across";
+    const int screened_l = screen != nullptr ? screen->left.count : 0;
+    const int screened_r = screen != nullptr ? screen->right.count : 0;
+    text << nl + screened_l << " x " << nr + screened_r << " pairs: " << c[0]
+         << " on epipolar lines in the working volume, " << c[1] << " of "
+         << FormatFixed(marker.diameter_mm, 1) << " mm across";
     if (marker.type == TargetType::kDisk) text << ", " << c[2] << " with agreeing normals";
     if (FindPrediction(options, marker.id)) text << ", " << c[3] << " inside the prediction";
     t.evidence_text = text.str();
@@ -546,12 +725,25 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
         ahi = std::max(ahi, a_hi[m]);
       }
     }
+    // The candidates screened out before refinement, at the stage the screen refused them.
+    int num_screened = 0;
+    if (screen != nullptr) {
+      const ScreenedImage& si = side == 0 ? screen->left : screen->right;
+      for (size_t k = 0; k < si.reasons.size(); ++k) {
+        if (si.reasons[k].empty()) continue;
+        ++num_screened;
+        ++by_stage[si.stage[k]];
+        if (si.stage[k] == kFailsSize) {
+          lo = std::min(lo, si.lo_mm[k]);
+          hi = std::max(hi, si.hi_mm[k]);
+        }
+      }
+    }
     std::ostringstream m;
     const int total = static_cast<int>(is.search.candidates.size());
+    const int target_like = static_cast<int>(count) + num_screened;
     m << is.name << ": " << total << " candidate" << (total == 1 ? "" : "s");
-    if (total > static_cast<int>(count)) {
-      m << "; " << total - static_cast<int>(count) << " rejected by the detector";
-    }
+    if (total > target_like) m << "; " << total - target_like << " rejected by the detector";
     if (by_stage[kFailsStereo] > 0) {
       m << "; " << by_stage[kFailsStereo]
         << " rejected off every epipolar line or outside the working volume";
@@ -662,6 +854,7 @@ void StereoTargetOptions::Check() const {
   TCPCAL_CHECK(max_normal_disagreement_deg > 0.0 && max_normal_disagreement_deg <= 180.0);
   TCPCAL_CHECK(max_tool_distance_mismatch_mm >= 0.0 && max_tool_distance_fraction >= 0.0);
   TCPCAL_CHECK(prediction_sigmas > 0.0);
+  TCPCAL_CHECK(screen_epipolar_fraction >= 0.0 && screen_size_tolerance > 0.0);
   for (const TargetPrediction& p : predictions) {
     for (const auto& image : {p.left, p.right}) {
       if (image) TCPCAL_CHECK(image->covariance_px2.determinant() > 0.0);
@@ -723,11 +916,34 @@ StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat&
     if (n == 1) t.tilt_deg = 0.0;
     out.targets.push_back(std::move(t));
   }
-  ImageSearch ls{"left/" + image_name, SearchCircularTargets(left, &rig.left, options.detector)};
-  ImageSearch rs{"right/" + image_name, {}};
-  if (ls.search.status.ok() || n == 1) {
-    rs.search = SearchCircularTargets(right, &rig.right, options.detector);
+  // The detector's first stage in both images; in a cluttered pair (more target-like
+  // candidates than declared targets) the stereo screen keeps the distractors it can tell from
+  // their coarse ellipses out of the refinement.
+  const TargetCandidateSearch left_candidates(left, &rig.left, options.detector);
+  const int left_like = CountAccepted(left_candidates.candidates());
+  std::unique_ptr<TargetCandidateSearch> right_candidates;
+  if (left_like > 0 || n == 1) {
+    right_candidates = std::make_unique<TargetCandidateSearch>(right, &rig.right, options.detector);
   }
+  const int right_like = right_candidates ? CountAccepted(right_candidates->candidates()) : 0;
+  std::optional<CandidateScreen> screen;
+  if (options.screen_candidates && left_like > 0 && right_like > 0 &&
+      (left_like != static_cast<int>(n) || right_like != static_cast<int>(n))) {
+    screen = ScreenCandidates(rig, targets, left_candidates.candidates(),
+                              right_candidates->candidates(), options);
+    if (screen->left.count == 0 && screen->right.count == 0) screen.reset();
+  }
+  ImageSearch ls{"left/" + image_name, left_candidates.Refine(screen ? screen->left.reasons
+                                                                     : std::vector<std::string>{})};
+  ImageSearch rs{"right/" + image_name, {}};
+  if (screen) {
+    // The screen chose among the candidates (an image may have none left): identification
+    // accounts for every candidate and says by which evidence.
+    rs.search = right_candidates->Refine(screen->right.reasons);
+    IdentifyByEvidence(left, right, rig, targets, ls, rs, options, &*screen, &out);
+    return out;
+  }
+  if (right_candidates && (ls.search.status.ok() || n == 1)) rs.search = right_candidates->Refine();
   const bool left_ok = ls.search.status.ok();
   if (!left_ok || !rs.search.status.ok()) {
     const ImageSearch& failed = left_ok ? rs : ls;
@@ -750,7 +966,7 @@ StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat&
   } else if (n > 1 && nl == n && nr == n) {
     NameBySizeOrder(left, right, rig, targets, ls, rs, options, &out);
   } else {
-    IdentifyByEvidence(left, right, rig, targets, ls, rs, options, &out);
+    IdentifyByEvidence(left, right, rig, targets, ls, rs, options, nullptr, &out);
     return out;
   }
   for (TargetDetection& t : out.targets) {

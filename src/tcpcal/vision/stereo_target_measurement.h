@@ -43,8 +43,13 @@
 //     are, the ones naming the most of the targets the robot predicted win, then those naming
 //     the most targets, and a target they name differently is refused.
 // A target with no pair left is not found; one with several that no evidence tells apart is
-// ambiguous and left out, never picked. Each camera gets a one-line account of its candidates
-// (CameraDetection::identification).
+// ambiguous and left out, never picked. Before the refinement, the stereo screen keeps the
+// candidates no declared target can be out of it (docs/vision.md, "The stereo screen"): in a
+// pair with more target-like candidates than declared targets, a candidate is refined only when
+// its coarse ellipse (TargetCandidateSearch) passes loose versions of checks 1 and 2 with some
+// candidate of the other image; the others get the verdict kScreened and count in the account
+// with the stage that refused them. It changes no choice, only the time. Each camera gets a
+// one-line account of its candidates (CameraDetection::identification).
 #pragma once
 
 #include <Eigen/Core>
@@ -126,6 +131,17 @@ struct StereoTargetOptions {
   // centre's covariances) from a prediction is refused for that target.
   std::vector<TargetPrediction> predictions;
   double prediction_sigmas = 4.0;
+  // The stereo screen (file comment): in a pair with more target-like candidates than declared
+  // targets, a candidate is refined only when its coarse ellipse has a partner in the other
+  // image within max_epipolar_px + screen_epipolar_fraction of the larger major axis of its
+  // epipolar line, inside the working volume, and both are there a declared target's size
+  // within screen_size_tolerance. The coarse ellipse is the blob's (a few tenths of a pixel off
+  // the edge, a few percent in size), hence tolerances several times the refined checks'; the
+  // screws of 0.3-0.6 times the disk's diameter are screened out, most of the refinement time
+  // in a cluttered scene (BENCHMARKS.md). false: every candidate is refined (for comparisons).
+  bool screen_candidates = true;
+  double screen_epipolar_fraction = 0.1;
+  double screen_size_tolerance = 0.35;
   void Check() const;
 };
 

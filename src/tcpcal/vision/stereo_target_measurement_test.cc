@@ -106,6 +106,50 @@ TEST(StereoTargetMeasurementTest, TheDiskIsChosenAmongScrewsByItsMetricSize) {
   EXPECT_GE(metric, 1);  // the screws do lie on epipolar lines of each other
 }
 
+// The stereo screen only saves time: with it and without it, the same targets are chosen at the
+// same centres, while the screws (2.5 mm beside a 6 mm disk) are not refined.
+TEST(StereoTargetMeasurementTest, TheStereoScreenChangesNoChoiceAndSkipsTheScrews) {
+  const std::vector<ToolTarget> three = ThreeDiskToolTargets();
+  int screened_screws = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    SCOPED_TRACE(seed);
+    const std::vector<ToolTarget> targets =
+        seed <= 4 ? std::vector<ToolTarget>{ToolTarget{}} : three;
+    const Rigid3 sensor_from_tool = SensorFromTool(*StereoRigPreset("paper-2015"), 7.0 * seed,
+                                                   Eigen::Vector3d(seed - 3.0, 0.0, 0.0));
+    const ClutteredPair pair =
+        RenderPair(targets, sensor_from_tool, {}, 40 + seed, targets.size() == 1 ? 230 : 420);
+    StereoTargetOptions off;
+    off.screen_candidates = false;
+    const StereoTargetMeasurement with =
+        MeasureStereoTargets(pair.left, pair.right, pair.rig, targets, {}, "o01.png");
+    const StereoTargetMeasurement without =
+        MeasureStereoTargets(pair.left, pair.right, pair.rig, targets, off, "o01.png");
+    ASSERT_EQ(with.used(), without.used()) << with.skip_reason << "\n" << without.skip_reason;
+    for (size_t k = 0; k < targets.size(); ++k) {
+      const TargetDetection& a = with.targets[k];
+      const TargetDetection& b = without.targets[k];
+      ASSERT_EQ(a.used(), b.used()) << a.skip_reason << "\n" << b.skip_reason;
+      EXPECT_EQ(a.left.num_candidates, b.left.num_candidates);
+      EXPECT_EQ(a.left.num_accepted, b.left.num_accepted);
+      if (!a.used()) continue;
+      EXPECT_EQ(a.left.center_px, b.left.center_px);
+      EXPECT_EQ(a.right.center_px, b.right.center_px);
+      EXPECT_EQ(a.left.covariance_px2, b.left.covariance_px2);
+      EXPECT_EQ(a.measured_diameter_mm, b.measured_diameter_mm);
+    }
+    for (const TargetCandidate& c : with.targets[0].left.candidates) {
+      if (c.verdict != CandidateVerdict::kScreened) continue;
+      EXPECT_TRUE(Contains(c.reason, "not refined")) << c.reason;
+      screened_screws += c.major_px < 50.0 && Contains(c.reason, "mm across at its stereo");
+    }
+    for (const TargetCandidate& c : without.targets[0].left.candidates) {
+      EXPECT_NE(c.verdict, CandidateVerdict::kScreened);
+    }
+  }
+  EXPECT_GE(screened_screws, 20);  // four screws on the plate in each of the six views
+}
+
 // The disk hidden (printed in the plate's colour): only screws remain, and none is taken for
 // it; the pair is skipped with the reason per image.
 TEST(StereoTargetMeasurementTest, AHiddenDiskIsNeverReplacedByAScrew) {

@@ -500,9 +500,9 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ProfilesAlong(const Ell
 
 // Sub-pixel refinement of one candidate. `work` is the bright-target image, `offset` where its
 // (0, 0) is in the full image.
-StatusOr<CircularTarget> Refine(const cv::Mat& work, const Eigen::Vector2d& offset,
-                                const Candidate& candidate, const Camera* camera,
-                                const TargetDetectorOptions& options) {
+StatusOr<CircularTarget> RefineCandidate(const cv::Mat& work, const Eigen::Vector2d& offset,
+                                         const Candidate& candidate, const Camera* camera,
+                                         const TargetDetectorOptions& options) {
   Ellipse current = candidate.coarse;
   CircularTarget target;
   for (int pass = 0; pass < 2; ++pass) {
@@ -643,21 +643,38 @@ const char* CandidateVerdictName(CandidateVerdict verdict) {
       return "saturated";
     case CandidateVerdict::kNoEdge:
       return "no_edge";
+    case CandidateVerdict::kScreened:
+      return "screened";
   }
   return "?";
 }
 
-TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
-                                   const TargetDetectorOptions& options) {
+// What the first stage found, kept for the second.
+struct TargetCandidateSearch::State {
+  const Camera* camera = nullptr;
+  TargetDetectorOptions options;
+  cv::Mat work;  // the region plus the profiles' margin, bright-target polarity
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // where work(0, 0) is in the image
+  bool region_is_image = true;
+  std::vector<Candidate> candidates;  // largest blob first
+  std::vector<TargetCandidate> records;
+  Status status;
+};
+
+TargetCandidateSearch::TargetCandidateSearch(const cv::Mat& image, const Camera* camera,
+                                             const TargetDetectorOptions& options)
+    : state_(std::make_unique<State>()) {
   TCPCAL_CHECK_MSG(!image.empty() && image.type() == CV_8UC1,
                    "DetectCircularTargets needs a CV_8UC1 image, got type " << image.type());
   options.Check();
-  TargetSearch out;
+  State& st = *state_;
+  st.camera = camera;
+  st.options = options;
   const cv::Rect full(0, 0, image.cols, image.rows);
   const cv::Rect region = options.roi ? (*options.roi & full) : full;
   if (region.empty()) {
-    out.status = InvalidArgument("the ROI lies outside the image");
-    return out;
+    st.status = InvalidArgument("the ROI lies outside the image");
+    return;
   }
 
   // Working image: the region plus a margin for the edge profiles, bright-target polarity.
@@ -683,8 +700,8 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
     std::ostringstream os;
     os << "no target: the " << (region == full ? "image" : "ROI") << " is uniform (" << min_dn
        << ".." << max_dn << " DN, less than min_contrast_dn " << options.min_contrast_dn << ")";
-    out.status = NotFound(os.str());
-    return out;
+    st.status = NotFound(os.str());
+    return;
   }
   // Blobs of the primary binary image (Otsu's or the adaptive threshold) and, for Otsu with
   // threshold_levels 2, of Otsu's split of the bright class (a disk straight on clutter as
@@ -794,16 +811,55 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.area_px > y.area_px; });
 
-  Status first_rejection;
-  for (Candidate& c : candidates) {
+  st.work = work;
+  st.offset = offset;
+  st.region_is_image = region_is_image;
+  for (const Candidate& c : candidates) {
     TargetCandidate record;
     record.center_px = c.coarse.center + offset;
     record.major_px = 2.0 * c.coarse.semi_major;
     record.minor_px = 2.0 * c.coarse.semi_minor;
+    record.angle_rad = c.coarse.angle_rad;
     record.contrast_dn = c.contrast_dn;
     record.saturated_fraction = c.saturated_fraction;
+    record.verdict = c.verdict;
+    record.reason = c.rejection.message();
+    st.records.push_back(std::move(record));
+  }
+  st.candidates = std::move(candidates);
+}
+
+TargetCandidateSearch::~TargetCandidateSearch() = default;
+
+const std::vector<TargetCandidate>& TargetCandidateSearch::candidates() const {
+  return state_->records;
+}
+
+const Status& TargetCandidateSearch::status() const { return state_->status; }
+
+TargetSearch TargetCandidateSearch::Refine(const std::vector<std::string>& screened) const {
+  const State& st = *state_;
+  TCPCAL_CHECK(screened.empty() || screened.size() == st.records.size());
+  TargetSearch out;
+  if (!st.status.ok()) {
+    out.status = st.status;
+    return out;
+  }
+  const TargetDetectorOptions& options = st.options;
+  Status first_rejection;
+  std::string first_screened;
+  for (size_t k = 0; k < st.candidates.size(); ++k) {
+    Candidate c = st.candidates[k];
+    TargetCandidate record = st.records[k];
+    if (c.rejection.ok() && !screened.empty() && !screened[k].empty()) {
+      record.verdict = CandidateVerdict::kScreened;
+      record.reason = screened[k];
+      if (first_screened.empty()) first_screened = screened[k];
+      out.candidates.push_back(std::move(record));
+      continue;
+    }
     if (c.rejection.ok()) {
-      StatusOr<CircularTarget> t = Refine(work, offset, c, camera, options);
+      StatusOr<CircularTarget> t = RefineCandidate(st.work, st.offset, c, st.camera, options);
       if (t.ok()) {
         record.target = static_cast<int>(out.targets.size());
         out.targets.push_back(std::move(*t));
@@ -813,26 +869,36 @@ TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
       c.rejection = t.status();
       c.verdict = t.status().code() == StatusCode::kOutOfRange ? CandidateVerdict::kTouchesBorder
                                                                : CandidateVerdict::kNoEdge;
+      record.verdict = c.verdict;
+      record.reason = c.rejection.message();
     }
-    record.verdict = c.verdict;
-    record.reason = c.rejection.message();
     out.candidates.push_back(std::move(record));
     if (first_rejection.ok()) first_rejection = c.rejection;
   }
   if (!out.targets.empty()) return out;
+  if (!first_screened.empty()) {
+    // Every target-like candidate was screened out by the caller: its reason is the answer.
+    out.status = NotFound("no target: " + first_screened);
+    return out;
+  }
   if (!first_rejection.ok()) {
     out.status =
         Status(first_rejection.code(),
                "no target accepted: " + first_rejection.message() +
-                   (candidates.size() > 1 ? " (and " + std::to_string(candidates.size() - 1) +
-                                                " smaller candidates rejected)"
-                                          : ""));
+                   (st.candidates.size() > 1 ? " (and " + std::to_string(st.candidates.size() - 1) +
+                                                   " smaller candidates rejected)"
+                                             : ""));
     return out;
   }
   out.status = NotFound(std::string("no target: no ") +
                         (options.polarity == TargetPolarity::kDark ? "dark" : "bright") +
-                        " blob in the " + (region_is_image ? "image" : "ROI"));
+                        " blob in the " + (st.region_is_image ? "image" : "ROI"));
   return out;
+}
+
+TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
+                                   const TargetDetectorOptions& options) {
+  return TargetCandidateSearch(image, camera, options).Refine();
 }
 
 StatusOr<std::vector<CircularTarget>> DetectCircularTargets(const cv::Mat& image,

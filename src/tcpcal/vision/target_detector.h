@@ -32,6 +32,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -149,9 +150,12 @@ enum class CandidateVerdict {
   kLowContrast,    // inside minus around < min_contrast_dn
   kSaturated,      // > max_saturated_fraction of its pixels clipped
   kNoEdge,         // the sub-pixel edge could not be measured or fitted
+  // Passed every image test but not refined: the caller's screen of the coarse ellipses
+  // (TargetCandidateSearch::Refine) found it cannot be a declared target.
+  kScreened,
 };
 // "accepted", "touches_border", "too_small", "too_large", "not_convex", "not_elliptical",
-// "low_contrast", "saturated", "no_edge" (the JSON spelling).
+// "low_contrast", "saturated", "no_edge", "screened" (the JSON spelling).
 const char* CandidateVerdictName(CandidateVerdict verdict);
 
 // One blob of the thresholded image and what the detector made of it.
@@ -160,6 +164,7 @@ struct TargetCandidate {
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
   double major_px = 0.0;
   double minor_px = 0.0;
+  double angle_rad = 0.0;  // of the major axis from the image's u axis
   // Mean inside minus mean of a ring around it (DN), and the clipped fraction; NaN when the
   // candidate was rejected before they were measured (border, size, not convex, not
   // elliptical: the shape tests come first).
@@ -182,6 +187,40 @@ struct TargetSearch {
 // camera: nullptr fits in raw pixels. image: CV_8UC1 (CHECKed).
 TargetSearch SearchCircularTargets(const cv::Mat& image, const Camera* camera,
                                    const TargetDetectorOptions& options);
+
+// The detector's two stages apart; SearchCircularTargets is both, refining every candidate that
+// passes the image tests. The constructor thresholds the image and lists every candidate with
+// its coarse ellipse and the verdict of the image tests (steps 1-2 of the file comment; an
+// accepted one is not refined yet, its target -1). Refine measures the sub-pixel edge of the
+// accepted candidates the caller keeps (steps 3-5) and marks the others kScreened. The
+// refinement is most of the detection time in a cluttered scene, where most candidates are
+// distractors (screw and bolt heads): a caller that can tell them from their coarse ellipses
+// saves it (stereo_target_measurement.h screens them by their stereo depth and size).
+class TargetCandidateSearch {
+ public:
+  // image: CV_8UC1 (CHECKed); it must outlive this object, whose Refine reads its pixels.
+  // camera: nullptr fits in raw pixels; else it must outlive this object too.
+  TargetCandidateSearch(const cv::Mat& image, const Camera* camera,
+                        const TargetDetectorOptions& options);
+  ~TargetCandidateSearch();
+  TargetCandidateSearch(const TargetCandidateSearch&) = delete;
+  TargetCandidateSearch& operator=(const TargetCandidateSearch&) = delete;
+
+  // Every candidate, largest blob first, as TargetSearch::candidates will list them.
+  const std::vector<TargetCandidate>& candidates() const;
+  // Not OK when there is nothing to search (the ROI outside the image, a uniform region); Refine
+  // then returns it.
+  const Status& status() const;
+  // screened: empty (refine every accepted candidate) or one entry per candidate; a non-empty
+  // entry for an accepted candidate is the one-line reason it is not refined, and its verdict
+  // becomes kScreened. When every target-like candidate is screened out, the status is
+  // kNotFound with the first one's reason.
+  TargetSearch Refine(const std::vector<std::string>& screened = {}) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // All targets that pass the filters, largest first. When none passes: kNotFound (nothing
 // target-like), or the reason the most target-like candidate was rejected: kOutOfRange

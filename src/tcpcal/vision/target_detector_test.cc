@@ -252,6 +252,48 @@ TEST(TargetDetectorTest, TwoTargetsAreNamedOrPickedByExpectation) {
   EXPECT_LT((in_roi->center_px - Eigen::Vector2d(220.5, 130.2)).norm(), 0.1);
 }
 
+// The two stages apart: the first lists the candidates unrefined with their coarse ellipses;
+// refining all of them is SearchCircularTargets, bit for bit; a screened one is not refined and
+// keeps the caller's reason; when all are screened, the first reason is the status.
+TEST(TargetDetectorTest, TheTwoStagesApartAreTheSearchAndScreenedCandidatesKeepTheirReason) {
+  cv::Mat img = Background();
+  DrawDisk(img, 80.3, 100.6, 20);
+  DrawDisk(img, 220.5, 130.2, 15);
+  const TargetCandidateSearch stages(img, nullptr, {});
+  ASSERT_TRUE(stages.status().ok());
+  ASSERT_EQ(stages.candidates().size(), 2u);
+  for (const TargetCandidate& c : stages.candidates()) {
+    EXPECT_EQ(c.verdict, CandidateVerdict::kAccepted);
+    EXPECT_EQ(c.target, -1);  // not refined yet
+  }
+  EXPECT_NEAR(stages.candidates()[0].center_px.x(), 80.3, 0.5);
+  EXPECT_NEAR(stages.candidates()[0].major_px, 40.0, 1.5);
+
+  const TargetSearch all = stages.Refine();
+  const TargetSearch search = SearchCircularTargets(img, nullptr, {});
+  ASSERT_EQ(all.targets.size(), 2u);
+  ASSERT_EQ(search.targets.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(all.targets[k].center_px, search.targets[k].center_px);
+    EXPECT_EQ(all.targets[k].center_covariance_px2, search.targets[k].center_covariance_px2);
+    EXPECT_EQ(all.candidates[k].target, search.candidates[k].target);
+  }
+
+  const TargetSearch one = stages.Refine({"", "the small one: not refined"});
+  ASSERT_TRUE(one.status.ok());
+  ASSERT_EQ(one.targets.size(), 1u);
+  EXPECT_EQ(one.targets[0].center_px, search.targets[0].center_px);
+  EXPECT_EQ(one.candidates[1].verdict, CandidateVerdict::kScreened);
+  EXPECT_EQ(one.candidates[1].reason, "the small one: not refined");
+  EXPECT_STREQ(CandidateVerdictName(one.candidates[1].verdict), "screened");
+
+  const TargetSearch none = stages.Refine({"first: not refined", "second: not refined"});
+  EXPECT_TRUE(none.targets.empty());
+  EXPECT_EQ(none.status.code(), StatusCode::kNotFound);
+  EXPECT_NE(none.status.message().find("first: not refined"), std::string::npos)
+      << none.status.message();
+}
+
 TEST(TargetDetectorTest, TargetTouchingTheBorder) {
   cv::Mat img = Background();
   DrawDisk(img, 10.0, 120.0, 20);
