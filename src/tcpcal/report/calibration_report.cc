@@ -153,6 +153,7 @@ svg.chart { background: #fff; border: 1px solid var(--line); border-radius: 4px;
 .crop .head { display: flex; justify-content: space-between; margin-bottom: 4px; }
 .crop .views { display: flex; gap: 8px; }
 .crop .view { flex: 1; font-size: 11.5px; color: var(--muted); }
+.crop .view .account { font-size: 10.5px; }
 .crop .view svg { display: block; background: #000; border-radius: 3px; }
 .crop .missing { height: 150px; display: flex; align-items: center; justify-content: center;
   background: #e4e4e4; border-radius: 3px; text-align: center; padding: 6px; }
@@ -211,6 +212,47 @@ std::string WhyText(const ReportPose& pose, const PoseFit& fit) {
   return note;
 }
 
+// The short label of a candidate that is not the target: "screened", "refused" (by
+// identification), or the detector's verdict in words ("not convex").
+std::string CandidateLabel(const TargetCandidate& c) {
+  if (c.verdict == CandidateVerdict::kAccepted) return "refused";
+  std::string label = CandidateVerdictName(c.verdict);
+  std::replace(label.begin(), label.end(), '_', ' ');
+  return label;
+}
+
+// Every candidate but the target inside the crop (w x h in SVG units, s per image pixel): its
+// coarse ellipse, amber for a target-like one (screened, or refused by identification) with its
+// label, dashed red for one the detector rejected; the reason is the outline's tooltip.
+std::string CandidateOutlines(const ReportTargetView& view, double s, double w, double h) {
+  const auto to_svg = [&](const Eigen::Vector2d& uv) {
+    return Eigen::Vector2d((uv.x() - view.crop_origin_px.x() + 0.5) * s,
+                           (uv.y() - view.crop_origin_px.y() + 0.5) * s);
+  };
+  std::ostringstream o;
+  for (const TargetCandidate& c : view.candidates) {
+    if (c.verdict == CandidateVerdict::kAccepted && c.reason.empty()) continue;  // the target
+    const Eigen::Vector2d q = to_svg(c.center_px);
+    const double rx = 0.5 * c.major_px * s, ry = 0.5 * c.minor_px * s;
+    if (q.x() + rx < 0.0 || q.y() + rx < 0.0 || q.x() - rx > w || q.y() - rx > h) continue;
+    const bool target_like =
+        c.verdict == CandidateVerdict::kAccepted || c.verdict == CandidateVerdict::kScreened;
+    const char* colour = target_like ? "#ff9f1c" : "#ff4d4d";
+    o << "<g class=\"candidate\"><title>" << E(c.reason) << "</title><ellipse cx=\"" << F(q.x(), 1)
+      << "\" cy=\"" << F(q.y(), 1) << "\" rx=\"" << F(rx, 1) << "\" ry=\"" << F(ry, 1)
+      << "\" transform=\"rotate(" << F(c.angle_rad * kRadToDeg, 1) << " " << F(q.x(), 1) << " "
+      << F(q.y(), 1) << ")\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1\""
+      << (target_like ? "" : " stroke-dasharray=\"3 2\"") << "/>";
+    if (target_like) {
+      o << "<text x=\"" << F(q.x(), 1) << "\" y=\"" << F(std::max(9.0, q.y() - ry - 2.0), 1)
+        << "\" font-size=\"9\" text-anchor=\"middle\" fill=\"" << colour << "\">"
+        << E(CandidateLabel(c)) << "</text>";
+    }
+    o << "</g>";
+  }
+  return o.str();
+}
+
 // One camera's crop as an SVG with the ellipse and the centres drawn over it.
 std::string CropSvg(const ReportTargetView& view, const Camera& camera,
                     const std::optional<Eigen::Vector2d>& predicted_px, const std::string& name) {
@@ -232,6 +274,7 @@ std::string CropSvg(const ReportTargetView& view, const Camera& camera,
   svg << "<image x=\"0\" y=\"0\" width=\"" << F(w, 1) << "\" height=\"" << F(h, 1)
       << "\" preserveAspectRatio=\"none\" style=\"image-rendering: pixelated\" href=\""
       << PngDataUri(view.crop) << "\"/>";
+  svg << CandidateOutlines(view, s, w, h);
   if (view.target) {
     const CircularTarget& t = *view.target;
     svg << "<polygon fill=\"none\" stroke=\"#39d353\" stroke-width=\"1.2\" points=\"";
@@ -264,7 +307,10 @@ std::string CropSvg(const ReportTargetView& view, const Camera& camera,
 
 std::string ViewCaption(const ReportTargetView& view) {
   std::ostringstream c;
-  if (!view.target) return E(view.failure);
+  const std::string account = view.identification.empty() ? ""
+                                                          : "<br/><span class=\"account\">" +
+                                                                E(view.identification) + "</span>";
+  if (!view.target) return E(view.failure) + account;
   const CircularTarget& t = *view.target;
   c << "centre (" << F(t.center_px.x(), 2) << ", " << F(t.center_px.y(), 2) << ") px<br/>"
     << "axes " << F(2 * t.ellipse.semi_major, 1) << " &#215; " << F(2 * t.ellipse.semi_minor, 1)
@@ -272,6 +318,7 @@ std::string ViewCaption(const ReportTargetView& view) {
   if (view.corrected_center_px) {
     c << "<br/>bias corrected " << F((*view.corrected_center_px - t.center_px).norm(), 3) << " px";
   }
+  c << account;
   return c.str();
 }
 
@@ -633,7 +680,11 @@ std::string RenderCalibrationReportHtml(const CalibrationReport& report) {
   o << "<h2>Target images</h2><p class=\"legend\">Over each crop: <i style=\"color:#1a9e3a\">"
        "green</i> the fitted ellipse, <i style=\"color:#00a5bb\">+</i> its centre (detected), "
        "<i style=\"color:#d21fc9\">&#215;</i> the perspective-corrected centre the solver used, "
-       "<i style=\"color:#c9a400\">&#9675;</i> the centre predicted by the estimate.</p>"
+       "<i style=\"color:#c9a400\">&#9675;</i> the centre predicted by the estimate; the other "
+       "candidates the detector saw: <i style=\"color:#e08600\">amber</i> target-like ones "
+       "(screened out by their stereo size, or refused by identification), <i "
+       "style=\"color:#e03c3c\">dashed red</i> those the detector rejected (hover over an "
+       "outline for why).</p>"
     << "<div class=\"crops\">";
   const StereoRigParams rig_params(report.rig);
   const Eigen::Quaterniond& q = best.sensor_from_base.rotation;

@@ -52,6 +52,13 @@ struct ReportTargetView {
   std::optional<Eigen::Vector2d> corrected_center_px;
   // Why this camera has no detection (e.g. "no target found"); empty when detected.
   std::string failure;
+  // Every candidate the detector saw in this image, with its verdict and reason
+  // (CameraDetection::candidates): those inside the crop are outlined, the target-like ones
+  // labelled, each with its reason as the outline's tooltip. The accepted candidate with no
+  // reason is the target itself, drawn as its fitted ellipse.
+  std::vector<TargetCandidate> candidates;
+  // The one-line account of how the target was chosen among them, shown under the crop.
+  std::string identification;
 
   // The pixel the solver used: corrected_center_px, else target->center_px, else nullopt.
   std::optional<Eigen::Vector2d> MeasuredPx() const;

@@ -222,6 +222,48 @@ TEST_F(CalibrationReportTest, WritesTheFileAtomically) {
   std::filesystem::remove_all(dir);
 }
 
+// The other candidates of an image are outlined over its crop: a target-like one labelled, one
+// the detector rejected dashed and unlabelled, each with its reason as the tooltip (escaped), one
+// outside the crop not at all; the image's account is the caption.
+TEST_F(CalibrationReportTest, OutlinesEveryOtherCandidateInsideTheCropWithItsReason) {
+  CalibrationReport report = *report_;
+  ReportTargetView* view = nullptr;
+  for (ReportPose& pose : report.poses) {
+    if (pose.left.target && !pose.left.crop.empty()) view = &pose.left;
+    if (view != nullptr) break;
+  }
+  ASSERT_NE(view, nullptr);
+  const Eigen::Vector2d c = view->target->center_px;
+  TargetCandidate target;  // the target itself: accepted, no reason, not outlined again
+  target.center_px = c;
+  target.major_px = target.minor_px = 2.0 * view->target->ellipse.semi_major;
+  TargetCandidate screw = target;
+  screw.center_px = c + Eigen::Vector2d(0.4 * view->crop.cols - 1.0, 0.0);
+  screw.major_px = screw.minor_px = 4.0;
+  screw.verdict = CandidateVerdict::kScreened;
+  screw.reason = "candidate <b>: 2.5 mm across & not refined";
+  TargetCandidate speck = screw;
+  speck.center_px = c - Eigen::Vector2d(0.0, 0.3 * view->crop.rows);
+  speck.verdict = CandidateVerdict::kNotConvex;
+  speck.reason = "speck: not convex";
+  TargetCandidate far = screw;
+  far.center_px = c + Eigen::Vector2d(10.0 * view->crop.cols, 0.0);
+  far.reason = "far away";
+  view->candidates = {target, screw, speck, far};
+  view->identification = "left/o01.png: 4 candidates; 1 rejected as 2.5 mm across";
+  const std::string html = RenderCalibrationReportHtml(report);
+  EXPECT_EQ(testing::XmlWellFormednessError(html), "");
+  EXPECT_EQ(CountOccurrences(html, "<g class=\"candidate\">"), 2);
+  EXPECT_NE(html.find("<title>candidate &lt;b&gt;: 2.5 mm across &amp; not refined</title>"),
+            std::string::npos);
+  EXPECT_NE(html.find(">screened</text>"), std::string::npos);
+  EXPECT_NE(html.find("<title>speck: not convex</title>"), std::string::npos);
+  EXPECT_EQ(html.find(">not convex</text>"), std::string::npos);  // rejected: tooltip only
+  EXPECT_EQ(html.find("far away"), std::string::npos);
+  EXPECT_NE(html.find("left/o01.png: 4 candidates; 1 rejected as 2.5 mm across"),
+            std::string::npos);
+}
+
 TEST(MakeReportTargetViewTest, CropsAroundTheTargetAndClipsAtTheBorder) {
   cv::Mat image(100, 120, CV_8UC1, cv::Scalar(0));
   CircularTarget target;

@@ -24,12 +24,14 @@ void AddEstimates(const std::vector<MethodResult>& results, CalibrationReport* r
 
 ReportTargetView TargetView(const CameraDetection& d) {
   ReportTargetView view;
+  view.crop = d.crop;
+  view.crop_origin_px = Eigen::Vector2i(d.crop_origin.x, d.crop_origin.y);
+  view.candidates = d.candidates;
+  view.identification = d.identification;
   if (!d.found) {
     view.failure = d.message;
     return view;
   }
-  view.crop = d.crop;
-  view.crop_origin_px = Eigen::Vector2i(d.crop_origin.x, d.crop_origin.y);
   view.target = d.target;
   view.corrected_center_px = CorrectedCenter(d);
   return view;

@@ -23,9 +23,9 @@ namespace {
 // solver's outlier test would reject good poses on a too-small sigma.
 constexpr double kMinCenterSigmaPx = 0.01;
 
-// A found target as a CameraDetection: covariance in image pixels, the crop for the report.
-CameraDetection FromTarget(const CircularTarget& target, const cv::Mat& image, const Camera& camera,
-                           const StereoTargetOptions& options) {
+// A found target as a CameraDetection: covariance in image pixels (the report's crop comes
+// last, CropForReport).
+CameraDetection FromTarget(const CircularTarget& target, const Camera& camera) {
   CameraDetection d;
   d.found = true;
   d.target = target;
@@ -34,14 +34,6 @@ CameraDetection FromTarget(const CircularTarget& target, const cv::Mat& image, c
   const Eigen::Matrix2d j = camera.DistortionJacobianPx(target.ellipse.center);
   d.covariance_px2 = j * target.center_covariance_px2 * j.transpose();
   d.covariance_px2 += Eigen::Matrix2d::Identity() * kMinCenterSigmaPx * kMinCenterSigmaPx;
-  const double r = target.ellipse.semi_major + options.crop_margin_px;
-  const cv::Rect box(static_cast<int>(std::floor(target.center_px.x() - r)),
-                     static_cast<int>(std::floor(target.center_px.y() - r)),
-                     static_cast<int>(std::ceil(2 * r)) + 1,
-                     static_cast<int>(std::ceil(2 * r)) + 1);
-  const cv::Rect clipped = box & cv::Rect(0, 0, image.cols, image.rows);
-  d.crop = image(clipped).clone();
-  d.crop_origin = clipped.tl();
   return d;
 }
 
@@ -572,10 +564,10 @@ CandidateScreen ScreenCandidates(const StereoRig& rig, const std::vector<ToolTar
 // candidates of both images. Fills out->targets (already holding the ids).
 // screen: the candidates screened out before refinement (nullptr: none was), which the
 // account counts with the refined ones.
-void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoRig& rig,
-                        const std::vector<ToolTarget>& targets, const ImageSearch& ls,
-                        const ImageSearch& rs, const StereoTargetOptions& options,
-                        const CandidateScreen* screen, StereoTargetMeasurement* out) {
+void IdentifyByEvidence(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                        const ImageSearch& ls, const ImageSearch& rs,
+                        const StereoTargetOptions& options, const CandidateScreen* screen,
+                        StereoTargetMeasurement* out) {
   const std::vector<CircularTarget>& lt = ls.search.targets;
   const std::vector<CircularTarget>& rt = rs.search.targets;
   const size_t n = targets.size(), nl = lt.size(), nr = rt.size();
@@ -651,8 +643,8 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
       continue;
     }
     const PairResult& r = results[k][chosen.first * nr + chosen.second];
-    t.left = FromTarget(lt[chosen.first], left, rig.left, options);
-    t.right = FromTarget(rt[chosen.second], right, rig.right, options);
+    t.left = FromTarget(lt[chosen.first], rig.left);
+    t.right = FromTarget(rt[chosen.second], rig.right);
     t.epipolar_px = r.epipolar_px;
     t.epipolar_sigma_px = r.epipolar_sigma_px;
     if (assignment.by_geometry[k]) {
@@ -766,9 +758,39 @@ void IdentifyByEvidence(const cv::Mat& left, const cv::Mat& right, const StereoR
     m << "; " << accepted << " accepted";
     if (accepted > 0) m << " (" << accepted_ids << ")";
     const std::string line = m.str();
+    // Each refined candidate that was not chosen says which check refused it.
+    std::vector<TargetCandidate> candidates = is.search.candidates;
+    for (TargetCandidate& record : candidates) {
+      if (record.target < 0 || !chosen_ids[record.target].empty()) continue;
+      const int k = record.target;
+      std::string why;
+      switch (stage[k]) {
+        case kFailsStereo:
+          why = "off every epipolar line or outside the working volume";
+          break;
+        case kFailsSize:
+          why = d_lo[k] <= d_hi[k] ? Range(d_lo[k], d_hi[k], 1) + " mm across" : "of no distance";
+          why +=
+              " (declared " +
+              (n == 1 ? FormatFixed(targets[0].diameter_mm, 1) + " mm" : DescribeTargets(targets)) +
+              ")";
+          break;
+        case kFailsNormals:
+          why = "the two cameras' normals disagree";
+          if (a_lo[k] <= a_hi[k]) why += " by " + Range(a_lo[k], a_hi[k], 0) + " deg";
+          break;
+        case kFailsPrediction:
+          why = "outside the predicted region";
+          break;
+        default:
+          why = "passes every check but was not chosen";
+      }
+      record.reason = "refused by identification: " + why;
+    }
     for (TargetDetection& t : out->targets) {
       CameraDetection& d = side == 0 ? t.left : t.right;
       SetCandidateCounts(is, &d);
+      d.candidates = candidates;
       d.identification = line;
     }
   }
@@ -792,15 +814,14 @@ std::string PlainAccount(const ImageSearch& is) {
 
 // One declared target and one accepted candidate in each image: the path of clean one-target
 // datasets, which reports the TCP target's correction failure as the pair's.
-StereoTargetMeasurement MeasureOnlyCandidates(const cv::Mat& left, const cv::Mat& right,
-                                              const StereoRig& rig, const ToolTarget& target,
+StereoTargetMeasurement MeasureOnlyCandidates(const StereoRig& rig, const ToolTarget& target,
                                               const ImageSearch& ls, const ImageSearch& rs,
                                               const StereoTargetOptions& options) {
   TargetDetection t;
   t.target_id = target.id;
   t.tilt_deg = 0.0;
-  t.left = FromTarget(ls.search.targets[0], left, rig.left, options);
-  t.right = FromTarget(rs.search.targets[0], right, rig.right, options);
+  t.left = FromTarget(ls.search.targets[0], rig.left);
+  t.right = FromTarget(rs.search.targets[0], rig.right);
   t.evidence = IdentificationEvidence::kOnlyCandidate;
   t.evidence_text = "one candidate in each image";
   EpipolarDistance(rig, ls.search.targets[0], rs.search.targets[0], &t.epipolar_px,
@@ -822,17 +843,16 @@ StereoTargetMeasurement MeasureOnlyCandidates(const cv::Mat& left, const cv::Mat
 
 // Several declared targets and as many accepted candidates in each image: named by size order
 // (the clean path of several targets), each checked across the cameras.
-void NameBySizeOrder(const cv::Mat& left, const cv::Mat& right, const StereoRig& rig,
-                     const std::vector<ToolTarget>& targets, const ImageSearch& ls,
-                     const ImageSearch& rs, const StereoTargetOptions& options,
-                     StereoTargetMeasurement* out) {
+void NameBySizeOrder(const StereoRig& rig, const std::vector<ToolTarget>& targets,
+                     const ImageSearch& ls, const ImageSearch& rs,
+                     const StereoTargetOptions& options, StereoTargetMeasurement* out) {
   const std::vector<int> l = NameBySize(ls.search.targets, targets);
   const std::vector<int> r = NameBySize(rs.search.targets, targets);
   bool any = false;
   for (size_t k = 0; k < targets.size(); ++k) {
     TargetDetection& t = out->targets[k];
-    t.left = FromTarget(ls.search.targets[l[k]], left, rig.left, options);
-    t.right = FromTarget(rs.search.targets[r[k]], right, rig.right, options);
+    t.left = FromTarget(ls.search.targets[l[k]], rig.left);
+    t.right = FromTarget(rs.search.targets[r[k]], rig.right);
     t.evidence = IdentificationEvidence::kImageSize;
     t.evidence_text = "as many candidates as targets in each image, named by size order";
     EpipolarDistance(rig, ls.search.targets[l[k]], rs.search.targets[r[k]], &t.epipolar_px,
@@ -846,7 +866,7 @@ void NameBySizeOrder(const cv::Mat& left, const cv::Mat& right, const StereoRig&
 }  // namespace
 
 void StereoTargetOptions::Check() const {
-  TCPCAL_CHECK(crop_margin_px >= 0);
+  TCPCAL_CHECK(crop_margin_px >= 0 && report_context_radii >= 1.0 && max_report_crop_px >= 16);
   TCPCAL_CHECK(min_diameter_difference >= 0.0 && min_diameter_difference < 1.0);
   TCPCAL_CHECK(max_diameter_mismatch > 0.0);
   TCPCAL_CHECK(max_epipolar_px >= 0.0 && epipolar_sigmas >= 0.0);
@@ -902,6 +922,60 @@ const char* IdentificationEvidenceName(IdentificationEvidence evidence) {
   return "?";
 }
 
+// The report's crop of one camera: the target and the target-like candidates (accepted or
+// screened) whose centres lie within report_context_radii of its semi-major axis, so that the
+// report can outline the screws of its plate; for a camera where no target was found, every
+// target-like candidate within max_report_crop_px. Empty when there is nothing to show.
+void CropForReport(const cv::Mat& image, const StereoTargetOptions& options, CameraDetection* d) {
+  const auto target_like = [](const TargetCandidate& c) {
+    return c.verdict == CandidateVerdict::kAccepted || c.verdict == CandidateVerdict::kScreened;
+  };
+  Eigen::Vector2d lo, hi;  // the box to show, image pixels
+  if (d->found) {
+    const double r = d->target.ellipse.semi_major;
+    const Eigen::Vector2d c = d->target.center_px;
+    lo = c - Eigen::Vector2d::Constant(r);
+    hi = c + Eigen::Vector2d::Constant(r);
+    for (const TargetCandidate& k : d->candidates) {
+      if (!target_like(k) || (k.center_px - c).norm() > options.report_context_radii * r) continue;
+      lo = lo.cwiseMin(k.center_px - Eigen::Vector2d::Constant(0.5 * k.major_px));
+      hi = hi.cwiseMax(k.center_px + Eigen::Vector2d::Constant(0.5 * k.major_px));
+    }
+  } else {
+    bool any = false;
+    for (const TargetCandidate& k : d->candidates) {
+      if (!target_like(k)) continue;
+      const Eigen::Vector2d half = Eigen::Vector2d::Constant(0.5 * k.major_px);
+      lo = any ? lo.cwiseMin(k.center_px - half) : Eigen::Vector2d(k.center_px - half);
+      hi = any ? hi.cwiseMax(k.center_px + half) : Eigen::Vector2d(k.center_px + half);
+      any = true;
+    }
+    if (!any) return;
+    const Eigen::Vector2d mid = 0.5 * (lo + hi);
+    const Eigen::Vector2d half =
+        (0.5 * (hi - lo)).cwiseMin(Eigen::Vector2d::Constant(0.5 * options.max_report_crop_px));
+    lo = mid - half;
+    hi = mid + half;
+  }
+  lo.array() -= options.crop_margin_px;
+  hi.array() += options.crop_margin_px;
+  const cv::Rect box(static_cast<int>(std::floor(lo.x())), static_cast<int>(std::floor(lo.y())),
+                     static_cast<int>(std::ceil(hi.x() - lo.x())) + 1,
+                     static_cast<int>(std::ceil(hi.y() - lo.y())) + 1);
+  const cv::Rect clipped = box & cv::Rect(0, 0, image.cols, image.rows);
+  if (clipped.area() <= 0) return;
+  d->crop = image(clipped).clone();
+  d->crop_origin = clipped.tl();
+}
+
+void CropsForReport(const cv::Mat& left, const cv::Mat& right, const StereoTargetOptions& options,
+                    StereoTargetMeasurement* m) {
+  for (TargetDetection& t : m->targets) {
+    CropForReport(left, options, &t.left);
+    CropForReport(right, options, &t.right);
+  }
+}
+
 StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat& right,
                                              const StereoRig& rig,
                                              const std::vector<ToolTarget>& targets,
@@ -940,7 +1014,8 @@ StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat&
     // The screen chose among the candidates (an image may have none left): identification
     // accounts for every candidate and says by which evidence.
     rs.search = right_candidates->Refine(screen->right.reasons);
-    IdentifyByEvidence(left, right, rig, targets, ls, rs, options, &*screen, &out);
+    IdentifyByEvidence(rig, targets, ls, rs, options, &*screen, &out);
+    CropsForReport(left, right, options, &out);
     return out;
   }
   if (right_candidates && (ls.search.status.ok() || n == 1)) rs.search = right_candidates->Refine();
@@ -958,15 +1033,17 @@ StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat&
       t.right.identification = PlainAccount(rs);
     }
     out.skip_reason = reason;
+    CropsForReport(left, right, options, &out);
     return out;
   }
   const size_t nl = ls.search.targets.size(), nr = rs.search.targets.size();
   if (n == 1 && nl == 1 && nr == 1) {
-    out = MeasureOnlyCandidates(left, right, rig, targets[0], ls, rs, options);
+    out = MeasureOnlyCandidates(rig, targets[0], ls, rs, options);
   } else if (n > 1 && nl == n && nr == n) {
-    NameBySizeOrder(left, right, rig, targets, ls, rs, options, &out);
+    NameBySizeOrder(rig, targets, ls, rs, options, &out);
   } else {
-    IdentifyByEvidence(left, right, rig, targets, ls, rs, options, nullptr, &out);
+    IdentifyByEvidence(rig, targets, ls, rs, options, nullptr, &out);
+    CropsForReport(left, right, options, &out);
     return out;
   }
   for (TargetDetection& t : out.targets) {
@@ -975,6 +1052,7 @@ StereoTargetMeasurement MeasureStereoTargets(const cv::Mat& left, const cv::Mat&
     t.left.identification = PlainAccount(ls);
     t.right.identification = PlainAccount(rs);
   }
+  CropsForReport(left, right, options, &out);
   return out;
 }
 

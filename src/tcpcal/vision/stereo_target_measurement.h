@@ -108,8 +108,13 @@ struct StereoTargetOptions {
   // out (wrong pairing or identity). Measured error on the 3-disk simulation: below 1 %
   // (docs/vision.md).
   double max_diameter_mismatch = 0.07;
-  // Margin around the target kept as a crop for the report, px.
+  // The crop kept for the report (CameraDetection::crop): the target and the target-like
+  // candidates whose centres lie within report_context_radii of its semi-major axis (the screws
+  // of its plate), plus crop_margin_px; where no target was found, every target-like candidate,
+  // at most max_report_crop_px across.
   int crop_margin_px = 12;
+  double report_context_radii = 4.5;
+  int max_report_crop_px = 400;
   // Identification (file comment). Epipolar distance allowed beyond the centres' own noise:
   // the raw ellipse centres carry up to ~0.4 px of perspective bias each, and a rig
   // calibration is good to a few tenths of a pixel.
@@ -152,7 +157,10 @@ struct CameraDetection {
   Eigen::Vector2d raw_center_px = Eigen::Vector2d::Zero();   // ellipse centre (image pixels)
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();       // bias-corrected (or raw) centre
   Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of center_px
-  cv::Mat crop;           // the image around the target (CV_8UC1), for the report
+  // The image around the target and its neighbouring candidates, or around the target-like
+  // candidates when none was found (CV_8UC1; StereoTargetOptions::crop_margin_px), for the
+  // report; empty when there is nothing to show.
+  cv::Mat crop;
   cv::Point crop_origin;  // pixel of crop(0, 0) in the image
   std::string message;    // why not found, when !found
   // Quality signals for the user: every blob the detector saw in this image, how many it
@@ -161,6 +169,9 @@ struct CameraDetection {
   // accepted"). Contrast, edge width (focus) and saturation are in target.quality.
   int num_candidates = 0;
   int num_accepted = 0;
+  // Every candidate with the detector's verdict and reason; a refined candidate that
+  // identification did not choose keeps the verdict kAccepted with a reason naming the check
+  // that refused it ("refused by identification: 2.5 mm across (declared 6.0 mm)").
   std::vector<TargetCandidate> candidates;
   std::string identification;
 };

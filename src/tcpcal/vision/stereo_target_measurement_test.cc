@@ -102,6 +102,22 @@ TEST(StereoTargetMeasurementTest, TheDiskIsChosenAmongScrewsByItsMetricSize) {
     metric += t.evidence == IdentificationEvidence::kMetricSize;
     EXPECT_LT(std::abs(t.epipolar_px), 3.0 * t.epipolar_sigma_px + 1.0);
     EXPECT_NEAR(t.measured_diameter_mm, 6.0, 0.3);
+    // The report's crop holds the screws of the plate beside the disk, and every target-like
+    // candidate but the disk says why it is not the disk.
+    const cv::Rect crop(t.left.crop_origin, t.left.crop.size());
+    int others_in_crop = 0;
+    for (const TargetCandidate& c : t.left.candidates) {
+      const bool target_like =
+          c.verdict == CandidateVerdict::kAccepted || c.verdict == CandidateVerdict::kScreened;
+      if (!target_like || (c.center_px - t.left.raw_center_px).norm() < 1.0) continue;
+      EXPECT_FALSE(c.reason.empty());
+      if (c.verdict == CandidateVerdict::kAccepted) {
+        EXPECT_TRUE(c.reason.starts_with("refused by identification: ")) << c.reason;
+      }
+      others_in_crop +=
+          crop.contains(cv::Point(std::lround(c.center_px.x()), std::lround(c.center_px.y())));
+    }
+    EXPECT_GE(others_in_crop, 4) << crop;
   }
   EXPECT_GE(metric, 1);  // the screws do lie on epipolar lines of each other
 }
