@@ -314,7 +314,10 @@ std::string ViewCaption(const ReportTargetView& view) {
   const CircularTarget& t = *view.target;
   c << "centre (" << F(t.center_px.x(), 2) << ", " << F(t.center_px.y(), 2) << ") px<br/>"
     << "axes " << F(2 * t.ellipse.semi_major, 1) << " &#215; " << F(2 * t.ellipse.semi_minor, 1)
-    << " px, edge RMS " << F(t.quality.edge_rms_px, 3) << " px";
+    << " px, edge RMS " << F(t.quality.edge_rms_px, 3) << " px<br/>"
+    << "contrast " << F(t.quality.contrast_dn, 0) << " DN, edge width "
+    << (std::isfinite(t.quality.edge_width_px) ? F(t.quality.edge_width_px, 2) + " px" : "n/a")
+    << ", saturated " << F(100.0 * t.quality.saturated_fraction, 1) << " %";
   if (view.corrected_center_px) {
     c << "<br/>bias corrected " << F((*view.corrected_center_px - t.center_px).norm(), 3) << " px";
   }
