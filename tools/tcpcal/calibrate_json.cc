@@ -39,6 +39,24 @@ nlohmann::ordered_json CompareJson(const std::vector<MethodResult>& results) {
   return compare;
 }
 
+nlohmann::ordered_json DetectionSummaryJson(const DetectionSummary& s) {
+  const auto range = [](const ValueRange& r) {
+    if (r.count == 0) return nlohmann::ordered_json(nullptr);
+    return nlohmann::ordered_json{
+        {"min", r.min}, {"median", r.median}, {"max", r.max}, {"images", r.count}};
+  };
+  nlohmann::ordered_json evidence = nlohmann::ordered_json::object();
+  for (const auto& [name, count] : s.evidence) evidence[name] = count;
+  return {{"pairs", s.pairs},
+          {"pairs_used", s.pairs_used},
+          {"candidates_per_image", range(s.candidates_per_image)},
+          {"target_like_per_image", range(s.target_like_per_image)},
+          {"evidence", evidence},
+          {"contrast_dn", range(s.contrast_dn)},
+          {"edge_width_px", range(s.edge_width_px)},
+          {"saturated_fraction", range(s.saturated_fraction)}};
+}
+
 nlohmann::ordered_json DetectionJson(const ImageDataset& dataset) {
   const auto number = [](double x) {
     return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);

@@ -7,6 +7,7 @@
 #include "tcpcal/calib/normal_axis.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/pipeline/calibration_methods.h"
+#include "tcpcal/pipeline/detection_summary.h"
 #include "tcpcal/pipeline/image_dataset.h"
 #include "tcpcal/pipeline/robot_prediction.h"
 
@@ -22,6 +23,9 @@ nlohmann::ordered_json CompareJson(const std::vector<MethodResult>& results);
 // Per pose, target and camera: how many candidates the detector saw and accepted, the evidence
 // that chose the target, and the image-quality signals (docs/cli.md, `detection`).
 nlohmann::ordered_json DetectionJson(const ImageDataset& dataset);
+
+// `detection_summary` (docs/cli.md): the dataset's detection in a few ranges.
+nlohmann::ordered_json DetectionSummaryJson(const DetectionSummary& summary);
 
 // `robot_prediction` of calibrate --json (docs/cli.md): the second pass over skipped poses.
 nlohmann::ordered_json RobotPredictionJson(const RobotPredictionSummary& summary);

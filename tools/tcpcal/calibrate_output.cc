@@ -16,6 +16,7 @@
 #include "tcpcal/dataset/json_values.h"
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/pipeline/calibration_methods.h"
+#include "tcpcal/pipeline/detection_summary.h"
 #include "tcpcal/report/dataset_report.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
@@ -45,6 +46,7 @@ nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& 
   j["skipped_poses"] = skipped;
   if (run.images) {
     j["detection"] = DetectionJson(run.images->dataset);
+    j["detection_summary"] = DetectionSummaryJson(SummariseDetection(run.images->dataset));
     j["robot_prediction"] = RobotPredictionJson(run.images->robot_prediction);
   }
   if (run.results.size() > 1) j["compare"] = CompareJson(run.results);
@@ -98,6 +100,14 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
                       ? "exceed the noise model " + FormatFixed(e.misfit_factor, 2) + " x"
                       : "show a trend with the pose's rotation")
               << "; measure it with tcpcal verify)\n";
+  }
+  if (run.images) {
+    const std::vector<std::string> lines =
+        DescribeDetection(SummariseDetection(run.images->dataset));
+    for (size_t k = 0; k < lines.size(); ++k) {
+      std::cout << (k == 0 ? "detection:                  " : "                            ")
+                << lines[k] << "\n";
+    }
   }
   if (!e.rejected_poses.empty()) {
     std::cout << "rejected poses:            ";

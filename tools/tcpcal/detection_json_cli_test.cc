@@ -62,6 +62,31 @@ TEST(CliDetectionJson, CalibrateAccountsForEveryPoseTargetAndCamera) {
   }
   EXPECT_EQ(ids.size(), detection.size()) << "one entry per pose";
   EXPECT_EQ(used, out.at("poses_used").get<int>());
+  // The summary agrees with the per-pose record.
+  const json& summary = out.at("detection_summary");
+  EXPECT_EQ(summary.at("pairs").get<size_t>(), detection.size()) << summary.dump();
+  EXPECT_GE(summary.at("pairs_used").get<int>(), used) << summary.dump();
+  int max_candidates = 0, chosen = 0;
+  for (const json& pose : detection) {
+    for (const char* camera : {"left", "right"}) {
+      max_candidates =
+          std::max(max_candidates, pose.at("targets")[0].at(camera).at("candidates").get<int>());
+    }
+    chosen += pose.at("targets")[0].at("evidence") != "none";
+  }
+  EXPECT_EQ(summary.at("candidates_per_image").at("max").get<int>(), max_candidates);
+  EXPECT_EQ(summary.at("candidates_per_image").at("images").get<size_t>(), 2 * detection.size());
+  int counted = 0;
+  for (const auto& [name, count] : summary.at("evidence").items()) {
+    EXPECT_TRUE(evidence.count(name)) << name;
+    counted += count.get<int>();
+  }
+  EXPECT_EQ(counted, chosen);
+  EXPECT_GT(summary.at("contrast_dn").at("min").get<double>(), 0.0) << summary.dump();
+  EXPECT_NE(r.out.find("\"edge_width_px\""), std::string::npos);
+  const Result text = Tcpcal("calibrate " + dataset.string());
+  EXPECT_NE(text.out.find("\ndetection:                  "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("target: contrast "), std::string::npos) << text.out;
   // The second pass accounts for what it did: a recovered pose is one of the skipped poses it
   // measured again, and is now used; when it could not run it says why.
   const json& prediction = out.at("robot_prediction");
