@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -126,15 +127,17 @@ BENCHMARK(BM_DetectClutteredFullFrame)
 // Every image of a cluttered simulated calibration (`tcpcal simulate --scene cluttered`, seed 1:
 // 12 poses x 2 cameras, each its own view of the cell, glints and screws), full frame: the time
 // per image, averaged over the 24, so that one lucky frame does not decide.
-const SimulatedDataset& ClutteredDataset() {
-  static const SimulatedDataset* dataset = [] {
+const SimulatedDataset& ClutteredDataset(int seed = 1) {
+  static std::map<int, const SimulatedDataset*> datasets;
+  const SimulatedDataset*& dataset = datasets[seed];
+  if (dataset == nullptr) {
     SimulationOptions o;
-    o.seed = 1;
+    o.seed = seed;
     o.scene.kind = SceneKind::kCluttered;
     StatusOr<SimulatedDataset> ds = Simulate(o);
     TCPCAL_CHECK_MSG(ds.ok(), ds.status().ToString());
-    return new SimulatedDataset(std::move(ds).value());
-  }();
+    dataset = new SimulatedDataset(std::move(ds).value());
+  }
   return *dataset;
 }
 
@@ -167,9 +170,10 @@ BENCHMARK(BM_DetectClutteredDatasetPerImage)->Unit(benchmark::kMillisecond);
 // The same 12 stereo pairs as calibrate measures them (MeasureStereoTargets: both images'
 // detection, the stereo screen, the refinement of what it keeps, identification by evidence,
 // the centres' bias correction), per image. screen:0 refines every target-like candidate, the
-// detector before the screen, side by side.
+// detector before the screen, side by side; seed: the simulated cell (each its own view of the
+// clutter).
 void BM_MeasureClutteredDatasetPerImage(benchmark::State& state) {
-  const SimulatedDataset& ds = ClutteredDataset();
+  const SimulatedDataset& ds = ClutteredDataset(static_cast<int>(state.range(1)));
   StereoTargetOptions options;
   options.screen_candidates = state.range(0) != 0;
   const std::vector<ToolTarget>& targets = ds.cell.markers;
@@ -188,9 +192,8 @@ void BM_MeasureClutteredDatasetPerImage(benchmark::State& state) {
   state.counters["pairs_used"] = 2.0 * static_cast<double>(used) / images;
 }
 BENCHMARK(BM_MeasureClutteredDatasetPerImage)
-    ->ArgName("screen")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"screen", "seed"})
+    ->ArgsProduct({{0, 1}, {1, 2, 3}})
     ->Unit(benchmark::kMillisecond);
 
 // The same parameters as bench/centre_accuracy.cc.
