@@ -92,6 +92,7 @@ Calibration MakeCalibration(DatasetCalibration calibration, const std::string& s
   }
   c.targets = calibration.dataset.targets;
   c.robot_prediction = calibration.robot_prediction;
+  c.detection = SummariseDetection(calibration.dataset);
   return c;
 }
 
@@ -226,6 +227,35 @@ void BindCalibrationResult(py::module_& m) {
             return d;
           },
           "images: what the second pass at the robot's predicted target did, else None")
+      .def_property_readonly(
+          "detection",
+          [](const C& c) -> py::object {
+            if (!c.detection) return py::none();
+            const DetectionSummary& s = *c.detection;
+            const auto range = [](const ValueRange& r) -> py::object {
+              if (r.count == 0) return py::none();
+              py::dict d;
+              d["min"] = r.min;
+              d["median"] = r.median;
+              d["max"] = r.max;
+              d["images"] = r.count;
+              return d;
+            };
+            py::dict d;
+            d["pairs"] = s.pairs;
+            d["pairs_used"] = s.pairs_used;
+            d["candidates_per_image"] = range(s.candidates_per_image);
+            d["target_like_per_image"] = range(s.target_like_per_image);
+            d["evidence"] = s.evidence;
+            d["contrast_dn"] = range(s.contrast_dn);
+            d["edge_width_px"] = range(s.edge_width_px);
+            d["saturated_fraction"] = range(s.saturated_fraction);
+            return d;
+          },
+          "images: the detection in a few ranges, as calibrate --json's detection_summary "
+          "(pairs, pairs_used, candidates_per_image, target_like_per_image, evidence, "
+          "contrast_dn, edge_width_px, saturated_fraction; each range min/median/max/images), "
+          "else None")
       .def_property_readonly(
           "quality_gate",
           [](const C& c) -> py::object {

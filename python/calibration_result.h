@@ -11,6 +11,7 @@
 #include "binding_util.h"
 #include "tcpcal/pipeline/calibration_methods.h"
 #include "tcpcal/pipeline/dataset_calibration.h"
+#include "tcpcal/pipeline/detection_summary.h"
 
 namespace tcpcal::python {
 
@@ -23,6 +24,7 @@ struct Calibration {
   std::vector<ToolTarget> targets;  // images: the declared targets
   std::optional<NormalAxisEstimate> disk_axis;
   std::optional<RobotPredictionSummary> robot_prediction;
+  std::optional<DetectionSummary> detection;  // images: pipeline/detection_summary.h
   std::optional<SigmaGate> gate;
   std::string source;  // the folder, file or "arrays" / "images"
 };

@@ -29,6 +29,13 @@ def test_calibrate_dataset_matches_the_cli(dataset_dir, cli_dataset_result):
     # The CLI lists one more warning: the ABB tooldata's placeholder load (tool data are a
     # separate call here).
     assert set(result.warnings) <= set(cli_dataset_result["warnings"])
+    # The detection in a few ranges, as the CLI's detection_summary.
+    summary = cli_dataset_result["detection_summary"]
+    assert result.detection["pairs"] == summary["pairs"]
+    assert result.detection["pairs_used"] == summary["pairs_used"]
+    assert result.detection["evidence"] == summary["evidence"]
+    for key in ["candidates_per_image", "contrast_dn", "edge_width_px", "saturated_fraction"]:
+        assert result.detection[key] == pytest.approx(summary[key]), key
 
 
 def test_the_misfit_and_the_predicted_wander_match_the_cli(work_dir):
