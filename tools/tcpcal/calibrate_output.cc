@@ -1,14 +1,12 @@
 #include "calibrate_output.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/core/utility.hpp>
 
 #include "calibrate_json.h"
+#include "calibrate_report.h"
 #include "calibrate_verdict.h"
 #include "cli_format.h"
 #include "history_flags.h"
@@ -17,7 +15,6 @@
 #include "tcpcal/geometry/so3.h"
 #include "tcpcal/pipeline/calibration_methods.h"
 #include "tcpcal/pipeline/detection_summary.h"
-#include "tcpcal/report/dataset_report.h"
 #include "tcpcal/util/atomic_file.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/message_list.h"
@@ -25,8 +22,6 @@
 
 namespace tcpcal::cli {
 namespace {
-
-namespace fs = std::filesystem;
 
 nlohmann::ordered_json ResultJson(const CalibrationRun& run, const TcpEstimate& e,
                                   const std::vector<std::string>& warnings,
@@ -126,44 +121,6 @@ void PrintSummary(const CalibrationRun& run, const TcpEstimate& e,
     std::cout << "\nquality gate " << (gate->passed ? "PASSED" : "FAILED") << ": "
               << gate->criterion << "; " << gate->detail << "\n";
   }
-}
-
-CalibrationReport BuildReport(const CalibrationRun& run, const CalibrateOptionsCli& cli,
-                              const std::vector<std::string>& warnings,
-                              const std::optional<QualityGateResult>& gate,
-                              const ToolData& tool_data) {
-  CalibrationReport report = run.images ? MakeCalibrationReport(*run.images)
-                                        : MakeCalibrationReport(*run.rig, run.pixels, run.results);
-  report.title = "TCP calibration — " + fs::path(run.source).filename().string();
-  report.dataset = run.source;
-  report.quality_gate = gate;
-  for (const auto& [controller, text] : ToolDataSnippets(tool_data))
-    report.tool_data.push_back({controller, text});
-  // The dataset's own notes are already in the report; add the rest once.
-  for (const std::string& w : warnings) {
-    if (std::find(report.warnings.begin(), report.warnings.end(), w) == report.warnings.end())
-      report.warnings.push_back(w);
-  }
-  report.versions = {{"tcpcal", TCPCAL_VERSION}, {"OpenCV", cv::getVersionString()}};
-  report.timestamps = {{"calibrated", UtcTimestamp()}};
-  report.settings = {
-      {"--method", cli.method + (cli.compare ? " (--compare)" : "")},
-      {"noise", "sigma_px " + FormatFixed(cli.sigma_px, 3) + " (detector covariance " +
-                    "where available), robot " + FormatFixed(cli.robot_sigma_mm, 3) + " mm / " +
-                    FormatFixed(cli.robot_sigma_deg, 4) + " deg"}};
-  if (run.images) {
-    report.settings.push_back({"centres", cli.no_bias_correction
-                                              ? "raw ellipse centres (--no-bias-correction)"
-                                              : "perspective-bias corrected"});
-  }
-  if (cli.max_sigma_mm > 0.0) {
-    report.settings.push_back({"--max-sigma-mm", FormatFixed(cli.max_sigma_mm, 4)});
-  }
-  for (const std::string& path : {cli.poses_path, cli.observations_path, cli.rig_path}) {
-    if (path.empty() || !fs::exists(path)) continue;
-    report.inputs.push_back({path, std::to_string(fs::file_size(path)) + " bytes"});
-  }
-  return report;
 }
 
 // The tool frame as the outputs show it, when several targets gave one; the convention flags,
