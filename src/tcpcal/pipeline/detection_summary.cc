@@ -24,7 +24,7 @@ ValueRange RangeOf(std::vector<double> values) {
   return r;
 }
 
-// "39-93" (or "39" when all equal) at this many decimals, with the median when asked.
+// "39-93" (or "39" when both ends print alike) at this many decimals, the values times scale.
 std::string Span(const ValueRange& r, int decimals, double scale = 1.0) {
   const std::string lo = FormatFixed(scale * r.min, decimals);
   const std::string hi = FormatFixed(scale * r.max, decimals);
