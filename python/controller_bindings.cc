@@ -200,9 +200,9 @@ rig: the StereoRig. start: the start pose (the target seen near the middle of bo
   vendor pose string in pose_format's convention, or six controller joint angles (deg) for
   pose_format='joints' with robot='irb2400'.
 Keyword arguments: pose_format, tcp_mm (the nominal TCP in the flange frame, mm; required),
-robot ('irb2400': reachability checked), translations, step_mm, orientations (>= 3), tilt_deg,
-marker, marker_diameter_mm, margin_px, max_facing_deg, sigma_px, robot_sigma_mm,
-robot_sigma_deg (the predicted sigma's noise model), name, capture ('operator', 'handshake',
+robot ('irb2400': reachability checked), translations, step_mm, orientations (>= 3; 12 by
+default, twice the paper's: docs/cli.md), tilt_deg, marker, marker_diameter_mm, margin_px,
+max_facing_deg, sigma_px, robot_sigma_mm, robot_sigma_deg (the predicted sigma's noise model), name, capture ('operator', 'handshake',
 'socket'), server (HOST:PORT of tcpcal serve, with capture='socket'), speed_mm_s, settle_s (the
 programs). The checks and their messages are the CLI's (pipeline/calibration_program.h), with
 the argument names.
@@ -226,8 +226,9 @@ void BindController(py::module_& m) {
         py::arg("seed") = PivotCalibrationOptions{}.seed, py::arg("ransac") = true);
   m.def("plan", &PlanCall, kPlanDoc, py::arg("rig"), py::arg("start"), py::kw_only(),
         py::arg("pose_format") = "abb", py::arg("tcp_mm"), py::arg("robot") = py::none(),
-        py::arg("translations") = 6, py::arg("step_mm") = 15.0, py::arg("orientations") = 6,
-        py::arg("tilt_deg") = 25.0, py::arg("marker") = "disk", py::arg("marker_diameter_mm") = 0.0,
+        py::arg("translations") = 6, py::arg("step_mm") = 15.0,
+        py::arg("orientations") = kDefaultPlannedOrientations, py::arg("tilt_deg") = 25.0,
+        py::arg("marker") = "disk", py::arg("marker_diameter_mm") = 0.0,
         py::arg("margin_px") = 20.0, py::arg("max_facing_deg") = 60.0, py::arg("sigma_px") = 0.1,
         py::arg("robot_sigma_mm") = kDefaultRobotSigmaMm,
         py::arg("robot_sigma_deg") = kDefaultRobotSigmaDeg, py::arg("name") = "tcpcal_calib",

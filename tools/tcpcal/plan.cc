@@ -37,7 +37,7 @@ struct PlanCliOptions {
   std::string robot;
   int translations = 6;
   double step_mm = 15.0;
-  int orientations = 6;
+  int orientations = kDefaultPlannedOrientations;
   double tilt_deg = 25.0;
   std::string marker = "disk";
   double marker_diameter_mm = 0.0;  // 0: 6 mm disk, 10 mm sphere
@@ -229,7 +229,9 @@ void RegisterPlan(CLI::App& app, RunFn& run) {
   cmd->add_option("--translations", o->translations, "number of pure translations N")
       ->capture_default_str();
   cmd->add_option("--step-mm", o->step_mm, "translation step S, mm")->capture_default_str();
-  cmd->add_option("--orientations", o->orientations, "number of tilts M (>= 3)")
+  cmd->add_option("--orientations", o->orientations,
+                  "number of tilts M (>= 3; 6 is the paper's design, 12 let the misfit test see a "
+                  "robot's kinematic error)")
       ->capture_default_str();
   cmd->add_option("--tilt-deg", o->tilt_deg, "tilt angle A, deg")->capture_default_str();
   cmd->add_option("--marker", o->marker, "target on the tool tip: disk or sphere")

@@ -66,7 +66,7 @@ TEST(ServeCli, PlanWritesSocketClients) {
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   const std::string rapid = ReadAll(dir / "plan" / "tcpcal_calib.mod");
   EXPECT_NE(rapid.find("SocketConnect tcpcal_socket, \"10.1.2.3\", 50711;"), std::string::npos);
-  EXPECT_NE(rapid.find("SocketSend tcpcal_socket \\Str:=\"HELLO 12 abb\\0A\";"), std::string::npos);
+  EXPECT_NE(rapid.find("SocketSend tcpcal_socket \\Str:=\"HELLO 18 abb\\0A\";"), std::string::npos);
   const std::string ur = ReadAll(dir / "plan" / "tcpcal_calib.script");
   EXPECT_NE(ur.find("socket_open(\"10.1.2.3\", 50711, \"tcpcal\")"), std::string::npos);
   r = Tcpcal(plan + " --server 10.1.2.3:50711");

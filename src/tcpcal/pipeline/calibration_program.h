@@ -54,21 +54,29 @@ std::vector<ProgramConcern> ReviewCalibrationProgram(const StereoRig& rig,
                                                      const CalibrationProgram& program,
                                                      const ToolTarget& marker);
 
+// The tilts a calibration plans by default: twice the paper's six. The TCP needs three, the
+// paper used six; twelve make the fit absorb less of a robot's kinematic error, so that the
+// misfit test tells a 0.1 mm / 0.01 deg per-joint error from the noise in about 96 % of simulated
+// arms instead of 90 % (BENCHMARKS.md, "The design decides the misfit test's power"), at six
+// more stops. `--orientations 6` plans the paper's design.
+inline constexpr int kDefaultPlannedOrientations = 12;
+
 // `tcpcal plan`'s settings as a user gives them (mm, degrees, counts, names; the flags of the CLI
 // and the keyword arguments of tcpcal.plan), checked and turned into the options above by the
 // To* functions below: every bad value is an InputError naming its field as the caller calls it
 // (util/field_name.h), so the library's CHECKs never fire on user input.
 struct CalibrationProgramRequest {
-  int translations = 6;         // pure translations, >= 0
-  double step_mm = 15.0;        // their step, > 0
-  int orientations = 6;         // tilts, >= 3 (1 or 2 leave the TCP along their axis undetermined)
-  double tilt_deg = 25.0;       // in (0, 90)
-  std::vector<double> tcp_mm;   // the nominal TCP in the flange frame, X, Y, Z mm, finite
-  std::string marker = "disk";  // disk or sphere
-  double marker_diameter_mm = 0.0;                 // >= 0; 0: 6 mm for a disk, 10 mm for a sphere
-  double margin_px = 20.0;                         // >= 0
-  double max_facing_deg = 60.0;                    // in (0, 90]
-  double sigma_px = 0.1;                           // > 0, the predicted sigma's noise model
+  int translations = 6;   // pure translations, >= 0
+  double step_mm = 15.0;  // their step, > 0
+  // tilts, >= 3 (1 or 2 leave the TCP along their axis undetermined)
+  int orientations = kDefaultPlannedOrientations;
+  double tilt_deg = 25.0;           // in (0, 90)
+  std::vector<double> tcp_mm;       // the nominal TCP in the flange frame, X, Y, Z mm, finite
+  std::string marker = "disk";      // disk or sphere
+  double marker_diameter_mm = 0.0;  // >= 0; 0: 6 mm for a disk, 10 mm for a sphere
+  double margin_px = 20.0;          // >= 0
+  double max_facing_deg = 60.0;     // in (0, 90]
+  double sigma_px = 0.1;            // > 0, the predicted sigma's noise model
   double robot_sigma_mm = kDefaultRobotSigmaMm;    // >= 0
   double robot_sigma_deg = kDefaultRobotSigmaDeg;  // >= 0
   // A check or re-calibration against a stored cell (cell.json): sensor_from_base is known and

@@ -46,7 +46,7 @@ TEST(CalibrationProgramRequestTest, ConvertsUnitsAndTheServer) {
   EXPECT_EQ(program.server_port, 50711);
   EXPECT_EQ(program.header_comments, std::vector<std::string>{"a header"});
   EXPECT_EQ(CalibrationProgramHeader(r, "paper-2015"),
-            "6 translations of 15.000 mm, 6 tilts of 25.000 deg about the nominal TCP "
+            "6 translations of 15.000 mm, 12 tilts of 25.000 deg about the nominal TCP "
             "[0.000,0.000,165.000] mm; rig paper-2015");
 }
 

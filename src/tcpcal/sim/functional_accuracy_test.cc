@@ -9,6 +9,7 @@
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/simulation_request.h"
 #include "tcpcal/sim/testing/ik_tolerance.h"
+#include "tcpcal/sim/testing/kinematic_errors.h"
 #include "tcpcal/sim/testing/simulate_or_die.h"
 #include "tcpcal/util/units.h"
 
@@ -123,10 +124,7 @@ CalibratedRun CalibrateSimulatedRobot(std::uint64_t seed, double length_mm, doub
   SimulationOptions o;
   o.seed = seed;
   o.render_images = false;
-  o.kinematic_errors = length_mm > 0.0;
-  o.kinematic_error_sizes.length_sigma_mm = length_mm;
-  o.kinematic_error_sizes.twist_sigma_rad = angle_deg * kDegToRad;
-  o.kinematic_error_sizes.joint_zero_sigma_rad = angle_deg * kDegToRad;
+  testing::SetKinematicErrors(length_mm, angle_deg, &o);
   const SimulatedDataset ds = SimulateOrDie(o);
   std::mt19937_64 rng(seed + 77);
   const std::vector<PixelSample> pixels = MeasuredCentres(ds, kCentreSigmaPx, rng);
