@@ -206,7 +206,12 @@ Trial RunTrial(const Setting& setting, const Design& design, std::uint64_t seed)
     std::mt19937_64 frame_rng(seed * 31337 + 7);
     const StatusOr<ToolFrameEstimate> frame = EstimateToolFrame(
         ds->cell.rig, ds->cell.markers, MeasuredTargets(*ds, kCentreSigmaPx, frame_rng), noise);
-    if (frame.ok()) t.estimate[kToolFrameRow] = AsTcpEstimate(*frame);
+    if (frame.ok()) {
+      t.estimate[kToolFrameRow] = AsTcpEstimate(*frame);
+    } else {
+      std::fprintf(stderr, "seed %llu: tool frame: %s\n", static_cast<unsigned long long>(seed),
+                   frame.status().ToString().c_str());
+    }
   }
   for (int m = 0; m < 4; ++m) {
     if (!t.estimate[m]) continue;

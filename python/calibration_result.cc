@@ -156,6 +156,10 @@ void BindCalibrationResult(py::module_& m) {
           "sqrt(chi2/dof) when the residuals exceed the noise model (covariance inflated), "
           "else 0")
       .def_property_readonly(
+          "misfit_trend_share", [](const C& c) { return c.estimate.misfit_trend_share; },
+          "with the misfit (ml): the share of it that grows with the pose's rotation, as a "
+          "robot's kinematic error does (0 to 1); else 0")
+      .def_property_readonly(
           "residuals", [](const C& c) { return c.estimate.residuals; },
           "one PoseResidual per pose, in input order")
       .def_property_readonly(

@@ -193,6 +193,7 @@ int Finish(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
   const std::optional<QualityGateResult> gate = Gate(cli, e);
   const MisfitVerdict misfit = JudgeRunMisfit(run, cli);
   const bool gross = misfit.level == MisfitLevel::kGross;
+  if (!misfit.far_off_kinematics.empty()) warnings.push_back(misfit.far_off_kinematics);
   const std::optional<ToolFrameView> frame = FrameView(run, cli);
   const ToolDataOptions tool_options = ToToolDataOptions(cli.tool);
   const Rigid3 flange_from_tool =

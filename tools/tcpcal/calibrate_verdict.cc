@@ -81,14 +81,16 @@ nlohmann::ordered_json MisfitJson(const MisfitVerdict& v, const CalibrationRun& 
           {"gross_limit", v.gross_limit},
           {"rms", v.rms},
           {"unit", v.unit},
+          {"rotation_trend_share", v.rotation_trend_share},
+          {"rotation_trend_share_probability", v.rotation_trend_share_probability},
           {"causes", causes}};
 }
 
 std::string GrossMisfitLine(const MisfitVerdict& v) {
   return "the residuals are " + FormatSignificant(v.factor, 3) +
          " times the noise model (sqrt(chi2/dof); RMS " + FormatFixed(v.rms, 4) + " " + v.unit +
-         "), beyond the gross-misfit limit " + FormatFixed(v.gross_limit, 0) +
-         ", more than a robot's kinematic error gives: the result is wrong";
+         "), beyond the gross-misfit limit " + FormatFixed(v.gross_limit, 0) + ", and " +
+         v.not_kinematic + ": the result is wrong";
 }
 
 std::string MisfitCausesText(const MisfitVerdict& v, const CalibrationRun& run) {

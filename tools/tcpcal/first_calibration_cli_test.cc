@@ -109,6 +109,12 @@ TEST(CliFirstCalibration, QuaternionWrittenXyzwIsAGrossMisfitThatNamesTheFormat)
             tool.at("misfit").at("gross_limit").get<double>());
   ASSERT_FALSE(tool.at("misfit").at("causes").empty());
   EXPECT_EQ(tool.at("misfit").at("causes")[0].at("pose_format"), "abb-xyzw");
+  // Turned the wrong way, every tilt misfits with its rotation as a kinematic error would: only
+  // the reading that fits tells them apart.
+  EXPECT_GT(tool.at("misfit").at("rotation_trend_share").get<double>(), 0.9);
+  EXPECT_NE(r.out.find("and another reading of the pose file fits better: the result is wrong"),
+            std::string::npos)
+      << Describe(r);
 
   // The fix it names works: the same folder read as x, y, z, w calibrates near the truth.
   const Result fixed = Tcpcal("calibrate " + dir.string() + " --pose-format abb-xyzw --out " +
@@ -158,6 +164,51 @@ TEST(CliFirstCalibration, ModerateKinematicErrorStaysBelowTheGrossLimit) {
   EXPECT_LT(j.at("misfit").at("factor").get<double>(),
             j.at("misfit").at("gross_limit").get<double>());
   EXPECT_TRUE(j.at("misfit").at("causes").empty());
+}
+
+TEST(CliFirstCalibration, AnArmFarOffItsKinematicModelKeepsItsResultBeyondTheGrossLimit) {
+  // 1 mm / 0.1 deg per joint parameter (an arm never calibrated), twelve tilts: the residuals
+  // are 34 x the noise model, beyond the gross limit, but they follow the pose's rotation.
+  const fs::path dir =
+      SimulatedDataset("fc_kinematic_1.0",
+                       "--seed 9 --orientations 12 --kinematic-errors --kinematic-error-mm 1 "
+                       "--kinematic-error-deg 0.1");
+  const Result r = Tcpcal("calibrate " + dir.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "ok");
+  const nlohmann::json& misfit = j.at("misfit");
+  EXPECT_EQ(misfit.at("level"), "moderate") << misfit.dump();
+  EXPECT_GT(misfit.at("factor").get<double>(), misfit.at("gross_limit").get<double>());
+  EXPECT_GT(misfit.at("rotation_trend_share").get<double>(), 0.5);
+  EXPECT_LT(misfit.at("rotation_trend_share_probability").get<double>(), 1e-3);
+  bool noted = false;
+  for (const auto& w : j.at("warnings"))
+    noted = noted || w.get<std::string>().find("the robot's kinematic model is far off") !=
+                         std::string::npos;
+  EXPECT_TRUE(noted) << j.at("warnings").dump();
+  // The sigma says the wander, not the noise model.
+  EXPECT_GT(j.at("tcp_95_radius_mm").get<double>(), 1.0);
+}
+
+TEST(CliFirstCalibration, ARigFileOffIsGrossBecauseTheMisfitDoesNotFollowTheRotation) {
+  // The right camera's principal point 40 px off its calibration: the residuals are about 50 x
+  // the noise model and almost none of it grows with the pose's rotation.
+  const fs::path dir = CopyOfPaperCell("fc_rig_off");
+  std::string rig = ReadAll(dir / "rig.yaml");
+  const std::string cx = "6.3595716900000002e+02";
+  ASSERT_NE(rig.find(cx), std::string::npos);
+  rig.replace(rig.find(cx), cx.size(), "6.7595716900000002e+02");
+  WriteAll(dir / "rig.yaml", rig);
+  const Result r = Tcpcal("calibrate " + dir.string() + " --out " + (dir / "tool.json").string());
+  EXPECT_EQ(r.exit_code, 1) << Describe(r);
+  EXPECT_NE(r.out.find("), where a robot's kinematic error concentrates it: the result is wrong"),
+            std::string::npos)
+      << Describe(r);
+  EXPECT_NE(r.out.find("the rig file is not this rig's"), std::string::npos) << Describe(r);
+  const nlohmann::json tool = ReadJson(dir / "tool.json");
+  EXPECT_EQ(tool.at("misfit").at("level"), "gross");
+  EXPECT_LT(tool.at("misfit").at("rotation_trend_share").get<double>(), 0.05);
 }
 
 TEST(CliFirstCalibration, CleanDataAreConsistent) {

@@ -363,6 +363,8 @@ StatusOr<TcpEstimate> RunMl(const Traits& traits,
   estimate.misfit_factor = outcome.misfit_factor;
   if (outcome.covariance_scale != 1.0) estimate.SetCovariance(*cov * outcome.covariance_scale);
   estimate.predicted_wander_mm = outcome.predicted_wander_mm;
+  estimate.misfit_trend_share = outcome.rotation_trend_share;
+  estimate.misfit_trend_share_probability = outcome.rotation_trend_share_probability;
   if (!outcome.warning.empty()) estimate.warnings.push_back(outcome.warning);
   return estimate;
 }

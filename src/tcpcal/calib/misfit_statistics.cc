@@ -46,6 +46,24 @@ std::string DescribeMisfit(const MisfitTest& test) {
   return s;
 }
 
+// The likely causes of a failed test, by the misfit's shape: when its share in the rotation
+// trend is beyond what a misfit without structure reaches (kTrendShareProbability), a kinematic
+// error first; else the rig file joins the causes, since its errors do not turn with the pose.
+std::string MisfitCauses(const RotationTrendScore& trend) {
+  if (trend.dof > 0 && trend.ShareProbability() <= kTrendShareProbability)
+    return "the robot's kinematic model is off (its error is systematic: the residuals grow with "
+           "the pose's rotation), or the noise model (pixel noise, robot repeatability) is set "
+           "too low";
+  return "the robot's kinematic model is off, the noise model (pixel noise, robot "
+         "repeatability) is set too low, or the rig file does not match the cameras (" +
+         (trend.dof > 0 ? FormatSignificant(100.0 * trend.Share(), 2) +
+                              " % of the 3-D misfit grows with the pose's rotation, as a misfit "
+                              "without structure puts there with probability " +
+                              FormatSignificant(trend.ShareProbability(), 2)
+                        : std::string("no rotation to tell them by")) +
+         ")";
+}
+
 }  // namespace
 
 void MisfitTestOptions::Check() const { TCPCAL_CHECK(significance > 0.0 && significance < 0.5); }
@@ -99,7 +117,14 @@ RotationTrendScore ScoreRotationTrend(const std::vector<PointSample>& points, co
   // A design with no residual dof left besides the alternative's tests nothing.
   if (score.dof >= 3 * n - num_params) return RotationTrendScore{};
   score.p_value = 1.0 - ChiSquareCdf(score.chi2, score.dof);
+  score.residual_chi2 = pr.squaredNorm();
+  score.residual_dof = 3 * n - num_params;
   return score;
+}
+
+double RotationTrendScore::ShareProbability() const {
+  if (dof <= 0 || dof >= residual_dof || !(residual_chi2 > 0.0)) return 1.0;
+  return ChiSquareShareProbability(std::clamp(Share(), 0.0, 1.0), dof, residual_dof);
 }
 
 MisfitTest TestMisfit(double chi2, int dof, const std::vector<PointSample>& points,
@@ -206,9 +231,7 @@ MisfitOutcome OutcomeOfMisfitTest(const MisfitTest& test,
     outcome.warning = std::string(kResidualsExceedNoiseModel) + " by a factor " +
                       FormatSignificant(factor) + " (" + DescribeMisfit(test) + "; test at " +
                       FormatSignificant(100.0 * test.significance) +
-                      " %): the robot's kinematic model is off (its error is systematic: the "
-                      "residuals grow with the pose's rotation), or the noise model (pixel noise, "
-                      "robot repeatability) is set too low";
+                      " %): " + MisfitCauses(test.rotation_trend);
     if (inflate) {
       outcome.covariance_scale = std::max(ratio, 1.0);
       outcome.warning +=
@@ -243,6 +266,10 @@ MisfitOutcome TestFinalFit(double chi2, int dof, const std::vector<PointSample>&
     with_rejected = ScoreRotationTrend(PointsOfUsedPoses(points, ids, tested), at,
                                        sensor_from_base_fixed, noise);
   MisfitOutcome outcome = OutcomeOfMisfitTest(test, with_rejected, not_gross, inflate);
+  if (outcome.misfit_factor > 0.0) {
+    outcome.rotation_trend_share = test.rotation_trend.Share();
+    outcome.rotation_trend_share_probability = test.rotation_trend.ShareProbability();
+  }
   if (outcome.misfit_factor > 0.0 && !used_points.empty()) {
     outcome.predicted_wander_mm =
         PredictTipWanderMm(used_points, at.sensor_from_base, at.tcp_in_flange);

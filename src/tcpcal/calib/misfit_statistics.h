@@ -37,6 +37,10 @@ namespace tcpcal {
 // for).
 inline constexpr double kMisfitProbability = 1e-2;
 inline constexpr const char* kResidualsExceedNoiseModel = "the residuals exceed the noise model";
+// A misfit whose share in the rotation trend a misfit without structure reaches with at most
+// this probability (RotationTrendScore::ShareProbability) has a robot's kinematic error's shape
+// (docs/solvers.md, "The misfit scale"; pipeline/misfit_verdict.h uses the same probability).
+inline constexpr double kTrendShareProbability = 1e-3;
 
 struct MisfitTestOptions {
   // The probability that the test fails for data the noise model describes, in (0, 0.5); each
@@ -50,6 +54,15 @@ struct RotationTrendScore {
   double chi2 = 0.0;  // S above
   int dof = 0;        // rank(P K); 0 when the poses do not turn (no test)
   double p_value = 1.0;
+  double residual_chi2 = 0.0;  // |P r|^2: the points' misfit the fit leaves, S's upper bound
+  int residual_dof = 0;        // the directions it lies in: 3 per point less the free parameters
+  // S / |P r|^2, in [0, 1]: the share of that misfit the trend explains (0 without a test). A
+  // robot's kinematic error puts most of it there; a slip in the data (a wrong rig file, poses
+  // and images of different runs) does not.
+  double Share() const { return dof > 0 && residual_chi2 > 0.0 ? chi2 / residual_chi2 : 0.0; }
+  // How often a misfit without structure, spread evenly over the residual_dof directions, puts
+  // at least Share() into the trend's dof of them (ChiSquareShareProbability); 1 without a test.
+  double ShareProbability() const;
 };
 
 // The score test above on the points of the used poses at `at`, each whitened by its own
@@ -118,6 +131,10 @@ struct MisfitOutcome {
   // When flagged (TestFinalFit): the tip wander the fit predicts, PredictTipWanderMm of the used
   // poses' points, mm; its clause (DescribePredictedWander) ends the warning.
   std::optional<double> predicted_wander_mm;
+  // When flagged: RotationTrendScore::Share() and ShareProbability() over the used poses
+  // (TcpEstimate::misfit_trend_share and misfit_trend_share_probability).
+  double rotation_trend_share = 0.0;
+  double rotation_trend_share_probability = 1.0;
 };
 
 // The outcome on the final test. `with_rejected`: the rotation trend over the used poses and

@@ -93,6 +93,29 @@ TEST(RotationTrend, APlantedTrendIsFoundAndASkewOneIsMostlyAbsorbed) {
   EXPECT_LT(skew.chi2, 0.1 * planted.chi2);
 }
 
+TEST(RotationTrend, ItsShareIsNearOneForAPlantedTrendAndSmallForAnErrorOfTheTranslations) {
+  // The planted trend is the whole misfit, far beyond what a misfit without structure puts
+  // there. Points of the pure translations 0.1 mm off in alternate directions (a measurement
+  // error, not the robot's) do not turn with the pose: little of that misfit is in the trend.
+  const RotationTrendScore planted = ScoreRotationTrend(
+      Design(0.1 * Eigen::Matrix3d::Identity()), {kSensorFromBase, kTcpMm}, false, TrendNoise());
+  EXPECT_GT(planted.Share(), 0.99);
+  EXPECT_LE(planted.chi2, planted.residual_chi2 * (1.0 + 1e-12));
+  EXPECT_EQ(planted.residual_dof, 36 - 9);
+  EXPECT_LT(planted.ShareProbability(), 1e-6);
+  std::vector<PointSample> bumped = Design(Eigen::Matrix3d::Zero());
+  for (int k = 0; k < 6; ++k) bumped[k].p_in_sensor.x() += k % 2 == 0 ? 0.1 : -0.1;
+  const RotationTrendScore bump =
+      ScoreRotationTrend(bumped, {kSensorFromBase, kTcpMm}, false, TrendNoise());
+  EXPECT_GT(bump.residual_chi2, 10.0);
+  EXPECT_LT(bump.Share(), 0.1) << bump.chi2 << " of " << bump.residual_chi2;
+  EXPECT_GT(bump.ShareProbability(), 0.1);
+  // Exact data: no misfit, no share.
+  const RotationTrendScore exact = ScoreRotationTrend(
+      Design(Eigen::Matrix3d::Zero()), {kSensorFromBase, kTcpMm}, false, TrendNoise());
+  EXPECT_NEAR(exact.Share(), 0.0, 1e-6);
+}
+
 TEST(RotationTrend, PureTranslationsHaveNoTest) {
   std::vector<PointSample> translations = Design(Eigen::Matrix3d::Zero());
   translations.resize(6);

@@ -65,6 +65,14 @@ struct TcpEstimate {
   // TCP, the RMS 3-D fit residual over the used poses (calib/tip_wander.h PredictTipWanderMm),
   // mm; nullopt when the residuals fit the noise model.
   std::optional<double> predicted_wander_mm;
+  // With the misfit test failed (`ml`, the tool frame): the share of the used poses' 3-D misfit
+  // (their points' whitened residual left by the fit) that grows with the pose's rotation as a
+  // robot's kinematic error does, in [0, 1] (RotationTrendScore, misfit_statistics.h); 0
+  // otherwise. It tells a kinematic error from a slip in the data (pipeline/misfit_verdict.h).
+  double misfit_trend_share = 0.0;
+  // How often a misfit without structure puts that share there by chance
+  // (RotationTrendScore::ShareProbability); 1 when the misfit test passed or has no trend.
+  double misfit_trend_share_probability = 1.0;
   std::vector<PoseResidual> residuals;      // every pose, in input order
   std::vector<std::string> poses_used;      // ids
   std::vector<std::string> rejected_poses;  // ids, in order of rejection

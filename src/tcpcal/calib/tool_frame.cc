@@ -174,6 +174,23 @@ void Record(const ToolTarget& target, const std::vector<PointSample>& points,
   }
 }
 
+// Why fewer than two targets have a place on the flange: none of the others was seen, or each
+// one seen was left out by the consensus (its reason).
+std::string WhyTooFewPlaced(const std::vector<ToolTarget>& targets,
+                            const std::vector<TargetSightings>& sightings,
+                            const std::vector<TargetConsensus>& consensus) {
+  std::string left_out;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    if (consensus[k].placed || sightings[k].points.empty()) continue;
+    left_out +=
+        (left_out.empty() ? "" : "; ") + ("target " + targets[k].id + ": ") + consensus[k].why_not;
+  }
+  if (left_out.empty())
+    return "only one of the targets was seen: the tool frame needs at least two";
+  return "only one of the targets has a place on the flange (" + left_out +
+         "): the tool frame needs at least two";
+}
+
 // The samples without the excluded sightings, and without a pose left with none.
 std::vector<ToolPixelSample> WithoutSightings(const std::vector<ToolPixelSample>& samples,
                                               const SightingExclusions& exclusions) {
@@ -244,8 +261,7 @@ StatusOr<Params> Initialise(const StereoRig& rig, const std::vector<ToolTarget>&
     in_tool.push_back(targets[k].p_in_tool);
     in_flange.push_back(consensus[k].p_in_flange);
   }
-  if (in_tool.size() < 2)
-    return Degenerate("only one of the targets was seen: the tool frame needs at least two");
+  if (in_tool.size() < 2) return Degenerate(WhyTooFewPlaced(targets, sightings, consensus));
   if (observability == ToolFrameObservability::kFull && in_tool.size() >= 3) {
     // The rigid fit (Kabsch; Umeyama without scale): the rotation nearest the cross-covariance
     // of the centred point sets, then the translation that matches the centroids.
@@ -423,6 +439,8 @@ void AddFrameMisfitOutcome(const std::vector<ToolTarget>& targets, const Referen
   if (outcome.covariance_scale != 1.0)
     out->SetCovariance(out->covariance * outcome.covariance_scale);
   out->predicted_wander_mm = outcome.predicted_wander_mm;
+  out->misfit_trend_share = outcome.rotation_trend_share;
+  out->misfit_trend_share_probability = outcome.rotation_trend_share_probability;
   if (outcome.warning.empty()) return;
   std::string warning = outcome.warning;
   if (outcome.predicted_wander_mm && targets[reference.index].p_in_tool.norm() > 0.0)
@@ -608,6 +626,8 @@ TcpEstimate AsTcpEstimate(const ToolFrameEstimate& f) {
   e.warnings = f.warnings;
   e.misfit_factor = f.misfit_factor;
   e.predicted_wander_mm = f.predicted_wander_mm;
+  e.misfit_trend_share = f.misfit_trend_share;
+  e.misfit_trend_share_probability = f.misfit_trend_share_probability;
   return e;
 }
 

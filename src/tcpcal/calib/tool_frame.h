@@ -121,6 +121,10 @@ struct ToolFrameEstimate {
   // With the misfit test failed: the RMS 3-D fit residual of the reference target over the
   // used poses (PredictTipWanderMm), mm, the tip wander the fit predicts.
   std::optional<double> predicted_wander_mm;
+  // With the misfit test failed: the share of the reference target's 3-D misfit that follows the
+  // pose's rotation; as TcpEstimate's.
+  double misfit_trend_share = 0.0;
+  double misfit_trend_share_probability = 1.0;
 
   // Sets covariance and everything derived from it (the TCP's sigma and 95 % radius, the axes'
   // sigmas), for observability and axis_in_tool as set.

@@ -148,6 +148,30 @@ std::vector<MisfitCause> EvidenceCauses(const TcpEstimate& e, const std::vector<
   return causes;
 }
 
+// "81 % of the misfit grows with the pose's rotation (a misfit without structure puts that much
+// there with probability 1.1e-12)".
+std::string DescribeTrendShare(const MisfitVerdict& v) {
+  return FormatSignificant(100.0 * v.rotation_trend_share, 2) +
+         " % of the misfit grows with the pose's rotation (a misfit without structure puts that "
+         "much there with probability " +
+         FormatSignificant(v.rotation_trend_share_probability, 2) + ")";
+}
+
+// The note on a misfit beyond the gross limit that has a robot's kinematic error's shape.
+std::string FarOffKinematicsNote(const MisfitVerdict& v) {
+  return "the residuals are " + FormatSignificant(v.factor, 3) +
+         " times the noise model, beyond the gross-misfit limit " +
+         FormatSignificant(kGrossMisfitFactor) +
+         ", but no other reading of the pose file fits better and " + DescribeTrendShare(v) +
+         ", as a robot's kinematic error does: the robot's kinematic model is far off (an arm "
+         "never calibrated, or after a crash: about 1 mm / 0.1 deg per joint parameter). The TCP "
+         "is the one that compensates it near these poses, its sigmas are inflated to the "
+         "scatter, and the predicted wander is what the controller will do: measure it with "
+         "tcpcal verify. If the arm's kinematics are known good, the data are wrong instead: the "
+         "poses' rotations in a convention other than the declared one, poses and images of "
+         "different runs, or the wrong rig file";
+}
+
 }  // namespace
 
 const char* MisfitLevelName(MisfitLevel level) {
@@ -172,9 +196,28 @@ MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& input
   const bool exceeds = estimate.misfit_factor > 0.0 ||
                        ChiSquareCdf(estimate.chi2, estimate.dof) > 1.0 - 0.5 * kMisfitProbability;
   if (!exceeds) return v;
-  v.level = v.factor > kGrossMisfitFactor ? MisfitLevel::kGross : MisfitLevel::kModerate;
-  if (v.level != MisfitLevel::kGross) return v;
+  v.rotation_trend_share = estimate.misfit_trend_share;
+  v.rotation_trend_share_probability = estimate.misfit_trend_share_probability;
+  v.level = MisfitLevel::kModerate;
+  if (v.factor <= kGrossMisfitFactor) return v;
   v.causes = BetterPoseReadings(inputs);
+  const bool has_trend = estimate.misfit_trend_share > 0.0;
+  if (v.causes.empty() && has_trend &&
+      v.rotation_trend_share_probability <= kKinematicShareProbability) {
+    v.far_off_kinematics = FarOffKinematicsNote(v);
+    return v;
+  }
+  v.level = MisfitLevel::kGross;
+  if (!v.causes.empty()) {
+    v.not_kinematic = "another reading of the pose file fits better";
+  } else if (has_trend) {
+    v.not_kinematic = "only " + DescribeTrendShare(v) +
+                      ", where a robot's kinematic error "
+                      "concentrates it";
+  } else {
+    v.not_kinematic =
+        "this method cannot tell it from a robot's kinematic error (ml's misfit test can)";
+  }
   std::vector<MisfitCause> evidence;
   if (inputs.pixels != nullptr && inputs.rig != nullptr) {
     evidence = EvidenceCauses(estimate, *inputs.pixels, v.unit);

@@ -8,15 +8,21 @@
 //   moderate    beyond it, f <= kGrossMisfitFactor: what a robot's kinematic error over the
 //               calibration's small workspace, or an optimistic noise model, gives. The solver's
 //               warning names the factor and (ml) inflates the sigmas by it; the result stands.
-//   gross       f > kGrossMisfitFactor: beyond any kinematic error of a working robot; the
-//               result is marked failed (the CLI exits 1) with the likely causes ranked, the
-//               other plausible readings of the pose file tried first (dataset/pose_reading.h).
+//   gross       f > kGrossMisfitFactor and not a robot's kinematic error: another reading of
+//               the pose file fits better (dataset/pose_reading.h), or the misfit does not
+//               follow the pose's rotation (its share there no larger than a misfit without
+//               structure puts by chance at kKinematicShareProbability, or no trend statistic:
+//               methods other than `ml`). The
+//               result is marked failed (the CLI exits 1) with the likely causes ranked.
+//               Beyond the limit but following the rotation, with no better reading, the misfit
+//               is an arm whose kinematic model is far off: moderate, with a note that says so.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "tcpcal/calib/misfit_statistics.h"
 #include "tcpcal/calib/tcp_estimate.h"
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
@@ -24,12 +30,21 @@
 
 namespace tcpcal {
 
-// Above this f the misfit is gross. Measured on the simulated paper-2015 cell with the default
-// noise model (robot repeatability 0.02 mm / 0.002 deg; docs/solvers.md, seeds 1-8): clean data
-// f = 0.9-1.0; kinematic errors of 0.3 mm / 0.03 deg per joint parameter (about an uncalibrated
-// arm's) f = 2.4-4.3, of 1 mm / 0.1 deg f = 4.5-20; the quaternions written x, y, z, w f = 46
-// (14.6 px RMS, seeds 1-5).
+// Above this f the misfit is gross unless a robot's kinematic error explains it. Measured on the
+// simulated paper-2015 cell with the default noise model (robot repeatability 0.02 mm /
+// 0.002 deg; docs/solvers.md, "The misfit scale"): clean data f = 0.9-1.0; kinematic errors of
+// 0.3 mm / 0.03 deg per joint parameter f up to 12, of 1 mm / 0.1 deg (an arm never calibrated)
+// median 13-14 and up to 41-44, beyond 25 in 5-10 % of arms; the quaternions written x, y, z, w
+// f = 46 (14.6 px RMS, seeds 1-5); a right camera's principal point 20 px off f = 25.
 inline constexpr double kGrossMisfitFactor = 25.0;
+// A misfit beyond kGrossMisfitFactor is a robot's kinematic error, not a slip in the data, when
+// no other reading of the pose file fits better and the share of it that follows the pose's
+// rotation (TcpEstimate::misfit_trend_share) is one a misfit without structure reaches with at
+// most this probability (misfit_trend_share_probability). Measured among the arms beyond the
+// limit at 1 mm / 0.1 deg (docs/solvers.md, "The misfit scale"): shares 0.65-0.90 with 12 tilts of
+// 25 deg, 0.70-0.92 with the paper's 6, 0.41-0.93 with 12 of 40 deg; a rig file off (a principal
+// point 20-40 px or a focal length 2 % off): at most 0.014.
+inline constexpr double kKinematicShareProbability = kTrendShareProbability;
 // Another reading of the pose file is named as the cause when its RMS residual is at least this
 // many times smaller than the declared reading's (both fitted by the linear method on every pose).
 inline constexpr double kReadingImprovementToName = 10.0;
@@ -52,8 +67,19 @@ struct MisfitVerdict {
   double gross_limit = kGrossMisfitFactor;
   double rms = 0.0;         // the fit's RMS residual component
   std::string unit = "px";  // of rms
+  // The share of the misfit that follows the pose's rotation (TcpEstimate::misfit_trend_share);
+  // 0 when the method has no such statistic or the residuals fit; and how often a misfit without
+  // structure puts that much there (1 then).
+  double rotation_trend_share = 0.0;
+  double rotation_trend_share_probability = 1.0;
   // Gross only: the likely causes, most likely first.
   std::vector<MisfitCause> causes;
+  // Gross only: why the misfit is not a robot's kinematic error ("another reading of the pose
+  // file fits better", "only 0.1 % of it follows the pose's rotation ...").
+  std::string not_kinematic;
+  // Moderate beyond the gross limit only: the note that the misfit is an arm whose kinematic
+  // model is far off, what that means for the TCP, and the causes should the arm be known good.
+  std::string far_off_kinematics;
 };
 
 // What the verdict may re-solve: the samples the estimate was fitted to (pixels with their rig,

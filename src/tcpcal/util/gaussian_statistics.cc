@@ -103,7 +103,51 @@ double IntegrateGaussian(double c, double lambda, F&& f) {
   return sum;
 }
 
+// The continued fraction of the regularised incomplete beta I_x(a, b), modified Lentz: converges
+// fast for x < (a + 1) / (a + b + 2).
+double BetaContinuedFraction(double a, double b, double x) {
+  constexpr double kTiny = 1e-300;
+  constexpr double kEpsilon = 1e-15;
+  double c = 1.0;
+  double d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::abs(d) < kTiny) d = kTiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 300; ++m) {
+    const double m2 = 2.0 * m;
+    // The even step, then the odd one.
+    for (const double term : {m * (b - m) * x / ((a + m2 - 1.0) * (a + m2)),
+                              -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0))}) {
+      d = 1.0 + term * d;
+      if (std::abs(d) < kTiny) d = kTiny;
+      c = 1.0 + term / c;
+      if (std::abs(c) < kTiny) c = kTiny;
+      d = 1.0 / d;
+      h *= d * c;
+      if (std::abs(d * c - 1.0) < kEpsilon && term < 0.0) return h;
+    }
+  }
+  return h;
+}
+
+// I_x(a, b) = P(X <= x) for X ~ Beta(a, b).
+double RegularisedIncompleteBeta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  if (x < (a + 1.0) / (a + b + 2.0))
+    return std::exp(log_front) * BetaContinuedFraction(a, b, x) / a;
+  return 1.0 - std::exp(log_front) * BetaContinuedFraction(b, a, 1.0 - x) / b;
+}
+
 }  // namespace
+
+double ChiSquareShareProbability(double share, int part, int total) {
+  TCPCAL_CHECK(part > 0 && part < total);
+  TCPCAL_CHECK(share >= 0.0 && share <= 1.0);
+  return 1.0 - RegularisedIncompleteBeta(0.5 * part, 0.5 * (total - part), share);
+}
 
 double ChiSquareCdf(double x, int dof) {
   TCPCAL_CHECK(dof >= 1);

@@ -16,6 +16,14 @@ double ChiSquareCdf(double x, int dof);
 // relative; chi-square(3) at 0.95 is 7.814728.
 double ChiSquareQuantile(double probability, int dof);
 
+// P(S / T >= share) where T is the sum of `total` independent squared standard normals and S
+// the sum of `part` of them (0 < part < total): how often a Gaussian misfit spread evenly over
+// `total` directions puts at least `share` of its chi-square into `part` given ones. S / T ~
+// Beta(part / 2, (total - part) / 2) (e.g. Johnson, Kotz and Balakrishnan, Continuous
+// Univariate Distributions vol. 2, 1995, ch. 25); the regularised incomplete beta function by
+// its continued fraction (Numerical Recipes 3rd ed. section 6.4). share in [0, 1].
+double ChiSquareShareProbability(double share, int part, int total);
+
 // The median of chi-square(dof) for a real dof > 0, by the Wilson-Hilferty approximation
 // dof (1 - 2 / (9 dof))^3 (within 1 % of the exact median for dof >= 1): the scale reference of
 // robust chi-square statistics.

@@ -63,3 +63,43 @@ TEST(ChiSquareMedian, MatchesTheDistribution) {
 
 }  // namespace
 }  // namespace tcpcal
+
+namespace tcpcal {
+namespace {
+
+TEST(ChiSquareShare, ClosedFormsAndKnownValues) {
+  // part 2: Beta(1, b), P(share >= s) = (1 - s)^b; of 4, uniform.
+  for (const double s : {0.0, 0.1, 0.5, 0.9, 1.0}) {
+    EXPECT_NEAR(ChiSquareShareProbability(s, 2, 4), 1.0 - s, 1e-12) << s;
+    EXPECT_NEAR(ChiSquareShareProbability(s, 2, 10), std::pow(1.0 - s, 4), 1e-12) << s;
+  }
+  // Beta(3, 10.5) and Beta(3, 19.5), Beta(4.5, 18) by numerical integration of the density.
+  EXPECT_NEAR(ChiSquareShareProbability(0.5, 6, 27) / 1.47e-2, 1.0, 0.01);
+  EXPECT_NEAR(ChiSquareShareProbability(0.41, 6, 45) / 1.45e-3, 1.0, 0.01);
+  EXPECT_NEAR(ChiSquareShareProbability(0.65, 9, 45) / 4.87e-6, 1.0, 0.01);
+  // Symmetric: Beta(a, a) has its median at one half.
+  EXPECT_NEAR(ChiSquareShareProbability(0.5, 5, 10), 0.5, 1e-12);
+}
+
+TEST(ChiSquareShare, AgreesWithMonteCarlo) {
+  // 20000 draws of 27 squared normals: the frequency of the first 6 holding at least 40 % of
+  // the sum, within 4 binomial sigmas of the probability.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  const int draws = 20000;
+  int beyond = 0;
+  for (int i = 0; i < draws; ++i) {
+    double part = 0.0, total = 0.0;
+    for (int k = 0; k < 27; ++k) {
+      const double z2 = std::pow(normal(rng), 2);
+      total += z2;
+      if (k < 6) part += z2;
+    }
+    beyond += part >= 0.4 * total ? 1 : 0;
+  }
+  const double p = ChiSquareShareProbability(0.4, 6, 27);
+  EXPECT_NEAR(static_cast<double>(beyond) / draws, p, 4.0 * std::sqrt(p * (1.0 - p) / draws));
+}
+
+}  // namespace
+}  // namespace tcpcal
