@@ -26,6 +26,7 @@
 #include "tcpcal/calib/measurement_model.h"
 #include "tcpcal/calib/tool_frame.h"
 #include "tcpcal/pipeline/calibration_methods.h"
+#include "tcpcal/pipeline/misfit_verdict.h"
 #include "tcpcal/robot/robot_error.h"
 #include "tcpcal/sim/functional_accuracy.h"
 #include "tcpcal/sim/simulation.h"
@@ -139,6 +140,38 @@ std::vector<ToolPixelSample> MeasuredTargets(const SimulatedDataset& ds, double 
     samples.push_back(std::move(s));
   }
   return samples;
+}
+
+// One row of the misfit-scale table: estimate m of every trial judged by JudgeMisfit.
+std::string MisfitScaleRow(const std::string& setting, const char* name,
+                           const std::vector<Trial>& all, int m) {
+  std::vector<double> factors;
+  int beyond = 0, kept = 0;
+  double min_share = 1.0, max_share = 0.0;
+  for (const Trial& t : all) {
+    if (!t.estimate[m] || t.estimate[m]->misfit_factor <= 0.0) continue;
+    const MisfitVerdict v = JudgeMisfit(*t.estimate[m], MisfitInputs{});
+    factors.push_back(v.factor);
+    if (v.factor <= kGrossMisfitFactor) continue;
+    ++beyond;
+    kept += v.level == MisfitLevel::kModerate ? 1 : 0;
+    min_share = std::min(min_share, v.rotation_trend_share);
+    max_share = std::max(max_share, v.rotation_trend_share);
+  }
+  char row[256];
+  if (factors.empty()) {
+    std::snprintf(row, sizeof(row), "| %s | %s | - | 0 | - | - |\n", setting.c_str(), name);
+  } else if (beyond == 0) {
+    std::snprintf(row, sizeof(row), "| %s | %s | %.1f; %.1f | 0 / %zu | - | - |\n", setting.c_str(),
+                  name, Median(factors), *std::max_element(factors.begin(), factors.end()),
+                  factors.size());
+  } else {
+    std::snprintf(row, sizeof(row), "| %s | %s | %.1f; %.1f | %d / %zu | %d / %d | %.2f - %.2f |\n",
+                  setting.c_str(), name, Median(factors),
+                  *std::max_element(factors.begin(), factors.end()), beyond, factors.size(), kept,
+                  beyond, min_share, max_share);
+  }
+  return row;
 }
 
 Trial RunTrial(const Setting& setting, const Design& design, std::uint64_t seed) {
@@ -310,10 +343,14 @@ int Main(int argc, char** argv) {
       "residual / wander RMS | within 1.5 x (all; flagged) | wander-optimal TCP within the 95 %% "
       "radius (ml) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::string scale_rows;
   for (const Setting& s : settings) {
     std::vector<Trial> all;
     for (int k = 0; k < trials; ++k) all.push_back(RunTrial(s, design, first_seed + k));
     const std::string setting = s.length_mm > 0.0 ? FormatSetting(s) : "off";
+    for (int m = 2; m < (design.three_disks ? 4 : 3); ++m)
+      scale_rows +=
+          MisfitScaleRow(setting, m == kToolFrameRow ? "tool frame (ml, 3 targets)" : "ml", all, m);
     for (int m = -1; m < (design.three_disks ? 4 : 3); ++m) {
       std::vector<double> distance, rms_a, max_a, rms_b, max_b, residual, ratio;
       int within = 0, flagged_within = 0, flagged_1 = 0;
@@ -370,6 +407,13 @@ int Main(int argc, char** argv) {
     std::fflush(stdout);
     first_seed += 1000;
   }
+  std::printf(
+      "\nThe misfit scale (pipeline/misfit_verdict.h, JudgeMisfit without the pose file's other "
+      "readings) on the same estimates:\n\n"
+      "| kinematic errors | TCP from | misfit factor f (median of the flagged; max) | beyond the "
+      "gross limit 25 | of them with a kinematic error's shape (kept, moderate) | their share "
+      "in the rotation trend (min - max) |\n|---|---|---|---|---|---|\n%s",
+      scale_rows.c_str());
   return 0;
 }
 
