@@ -34,15 +34,15 @@ namespace tcpcal {
 // simulated paper-2015 cell with the default noise model (robot repeatability 0.02 mm /
 // 0.002 deg; docs/solvers.md, "The misfit scale"): clean data f = 0.9-1.0; kinematic errors of
 // 0.3 mm / 0.03 deg per joint parameter f up to 12, of 1 mm / 0.1 deg (an arm never calibrated)
-// median 13-14 and up to 41-44, beyond 25 in 5-10 % of arms; the quaternions written x, y, z, w
+// median 14-15 and up to 41-48, beyond 25 in 4-10 % of arms; the quaternions written x, y, z, w
 // f = 46 (14.6 px RMS, seeds 1-5); a right camera's principal point 20 px off f = 25.
 inline constexpr double kGrossMisfitFactor = 25.0;
 // A misfit beyond kGrossMisfitFactor is a robot's kinematic error, not a slip in the data, when
 // no other reading of the pose file fits better and the share of it that follows the pose's
 // rotation (TcpEstimate::misfit_trend_share) is one a misfit without structure reaches with at
 // most this probability (misfit_trend_share_probability). Measured among the arms beyond the
-// limit at 1 mm / 0.1 deg (docs/solvers.md, "The misfit scale"): shares 0.65-0.90 with 12 tilts of
-// 25 deg, 0.70-0.92 with the paper's 6, 0.41-0.93 with 12 of 40 deg; a rig file off (a principal
+// limit at 1 mm / 0.1 deg (docs/solvers.md, "The misfit scale"): shares 0.63-0.94 with 12 tilts of
+// 25 deg, 0.65-0.92 with the paper's 6, 0.41-0.93 with 12 of 40 deg; a rig file off (a principal
 // point 20-40 px or a focal length 2 % off): at most 0.014.
 inline constexpr double kKinematicShareProbability = kTrendShareProbability;
 // Another reading of the pose file is named as the cause when its RMS residual is at least this
