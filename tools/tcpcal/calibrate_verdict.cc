@@ -56,6 +56,8 @@ std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpE
 }
 
 MisfitVerdict JudgeRunMisfit(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
+  if (run.images)
+    return JudgeMisfit(*run.results.front().estimate, run.images->dataset, Noise(cli));
   std::vector<PixelSample> dataset_pixels;
   return JudgeMisfit(*run.results.front().estimate, RunMisfitInputs(run, cli, &dataset_pixels));
 }
@@ -86,12 +88,7 @@ nlohmann::ordered_json MisfitJson(const MisfitVerdict& v, const CalibrationRun& 
           {"causes", causes}};
 }
 
-std::string GrossMisfitLine(const MisfitVerdict& v) {
-  return "the residuals are " + FormatSignificant(v.factor, 3) +
-         " times the noise model (sqrt(chi2/dof); RMS " + FormatFixed(v.rms, 4) + " " + v.unit +
-         "), beyond the gross-misfit limit " + FormatFixed(v.gross_limit, 0) + ", and " +
-         v.not_kinematic + ": the result is wrong";
-}
+std::string GrossMisfitLine(const MisfitVerdict& v) { return DescribeGrossMisfit(v); }
 
 std::string MisfitCausesText(const MisfitVerdict& v, const CalibrationRun& run) {
   std::string text = "likely causes, most likely first:\n";

@@ -214,6 +214,33 @@ TEST_F(LiveCellTest, CalibratesAutomaticallyOverTheSocketWithinThreeSigmaOfTheTr
   EXPECT_EQ(cv::norm(stored, Cell().poses[8].left_image, cv::NORM_INF), 0.0);
 }
 
+TEST_F(LiveCellTest, AResultCalibrateWouldMarkFailedIsNotSentAsATcp) {
+  // The program sends its quaternions in the order x, y, z, w (a common slip when the pose is
+  // assembled by hand): the misfit is gross, and the reply is an error, so the program leaves
+  // the tool data as they were.
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  SimulatedController robot(server_->port());
+  ASSERT_TRUE(robot.connected());
+  const int n = static_cast<int>(Cell().poses.size());
+  ASSERT_EQ(robot.Request(FormatRobotLinkHello(n, PoseConvention::kAbb)), "OK HELLO 1");
+  for (int i = 0; i < n; ++i) {
+    const SimulatedPose& p = Cell().poses[i];
+    MoveRobotTo(i);
+    const Eigen::Quaterniond& q = p.base_from_flange.rotation;
+    const Rigid3 misread(Eigen::Quaterniond(q.x(), q.y(), q.z(), q.w()),
+                         p.base_from_flange.translation);
+    EXPECT_EQ(robot.Request(FormatRobotLinkPose(i + 1, p.id, misread, PoseConvention::kAbb)),
+              "OK " + std::to_string(i + 1) + " " + p.id)
+        << Log();
+  }
+  const std::string reply = robot.Request("DONE\n");
+  EXPECT_TRUE(reply.starts_with("ERR 0 calibration failed: residuals ")) << reply << "\n" << Log();
+  EXPECT_LE(reply.size(), kRobotLinkMaxReplyChars);
+  const std::string log = Log();
+  EXPECT_NE(log.find("the result is wrong"), std::string::npos) << log;
+  EXPECT_NE(log.find("with the quaternion read as x, y, z, w"), std::string::npos) << log;
+}
+
 TEST_F(LiveCellTest, AVerificationRunIsMeasuredAsTcpcalVerifyDoesInsteadOfCalibrated) {
   // The poses of `plan --verify` (v01..): at DONE the server measures the tip's wander, which
   // the tilts-only design could not calibrate from, and answers PASS or FAIL with it.

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <vector>
 
+#include "tcpcal/pipeline/misfit_verdict.h"
 #include "tcpcal/util/check.h"
 #include "tcpcal/util/input_error.h"
 #include "tcpcal/util/number_format.h"
@@ -143,10 +144,22 @@ std::string RobotLinkServer::HandleLine(std::string_view line, PoseConvention* c
         Log("calibration failed: " + calibration.status().ToString());
         return FitRobotLinkReply("ERR 0 calibration failed: " + calibration.status().message());
       }
-      const TcpEstimate& e = calibration.value().Result();
-      Log(e.BriefReport());
       calibration_ = std::move(calibration.value());
       done_ = true;
+      const TcpEstimate& e = calibration_->Result();
+      Log(e.BriefReport());
+      // A result `tcpcal calibrate` would mark failed is not sent as a TCP: the program writes
+      // the tool data only on a "TCP" reply.
+      const MisfitVerdict misfit =
+          JudgeMisfit(e, calibration_->dataset, session_->options().calibration.noise);
+      if (!misfit.far_off_kinematics.empty()) Log("warning: " + misfit.far_off_kinematics);
+      if (misfit.level == MisfitLevel::kGross) {
+        Log("calibration failed: " + DescribeGrossMisfit(misfit));
+        for (const MisfitCause& c : misfit.causes) Log("  likely cause: " + c.cause + ": " + c.fix);
+        return FitRobotLinkReply("ERR 0 calibration failed: residuals " +
+                                 FormatSignificant(misfit.factor, 3) +
+                                 " x the noise model; see the server's log");
+      }
       return FitRobotLinkReply("TCP " + Vec(e.tcp_in_flange) + " SIGMA " + Vec(e.tcp_sigma_mm));
     }
   }

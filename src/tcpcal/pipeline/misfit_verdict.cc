@@ -228,6 +228,24 @@ MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& input
   return v;
 }
 
+MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const ImageDataset& dataset,
+                          const NoiseModel& noise) {
+  const std::vector<PixelSample> pixels = dataset.Samples();
+  MisfitInputs in;
+  in.noise = noise;
+  in.pixels = &pixels;
+  in.rig = &dataset.rig;
+  in.pose_format = ParsePoseFileFormat(dataset.pose_format);
+  return JudgeMisfit(estimate, in);
+}
+
+std::string DescribeGrossMisfit(const MisfitVerdict& v) {
+  return "the residuals are " + FormatSignificant(v.factor, 3) +
+         " times the noise model (sqrt(chi2/dof); RMS " + FormatFixed(v.rms, 4) + " " + v.unit +
+         "), beyond the gross-misfit limit " + FormatFixed(v.gross_limit, 0) + ", and " +
+         v.not_kinematic + ": the result is wrong";
+}
+
 std::vector<MisfitCause> BetterPoseReadings(const MisfitInputs& inputs) {
   if (inputs.pixels != nullptr && inputs.rig != nullptr && !inputs.pixels->empty())
     return ReadingCauses(*inputs.pixels, inputs, "px");

@@ -27,6 +27,7 @@
 #include "tcpcal/calib/tcp_sample.h"
 #include "tcpcal/camera/stereo_rig.h"
 #include "tcpcal/dataset/pose_file.h"
+#include "tcpcal/pipeline/image_dataset.h"
 
 namespace tcpcal {
 
@@ -99,6 +100,16 @@ struct MisfitInputs {
 // moved on the tool), else the pairing's (poses and images of different runs, the wrong rig
 // file); the noise model last.
 MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& inputs);
+
+// The same for an estimate from a dataset folder: on the dataset's samples and rig, with the
+// pose format its poses were read in.
+MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const ImageDataset& dataset,
+                          const NoiseModel& noise);
+
+// The one-line verdict of a gross misfit: "the residuals are 46.1 times the noise model
+// (sqrt(chi2/dof); RMS 14.6094 px), beyond the gross-misfit limit 25, and another reading of the
+// pose file fits better: the result is wrong".
+std::string DescribeGrossMisfit(const MisfitVerdict& verdict);
 
 // The other readings of the pose file (dataset/pose_reading.h) that fit at least
 // kReadingImprovementToName times better than the declared one, best first; empty without a
