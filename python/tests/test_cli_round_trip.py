@@ -51,6 +51,10 @@ def test_the_misfit_and_the_predicted_wander_match_the_cli(work_dir):
     assert cli_json["misfit_factor"] > 1.0
     assert result.misfit_factor == pytest.approx(cli_json["misfit_factor"], rel=1e-12)
     assert result.predicted_wander_mm == pytest.approx(cli_json["predicted_wander_mm"], rel=1e-12)
+    # The misfit grows with the pose's rotation, as the kinematic error makes it.
+    assert result.misfit_trend_share > 0.5
+    assert result.misfit_trend_share == pytest.approx(
+        cli_json["misfit"]["rotation_trend_share"], rel=1e-12)
 
 
 def test_calibrate_from_image_arrays_matches_the_cli_on_the_folder(dataset_dir, dataset_images,
