@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -462,14 +461,6 @@ std::vector<CoarseImage> CoarseImagesOf(const std::vector<TargetCandidate>& cand
   return out;
 }
 
-// "(u, v) (n px across)", the detector's way of naming a candidate.
-std::string NameCandidate(const TargetCandidate& c) {
-  char text[96];
-  std::snprintf(text, sizeof(text), "candidate at (%.1f, %.1f) (%ld px across)", c.center_px.x(),
-                c.center_px.y(), std::lround(c.major_px));
-  return text;
-}
-
 // The stereo screen: a target-like candidate is refined only when a target-like candidate of
 // the other image lies near its epipolar line, both coarse centres triangulate inside the
 // working volume, and both coarse ellipses are there the size of a declared target within
@@ -538,7 +529,7 @@ CandidateScreen ScreenCandidates(const StereoRig& rig, const std::vector<ToolTar
       if (!coarse[k].accepted || keep[k]) continue;
       ++out->count;
       if (!stereo[k]) {
-        out->reasons[k] = NameCandidate(candidates[k]) +
+        out->reasons[k] = CandidateLabel(candidates[k].center_px, candidates[k].major_px) +
                           ": no candidate of the other image near its epipolar line inside the "
                           "working volume (coarse ellipses); not refined";
         continue;
@@ -546,7 +537,8 @@ CandidateScreen ScreenCandidates(const StereoRig& rig, const std::vector<ToolTar
       out->stage[k] = kFailsSize;
       out->lo_mm[k] = lo[k];
       out->hi_mm[k] = hi[k];
-      out->reasons[k] = NameCandidate(candidates[k]) + " is " + Range(lo[k], hi[k], 1) +
+      out->reasons[k] = CandidateLabel(candidates[k].center_px, candidates[k].major_px) + " is " +
+                        Range(lo[k], hi[k], 1) +
                         " mm across at its stereo distance (coarse ellipse; declared " + declared +
                         "); not refined";
     }

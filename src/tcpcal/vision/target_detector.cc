@@ -623,6 +623,11 @@ void TargetDetectorOptions::Check() const {
   undistort.Check();
 }
 
+std::string CandidateLabel(const Eigen::Vector2d& center_px, double major_px) {
+  return "candidate at " + FormatPx(center_px) + " (" + std::to_string(std::lround(major_px)) +
+         " px across)";
+}
+
 const char* CandidateVerdictName(CandidateVerdict verdict) {
   switch (verdict) {
     case CandidateVerdict::kAccepted:
@@ -756,10 +761,7 @@ TargetCandidateSearch::TargetCandidateSearch(const cv::Mat& image, const Camera*
       if (duplicate) continue;
     }
     // The line naming a rejected candidate.
-    const auto at = [&] {
-      return "candidate at " + FormatPx(c.coarse.center + offset) + " (" +
-             std::to_string(static_cast<int>(std::lround(2 * a))) + " px across)";
-    };
+    const auto at = [&] { return CandidateLabel(c.coarse.center + offset, 2 * a); };
     const cv::Rect& box = shape.box;
     if (box.x <= 0 || box.y <= 0 || box.x + box.width >= region.width ||
         box.y + box.height >= region.height) {

@@ -175,6 +175,10 @@ struct TargetCandidate {
   int target = -1;     // index into TargetSearch::targets when accepted
 };
 
+// How every verdict names a candidate: "candidate at (u, v) (n px across)", its coarse centre
+// with one decimal and its major axis rounded to a pixel.
+std::string CandidateLabel(const Eigen::Vector2d& center_px, double major_px);
+
 // Everything one search found.
 struct TargetSearch {
   std::vector<CircularTarget> targets;      // accepted, largest first
