@@ -23,15 +23,9 @@ std::string FixText(const MisfitCause& c, const CalibrationRun& run) {
 // `dataset_pixels` holds a folder's samples.
 MisfitInputs RunMisfitInputs(const CalibrationRun& run, const CalibrateOptionsCli& cli,
                              std::vector<PixelSample>* dataset_pixels) {
+  if (run.images) return DatasetMisfitInputs(run.images->dataset, Noise(cli), dataset_pixels);
   MisfitInputs in;
   in.noise = Noise(cli);
-  if (run.images) {
-    *dataset_pixels = run.images->dataset.Samples();
-    in.pixels = dataset_pixels;
-    in.rig = &run.images->dataset.rig;
-    in.pose_format = ParsePoseFileFormat(run.images->dataset.pose_format);
-    return in;
-  }
   in.pose_format = ParsePoseFileFormat(run.pose_format.empty() ? "abb" : run.pose_format);
   if (run.rig && !run.pixels.empty()) {
     in.pixels = &run.pixels;
@@ -56,8 +50,6 @@ std::optional<QualityGateResult> Gate(const CalibrateOptionsCli& cli, const TcpE
 }
 
 MisfitVerdict JudgeRunMisfit(const CalibrationRun& run, const CalibrateOptionsCli& cli) {
-  if (run.images)
-    return JudgeMisfit(*run.results.front().estimate, run.images->dataset, Noise(cli));
   std::vector<PixelSample> dataset_pixels;
   return JudgeMisfit(*run.results.front().estimate, RunMisfitInputs(run, cli, &dataset_pixels));
 }

@@ -203,7 +203,7 @@ MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& input
   v.causes = BetterPoseReadings(inputs);
   const bool has_trend = estimate.misfit_trend_share > 0.0;
   if (v.causes.empty() && has_trend &&
-      v.rotation_trend_share_probability <= kKinematicShareProbability) {
+      v.rotation_trend_share_probability <= kTrendShareProbability) {
     v.far_off_kinematics = FarOffKinematicsNote(v);
     return v;
   }
@@ -228,15 +228,21 @@ MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& input
   return v;
 }
 
-MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const ImageDataset& dataset,
-                          const NoiseModel& noise) {
-  const std::vector<PixelSample> pixels = dataset.Samples();
+MisfitInputs DatasetMisfitInputs(const ImageDataset& dataset, const NoiseModel& noise,
+                                 std::vector<PixelSample>* pixels) {
+  *pixels = dataset.Samples();
   MisfitInputs in;
   in.noise = noise;
-  in.pixels = &pixels;
+  in.pixels = pixels;
   in.rig = &dataset.rig;
   in.pose_format = ParsePoseFileFormat(dataset.pose_format);
-  return JudgeMisfit(estimate, in);
+  return in;
+}
+
+MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const ImageDataset& dataset,
+                          const NoiseModel& noise) {
+  std::vector<PixelSample> pixels;
+  return JudgeMisfit(estimate, DatasetMisfitInputs(dataset, noise, &pixels));
 }
 
 std::string DescribeGrossMisfit(const MisfitVerdict& v) {

@@ -11,7 +11,7 @@
 //   gross       f > kGrossMisfitFactor and not a robot's kinematic error: another reading of
 //               the pose file fits better (dataset/pose_reading.h), or the misfit does not
 //               follow the pose's rotation (its share there no larger than a misfit without
-//               structure puts by chance at kKinematicShareProbability, or no trend statistic:
+//               structure puts by chance at kTrendShareProbability, or no trend statistic:
 //               methods other than `ml`). The
 //               result is marked failed (the CLI exits 1) with the likely causes ranked.
 //               Beyond the limit but following the rotation, with no better reading, the misfit
@@ -41,11 +41,11 @@ inline constexpr double kGrossMisfitFactor = 25.0;
 // A misfit beyond kGrossMisfitFactor is a robot's kinematic error, not a slip in the data, when
 // no other reading of the pose file fits better and the share of it that follows the pose's
 // rotation (TcpEstimate::misfit_trend_share) is one a misfit without structure reaches with at
-// most this probability (misfit_trend_share_probability). Measured among the arms beyond the
+// most kTrendShareProbability (misfit_statistics.h; misfit_trend_share_probability). Measured
+// among the arms beyond the
 // limit at 1 mm / 0.1 deg (docs/solvers.md, "The misfit scale"): shares 0.63-0.94 with 12 tilts of
 // 25 deg, 0.65-0.92 with the paper's 6, 0.41-0.93 with 12 of 40 deg; a rig file off (a principal
 // point 20-40 px or a focal length 2 % off): at most 0.014.
-inline constexpr double kKinematicShareProbability = kTrendShareProbability;
 // Another reading of the pose file is named as the cause when its RMS residual is at least this
 // many times smaller than the declared reading's (both fitted by the linear method on every pose).
 inline constexpr double kReadingImprovementToName = 10.0;
@@ -101,8 +101,12 @@ struct MisfitInputs {
 // file); the noise model last.
 MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const MisfitInputs& inputs);
 
-// The same for an estimate from a dataset folder: on the dataset's samples and rig, with the
-// pose format its poses were read in.
+// The inputs of an estimate from a dataset folder: the dataset's samples (held in `pixels`) and
+// rig, with the pose format its poses were read in.
+MisfitInputs DatasetMisfitInputs(const ImageDataset& dataset, const NoiseModel& noise,
+                                 std::vector<PixelSample>* pixels);
+
+// JudgeMisfit on DatasetMisfitInputs.
 MisfitVerdict JudgeMisfit(const TcpEstimate& estimate, const ImageDataset& dataset,
                           const NoiseModel& noise);
 

@@ -56,7 +56,7 @@ TEST(MisfitScale, BeyondTheLimitAMisfitThatDoesNotFollowTheRotationIsGross) {
             "puts that much there with probability 0.99), where a robot's kinematic error "
             "concentrates it");
   EXPECT_TRUE(v.far_off_kinematics.empty());
-  // The probability decides, at kKinematicShareProbability.
+  // The probability decides, at kTrendShareProbability.
   EXPECT_EQ(JudgeMisfit(FlaggedEstimate(30.0, 0.45, 1.1e-3), MisfitInputs{}).level,
             MisfitLevel::kGross);
   EXPECT_EQ(JudgeMisfit(FlaggedEstimate(30.0, 0.45, 1e-3), MisfitInputs{}).level,
